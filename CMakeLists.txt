@@ -1,0 +1,72 @@
+cmake_minimum_required(VERSION 3.25)
+project(swarmdrive VERSION 0.1.0 LANGUAGES CXX)
+
+# swarmdrive: PSO motion planner (paper: ../shared/seed) co-simulated with SUMO.
+# Module libraries follow docs/architecture.md: the core (geometry, trajectory, world, planner)
+# depends on Eigen and nlohmann-json only; nothing in it includes SUMO.
+
+option(SWARMDRIVE_BUILD_TESTS "Build the GoogleTest unit and integration tests" ON)
+option(SWARMDRIVE_BUILD_BENCH "Build the Google Benchmark suite (tests/bench)" ON)
+option(SWARMDRIVE_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
+find_package(Threads REQUIRED)
+
+add_library(swarmdrive_warnings INTERFACE)
+target_compile_options(swarmdrive_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+                                                     -Wno-maybe-uninitialized)
+if(SWARMDRIVE_SANITIZE)
+  target_compile_options(swarmdrive_warnings INTERFACE -fsanitize=address,undefined
+                                                       -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  target_link_options(swarmdrive_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+
+# One static library per module, sources picked up from src/<module>/.
+function(swarmdrive_module name)
+  cmake_parse_arguments(M "" "" "DEPS" ${ARGN})
+  file(GLOB _srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${name}/*.cpp)
+  add_library(swarmdrive_${name} STATIC ${_srcs})
+  target_include_directories(swarmdrive_${name} PUBLIC ${PROJECT_SOURCE_DIR}/include)
+  target_link_libraries(swarmdrive_${name} PUBLIC ${M_DEPS} PRIVATE swarmdrive_warnings)
+  set_target_properties(swarmdrive_${name} PROPERTIES LINKER_LANGUAGE CXX)
+endfunction()
+
+swarmdrive_module(common DEPS Eigen3::Eigen Threads::Threads)
+swarmdrive_module(geometry DEPS swarmdrive_common)
+swarmdrive_module(trajectory DEPS swarmdrive_geometry)
+swarmdrive_module(world DEPS swarmdrive_trajectory nlohmann_json::nlohmann_json)
+swarmdrive_module(planner DEPS swarmdrive_world)
+
+# The SUMO-free core, as one target for users of the planner.
+add_library(swarmdrive_core INTERFACE)
+target_link_libraries(swarmdrive_core INTERFACE swarmdrive_planner)
+
+add_executable(swarmdrive src/cli/main.cpp)
+file(GLOB _cli_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/cli/*.cpp)
+list(REMOVE_ITEM _cli_srcs ${PROJECT_SOURCE_DIR}/src/cli/main.cpp)
+target_sources(swarmdrive PRIVATE ${_cli_srcs})
+target_link_libraries(swarmdrive PRIVATE swarmdrive_core Boost::program_options swarmdrive_warnings)
+target_compile_definitions(swarmdrive PRIVATE SWARMDRIVE_VERSION="${PROJECT_VERSION}")
+
+if(SWARMDRIVE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SWARMDRIVE_BUILD_BENCH)
+  add_subdirectory(tests/bench)
+endif()

@@ -1,0 +1,40 @@
+#pragma once
+/// planner::Plan: what one planning cycle returns.
+#include <string>
+#include <vector>
+
+#include "swarmdrive/planner/cost_terms.hpp"
+#include "swarmdrive/planner/swarm_engine.hpp"
+#include "swarmdrive/trajectory/rollout.hpp"
+
+namespace swarmdrive::planner {
+
+enum class PlanStatus {
+  kOptimised,  ///< a valid trajectory from the swarm
+  kFallback,   ///< no valid particle: braking trajectory along the previous path (see docs)
+};
+const char* to_string(PlanStatus s);
+
+struct Plan {
+  PlanStatus status = PlanStatus::kFallback;
+  trajectory::Trajectory trajectory;  ///< the chosen (best) trajectory
+  CostVector costs{};                 ///< unweighted C_k of the chosen trajectory
+  CostVector weighted_costs{};        ///< w_k·C_k
+  double total_cost = 0.0;            ///< Σ w_k·C_k
+  int valid_initial = 0;              ///< valid particles after initialisation
+  int valid_final = 0;                ///< valid particles after optimisation
+  int iterations = 0;
+  int evaluations = 0;
+  int sampling_rounds = 0;            ///< resampling rounds used to reach min_valid_initial
+  Termination termination = Termination::kMaxIterations;
+  double wall_ms = 0.0;               ///< wall time of plan()
+  bool warm_started = false;          ///< previous cycle's swarm was used
+  /// Minimum over the trajectory of the ego-circle distance to any obstacle (m), capped at 50.
+  double min_clearance_m = 0.0;
+  std::vector<std::string> warnings;  ///< e.g. "ego starts inside obstacle car_3"
+  /// Optional (Planner::Options-independent switch `keep_swarms`): poses of every particle.
+  std::vector<std::vector<geometry::Pose2>> initial_swarm;
+  std::vector<std::vector<geometry::Pose2>> final_swarm;
+};
+
+}  // namespace swarmdrive::planner

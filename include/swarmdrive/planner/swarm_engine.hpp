@@ -1,0 +1,118 @@
+#pragma once
+/// Generational particle swarm optimisation (pagmo's pso_gen order): update every velocity, then
+/// every position, then evaluate the whole swarm in one parallel batch, then update memories.
+/// Paper eqs. updateParticleVelocity / updateParticlePosition:
+///   v_{t+1} = w_v·v_t + w_p·u₁∘(x_p − x_t) + w_g·u₂∘(x_g − x_t),   x_{t+1} = x_t + v_{t+1},
+/// with u₁, u₂ ~ U(0,1) drawn per dimension (∘: element-wise) from each particle's own random
+/// stream. Invalid particles keep moving but their fitness and personal best are not updated
+/// (paper §Movement of the swarm, §Adaptations).
+#include <Eigen/Core>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "swarmdrive/common/random.hpp"
+#include "swarmdrive/common/thread_pool.hpp"
+#include "swarmdrive/planner/problem.hpp"
+
+namespace swarmdrive::planner {
+
+struct PsoOptions {
+  /// Inertia weight w_v (Clerc & Kennedy's constriction values by default).
+  double w_v = 0.7298;
+  /// Cognitive weight w_p: pull towards the particle's own best.
+  double w_p = 1.49618;
+  /// Social weight w_g: pull towards the swarm's best.
+  double w_g = 1.49618;
+  /// |v_d| is clamped to this fraction of the bound range (upper_d − lower_d).
+  double max_velocity_fraction = 0.25;
+  /// Initial velocities are drawn in ±this fraction of the bound range (0: start at rest).
+  double initial_velocity_fraction = 0.05;
+  /// Iteration limit (one iteration = one generation of every particle).
+  int max_iterations = 50;
+  /// Stop as soon as the swarm's best fitness <= this.
+  double target_fitness = -std::numeric_limits<double>::infinity();
+  /// Wall-clock budget (ms) for run(), checked between iterations; 0 = no budget. Anytime: the
+  /// best so far is returned. The only option that can make results depend on machine speed.
+  double time_budget_ms = 0.0;
+  /// Stagnation: stop when the best fitness improved by less than stagnation_tolerance
+  /// (relative) over this many iterations; 0 = off.
+  int stagnation_iterations = 0;
+  double stagnation_tolerance = 1e-6;
+  /// Loss of diversity: stop when the swarm's mean distance to its centroid, divided by the norm
+  /// of the bound range, is below this; 0 = off.
+  double min_diversity = 0.0;
+  /// Seed of the per-particle random streams.
+  std::uint64_t seed = 1;
+
+  /// Empty string if valid, else a message naming the bad field and value.
+  std::string validate() const;
+};
+
+enum class Termination {
+  kMaxIterations,
+  kTargetFitness,
+  kTimeBudget,
+  kStagnation,
+  kLostDiversity,
+};
+const char* to_string(Termination t);
+
+/// The swarm: one column per particle.
+struct Swarm {
+  Eigen::MatrixXd position;       ///< d × N
+  Eigen::MatrixXd velocity;       ///< d × N
+  Eigen::MatrixXd best_position;  ///< d × N, personal bests x_p
+  Eigen::VectorXd best_fitness;   ///< N, +inf while a particle has never been valid
+  Eigen::VectorXd fitness;        ///< N, fitness at the current position (+inf if invalid)
+  std::vector<std::uint8_t> valid;  ///< N, current position satisfies every constraint
+  int global_best = -1;           ///< index of the particle whose personal best is x_g, −1: none
+  int count_valid() const;
+};
+
+struct PsoResult {
+  Termination termination = Termination::kMaxIterations;
+  int iterations = 0;        ///< iterations run after initialisation
+  int valid_initial = 0;     ///< valid particles after initialisation
+  int valid_final = 0;       ///< valid particles at the end
+  bool found = false;        ///< a valid particle was ever seen
+  double best_fitness = std::numeric_limits<double>::infinity();
+  Eigen::VectorXd best_position;  ///< x_g (size d) if found
+  int evaluations = 0;
+};
+
+class SwarmEngine {
+ public:
+  /// Throws std::invalid_argument on invalid options. `pool` may be shared; must outlive run().
+  SwarmEngine(const Problem& problem, const PsoOptions& options, ThreadPool& pool);
+
+  /// Sets the initial swarm (d × N positions, clamped to the bounds) and evaluates it.
+  /// N >= 1. Velocities are drawn from the per-particle streams.
+  void initialise(const Eigen::MatrixXd& positions);
+  /// Iterates until a termination condition holds. Call initialise() first.
+  PsoResult run();
+
+  const Swarm& swarm() const { return swarm_; }
+
+  // The steps of one iteration, public for tests and benchmarks.
+  void update_velocities();
+  void update_positions();
+  void evaluate();
+  void update_memory();
+
+ private:
+  double diversity() const;
+
+  const Problem& problem_;
+  PsoOptions options_;
+  ThreadPool& pool_;
+  int dim_ = 0;
+  Eigen::VectorXd lower_, upper_, vmax_;
+  Swarm swarm_;
+  std::vector<Rng> rngs_;
+  int valid_initial_ = 0;
+  int evaluations_ = 0;
+};
+
+}  // namespace swarmdrive::planner

@@ -1,0 +1,68 @@
+#pragma once
+/// Rollout of control sequences into poses, derived kinematics, and time resampling.
+/// Time grid: pose i is at t_i = i·Δt (pose 0 = the start); control i moves pose i to pose i+1,
+/// at constant speed along its arc.
+#include <span>
+#include <vector>
+
+#include "swarmdrive/trajectory/control.hpp"
+
+namespace swarmdrive::trajectory {
+
+/// poses[0] = start, poses[i + 1] = apply(poses[i], controls[i]). poses.size() == controls.size()+1.
+void rollout(const Pose2& start, std::span<const Control> controls, std::span<Pose2> poses);
+
+/// Per-step kinematics of control i (over [t_i, t_{i+1}]), derived by finite differences.
+struct StepKinematics {
+  double speed_mps = 0.0;         ///< v_i = arc_length(c_i) / Δt (negative when reversing)
+  double accel_mps2 = 0.0;        ///< a_i = (v_i − v_{i−1}) / Δt
+  double jerk_mps3 = 0.0;         ///< j_i = (a_i − a_{i−1}) / Δt ("jolt")
+  double yaw_rate_radps = 0.0;    ///< θ_i / Δt
+  double curvature_1pm = 0.0;     ///< arc_curvature(c_i)
+  double steer_rad = 0.0;         ///< δ_i = atan(wheelbase · curvature)
+  double steer_rate_radps = 0.0;  ///< (δ_i − δ_{i−1}) / Δt
+};
+
+/// The two controls before the start (c_{−2}, c_{−1}), from the ego's past poses (the paper's
+/// prefix), so that a_0, j_0 and the first steering rate are well defined.
+struct Prefix {
+  Control before_last;  ///< c_{−2}: pose(−2Δt) → pose(−Δt)
+  Control last;         ///< c_{−1}: pose(−Δt) → start
+};
+
+/// Prefix from the three poses at −2Δt, −Δt and 0 (via control_between).
+Prefix prefix_from_poses(const Pose2& at_minus_2dt, const Pose2& at_minus_dt, const Pose2& start);
+
+/// Prefix of a vehicle that had speed v (m/s), acceleration a (m/s²) and curvature κ (1/m) at the
+/// start, extrapolated backwards at constant a and κ (used when no past poses are known).
+Prefix prefix_from_state(double speed_mps, double accel_mps2, double curvature_1pm, double dt_s);
+
+/// Fills kin[i] for every control; kin.size() == controls.size(). wheelbase_m > 0.
+void derive_kinematics(const Prefix& prefix, std::span<const Control> controls, double dt_s,
+                       double wheelbase_m, std::span<StepKinematics> kin);
+
+/// The pose at time t (s) along the rollout from `start` (t clamped to [0, n·Δt]); exact on the
+/// step's arc.
+Pose2 pose_at(const Pose2& start, std::span<const Control> controls, double dt_s, double t_s);
+
+/// Resamples a trajectory (start, controls on grid Δt) onto a new grid that begins at time
+/// t0_s (0 <= t0_s) with `count` controls of the same Δt. Beyond the old horizon the last
+/// control is repeated. Returns the new start pose (the old pose at t0_s); `out` receives the
+/// controls between consecutive resampled poses. Used for the warm start and the frozen horizon.
+Pose2 shift(const Pose2& start, std::span<const Control> controls, double dt_s, double t0_s,
+            std::span<Control> out);
+
+/// A trajectory as the planner outputs it: start pose, controls, poses and kinematics.
+struct Trajectory {
+  double dt_s = 0.3;
+  Pose2 start;
+  std::vector<Control> controls;
+  std::vector<Pose2> poses;           ///< controls.size() + 1
+  std::vector<StepKinematics> kinematics;  ///< controls.size()
+};
+
+/// Builds a full Trajectory (rollout + kinematics). Allocates: not for hot loops.
+Trajectory make_trajectory(const Pose2& start, std::span<const Control> controls, double dt_s,
+                           const Prefix& prefix, double wheelbase_m);
+
+}  // namespace swarmdrive::trajectory

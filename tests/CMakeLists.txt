@@ -1,0 +1,29 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test executable per module (tests/unit/<module>_*.cpp), so a module's tests build and run
+# on their own. CGAL is used only by the tests that cross-check our geometry against it.
+function(swarmdrive_unit_tests module)
+  cmake_parse_arguments(T "" "" "DEPS" ${ARGN})
+  file(GLOB _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${module}_*.cpp)
+  if(NOT _srcs)
+    return()
+  endif()
+  add_executable(test_${module} ${_srcs})
+  target_link_libraries(test_${module} PRIVATE ${T_DEPS} GTest::gtest GTest::gtest_main swarmdrive_warnings)
+  target_compile_definitions(test_${module} PRIVATE
+    SWARMDRIVE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    SWARMDRIVE_BINARY="$<TARGET_FILE:swarmdrive>")
+  gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+endfunction()
+
+find_package(CGAL QUIET)
+swarmdrive_unit_tests(common DEPS swarmdrive_common)
+swarmdrive_unit_tests(geometry DEPS swarmdrive_geometry $<$<TARGET_EXISTS:CGAL::CGAL>:CGAL::CGAL>)
+swarmdrive_unit_tests(trajectory DEPS swarmdrive_trajectory)
+swarmdrive_unit_tests(world DEPS swarmdrive_world)
+swarmdrive_unit_tests(planner DEPS swarmdrive_planner)
+swarmdrive_unit_tests(cli DEPS swarmdrive_core)
+if(TARGET test_cli)
+  add_dependencies(test_cli swarmdrive)
+endif()
