@@ -31,7 +31,9 @@ Pose2 apply(const Pose2& p, const Control& c);
 Control control_between(const Pose2& from, const Pose2& to);
 
 /// Heading change θ = κl (rad) of the step.
-inline double turn_rad(const Control& c) { return c.kappa_1pm * c.l_m; }
+inline double turn_rad(const Control& c) {
+  return c.kappa_1pm * c.l_m;
+}
 
 /// Arc length (m, signed like l) of the step: l·(θ/2)/sin(θ/2).
 double arc_length(const Control& c);

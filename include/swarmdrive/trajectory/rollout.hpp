@@ -9,7 +9,8 @@
 
 namespace swarmdrive::trajectory {
 
-/// poses[0] = start, poses[i + 1] = apply(poses[i], controls[i]). poses.size() == controls.size()+1.
+/// poses[0] = start, poses[i + 1] = apply(poses[i], controls[i]);
+/// poses.size() == controls.size() + 1.
 void rollout(const Pose2& start, std::span<const Control> controls, std::span<Pose2> poses);
 
 /// Per-step kinematics of control i (over [t_i, t_{i+1}]), derived by finite differences.
@@ -35,6 +36,10 @@ Prefix prefix_from_poses(const Pose2& at_minus_2dt, const Pose2& at_minus_dt, co
 
 /// Prefix of a vehicle that had speed v (m/s), acceleration a (m/s²) and curvature κ (1/m) at the
 /// start, extrapolated backwards at constant a and κ (used when no past poses are known).
+/// A step's speed is its mean speed, i.e. the speed at its midpoint: c_{−1} and c_{−2} are the
+/// arcs of length (v − a·Δt/2)·Δt and (v − 3a·Δt/2)·Δt on exact curvature κ, so a continuation
+/// with step speeds v + a·(i + ½)·Δt gets a_i = a and j_i = 0 from i = 0 on. Near standstill with
+/// a ≠ 0 the extrapolated speeds may change sign (reversing prefix).
 Prefix prefix_from_state(double speed_mps, double accel_mps2, double curvature_1pm, double dt_s);
 
 /// Fills kin[i] for every control; kin.size() == controls.size(). wheelbase_m > 0.
@@ -46,9 +51,13 @@ void derive_kinematics(const Prefix& prefix, std::span<const Control> controls, 
 Pose2 pose_at(const Pose2& start, std::span<const Control> controls, double dt_s, double t_s);
 
 /// Resamples a trajectory (start, controls on grid Δt) onto a new grid that begins at time
-/// t0_s (0 <= t0_s) with `count` controls of the same Δt. Beyond the old horizon the last
+/// t0_s (0 <= t0_s) with out.size() controls of the same Δt. Beyond the old horizon the last
 /// control is repeated. Returns the new start pose (the old pose at t0_s); `out` receives the
 /// controls between consecutive resampled poses. Used for the warm start and the frozen horizon.
+/// Positions are exact: out[k] is control_between(q_k, p_{k+1}) with q_k the new rollout's own
+/// pose, so rollout(new start, out) passes through every resampled position. Yaws are exact where
+/// the old trajectory is a single arc across a resampled step (t0 on the grid, constant
+/// curvature); where the old curvature jumps inside it the yaw follows the chord instead.
 Pose2 shift(const Pose2& start, std::span<const Control> controls, double dt_s, double t0_s,
             std::span<Control> out);
 
@@ -57,7 +66,7 @@ struct Trajectory {
   double dt_s = 0.3;
   Pose2 start;
   std::vector<Control> controls;
-  std::vector<Pose2> poses;           ///< controls.size() + 1
+  std::vector<Pose2> poses;                ///< controls.size() + 1
   std::vector<StepKinematics> kinematics;  ///< controls.size()
 };
 

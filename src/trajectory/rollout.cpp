@@ -1,0 +1,178 @@
+/// Rollout (eq. transition_function applied step by step), finite-difference kinematics with the
+/// paper's prefix, and resampling in time. Nothing here allocates except make_trajectory.
+#include "swarmdrive/trajectory/rollout.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <cstddef>
+
+namespace swarmdrive::trajectory {
+namespace {
+
+/// Times within this many steps of a grid point are snapped onto it, so that t = k·Δt computed
+/// in floating point lands exactly on pose k (1e-9 steps ≈ 0.3 ns at Δt = 0.3 s).
+constexpr double k_grid_snap_steps = 1e-9;
+
+/// Step index and fraction f ∈ [0, 1) of a time x ≥ 0 given in steps.
+struct GridTime {
+  std::size_t index = 0;
+  double fraction = 0.0;
+};
+
+GridTime grid_time(double x_steps) {
+  const double nearest = std::nearbyint(x_steps);
+  if (std::abs(x_steps - nearest) < k_grid_snap_steps) {
+    return {static_cast<std::size_t>(std::max(nearest, 0.0)), 0.0};
+  }
+  const double whole = std::floor(x_steps);
+  return {static_cast<std::size_t>(std::max(whole, 0.0)), x_steps - whole};
+}
+
+/// Walks a rollout forwards in time without storing it. Beyond the last control the last control
+/// is repeated (the extension used by shift). Query times must not decrease.
+class RolloutCursor {
+ public:
+  RolloutCursor(const Pose2& start, std::span<const Control> controls)
+      : controls_(controls), pose_(start) {}
+
+  /// The control of step i (the last one beyond the horizon). controls must not be empty.
+  const Control& control(std::size_t i) const {
+    return controls_[std::min(i, controls_.size() - 1)];
+  }
+
+  /// The pose x_steps·Δt after the start, exact on the step's arc.
+  Pose2 at(double x_steps) {
+    const GridTime g = grid_time(x_steps);
+    assert(g.index >= index_);
+    while (index_ < g.index) {
+      pose_ = apply(pose_, control(index_));
+      ++index_;
+    }
+    return g.fraction == 0.0 ? pose_ : apply(pose_, split(control(index_), g.fraction));
+  }
+
+ private:
+  std::span<const Control> controls_;
+  std::size_t index_ = 0;  ///< pose_ is the pose at index_·Δt
+  Pose2 pose_;
+};
+
+/// The prefix control of a step with arc length s (m) on exact curvature κ (1/m): chord
+/// l = 2·sin(κs/2)/κ = s·sinc(κs/2), control curvature θ/l = κ/sinc(κs/2).
+Control control_from_arc(double arc_m, double curvature_1pm) {
+  const double half_theta = 0.5 * curvature_1pm * arc_m;
+  const double sinc = std::abs(half_theta) < 1e-4
+                          ? 1.0 - half_theta * half_theta / 6.0 + std::pow(half_theta, 4) / 120.0
+                          : std::sin(half_theta) / half_theta;
+  return {arc_m * sinc, curvature_1pm / sinc};
+}
+
+}  // namespace
+
+void rollout(const Pose2& start, std::span<const Control> controls, std::span<Pose2> poses) {
+  assert(poses.size() == controls.size() + 1);
+  if (poses.empty()) {
+    return;
+  }
+  poses[0] = start;
+  const std::size_t n = std::min(controls.size(), poses.size() - 1);
+  for (std::size_t i = 0; i < n; ++i) {
+    poses[i + 1] = apply(poses[i], controls[i]);
+  }
+}
+
+Prefix prefix_from_poses(const Pose2& at_minus_2dt, const Pose2& at_minus_dt, const Pose2& start) {
+  return {control_between(at_minus_2dt, at_minus_dt), control_between(at_minus_dt, start)};
+}
+
+/// Step i's speed is its mean speed, i.e. the speed at its midpoint (i + ½)·Δt. At constant
+/// acceleration a the two steps before the start therefore have the mean speeds v − a·Δt/2 and
+/// v − 3a·Δt/2 (arc lengths ·Δt) on the exact curvature κ; a continuation whose step i has mean
+/// speed v + a·(i + ½)·Δt then gets a_i = a and j_i = 0 from derive_kinematics, including i = 0.
+/// The extrapolation is literal: near standstill with a ≠ 0 the prefix speeds may change sign.
+Prefix prefix_from_state(double speed_mps, double accel_mps2, double curvature_1pm, double dt_s) {
+  const double v_last = speed_mps - 0.5 * accel_mps2 * dt_s;
+  const double v_before_last = speed_mps - 1.5 * accel_mps2 * dt_s;
+  return {control_from_arc(v_before_last * dt_s, curvature_1pm),
+          control_from_arc(v_last * dt_s, curvature_1pm)};
+}
+
+void derive_kinematics(const Prefix& prefix, std::span<const Control> controls, double dt_s,
+                       double wheelbase_m, std::span<StepKinematics> kin) {
+  assert(kin.size() == controls.size());
+  assert(dt_s > 0.0 && wheelbase_m > 0.0);
+  const double inv_dt = 1.0 / dt_s;
+  // State of step i − 1, seeded from the prefix (c_{−1}, and c_{−2} for a_{−1}).
+  double v_prev = arc_length(prefix.last) * inv_dt;
+  double a_prev = (v_prev - arc_length(prefix.before_last) * inv_dt) * inv_dt;
+  double steer_prev = std::atan(wheelbase_m * arc_curvature(prefix.last));
+  const std::size_t n = std::min(controls.size(), kin.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    const Control& c = controls[i];
+    StepKinematics& k = kin[i];
+    k.speed_mps = arc_length(c) * inv_dt;
+    k.accel_mps2 = (k.speed_mps - v_prev) * inv_dt;
+    k.jerk_mps3 = (k.accel_mps2 - a_prev) * inv_dt;
+    k.yaw_rate_radps = turn_rad(c) * inv_dt;
+    k.curvature_1pm = arc_curvature(c);
+    k.steer_rad = std::atan(wheelbase_m * k.curvature_1pm);
+    k.steer_rate_radps = (k.steer_rad - steer_prev) * inv_dt;
+    v_prev = k.speed_mps;
+    a_prev = k.accel_mps2;
+    steer_prev = k.steer_rad;
+  }
+}
+
+Pose2 pose_at(const Pose2& start, std::span<const Control> controls, double dt_s, double t_s) {
+  if (controls.empty() || !(dt_s > 0.0)) {
+    return start;
+  }
+  const double n = static_cast<double>(controls.size());
+  RolloutCursor cursor(start, controls);
+  return cursor.at(std::clamp(t_s / dt_s, 0.0, n));
+}
+
+/// The resampled poses p_k are the old poses at t0 + k·Δt (on the old arcs, extended with the
+/// last control). out[k] is the arc from the new trajectory's own pose q_k (q_0 = p_0,
+/// q_{k+1} = apply(q_k, out[k])) to p_{k+1}, so rollout(shift(...), out) hits every p_k's
+/// position exactly. Its yaws equal p_k's where the old trajectory is one arc across the
+/// interval (t0 on the grid, constant-curvature stretches); elsewhere they follow the chords. Steps
+/// that lie wholly beyond the old horizon are the last control itself.
+Pose2 shift(const Pose2& start, std::span<const Control> controls, double dt_s, double t0_s,
+            std::span<Control> out) {
+  if (controls.empty() || !(dt_s > 0.0)) {
+    std::fill(out.begin(), out.end(), Control{});
+    return start;
+  }
+  const double n = static_cast<double>(controls.size());
+  const double x0 = std::max(t0_s, 0.0) / dt_s;
+  RolloutCursor cursor(start, controls);
+  const Pose2 new_start = cursor.at(x0);
+  Pose2 q = new_start;
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    const double x_k = x0 + static_cast<double>(k);
+    if (x_k >= n - k_grid_snap_steps) {
+      out[k] = controls.back();
+    } else {
+      out[k] = control_between(q, cursor.at(x_k + 1.0));
+    }
+    q = apply(q, out[k]);
+  }
+  return new_start;
+}
+
+Trajectory make_trajectory(const Pose2& start, std::span<const Control> controls, double dt_s,
+                           const Prefix& prefix, double wheelbase_m) {
+  Trajectory t;
+  t.dt_s = dt_s;
+  t.start = start;
+  t.controls.assign(controls.begin(), controls.end());
+  t.poses.resize(controls.size() + 1);
+  t.kinematics.resize(controls.size());
+  rollout(start, t.controls, t.poses);
+  derive_kinematics(prefix, t.controls, dt_s, wheelbase_m, t.kinematics);
+  return t;
+}
+
+}  // namespace swarmdrive::trajectory
