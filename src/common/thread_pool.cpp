@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <string>
 
 namespace swarmdrive {
 
@@ -10,12 +11,21 @@ ThreadPool::ThreadPool(int threads) {
     throw std::invalid_argument("ThreadPool: threads must be >= 1, got " + std::to_string(threads));
   }
   workers_.reserve(static_cast<std::size_t>(threads - 1));
-  for (int w = 1; w < threads; ++w) {
-    workers_.emplace_back([this, w] { worker_loop(w); });
+  try {
+    for (int w = 1; w < threads; ++w) {
+      workers_.emplace_back([this, w] { worker_loop(w); });
+    }
+  } catch (...) {
+    shutdown();  // join the threads already started, else ~thread would terminate
+    throw;
   }
 }
 
 ThreadPool::~ThreadPool() {
+  shutdown();
+}
+
+void ThreadPool::shutdown() noexcept {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     stop_ = true;
@@ -24,15 +34,23 @@ ThreadPool::~ThreadPool() {
   for (auto& t : workers_) {
     t.join();
   }
+  workers_.clear();
 }
 
-void ThreadPool::run_chunk(int worker) {
+void ThreadPool::run_chunk(int worker) noexcept {
   const auto workers = static_cast<std::size_t>(size());
   const std::size_t chunk = (job_n_ + workers - 1) / workers;
-  const std::size_t begin = static_cast<std::size_t>(worker) * chunk;
+  const std::size_t begin = std::min(job_n_, static_cast<std::size_t>(worker) * chunk);
   const std::size_t end = std::min(job_n_, begin + chunk);
-  for (std::size_t i = begin; i < end; ++i) {
-    (*job_)(i, worker);
+  try {
+    for (std::size_t i = begin; i < end; ++i) {
+      (*job_)(i, worker);
+    }
+  } catch (...) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!error_) {
+      error_ = std::current_exception();
+    }
   }
 }
 
@@ -58,6 +76,7 @@ void ThreadPool::worker_loop(int worker) {
 }
 
 void ThreadPool::parallel_for(std::size_t n, const std::function<void(std::size_t, int)>& fn) {
+  std::lock_guard<std::mutex> call_lock(call_mutex_);
   if (workers_.empty() || n <= 1) {
     for (std::size_t i = 0; i < n; ++i) {
       fn(i, 0);
@@ -69,13 +88,21 @@ void ThreadPool::parallel_for(std::size_t n, const std::function<void(std::size_
     job_ = &fn;
     job_n_ = n;
     pending_ = static_cast<int>(workers_.size());
+    error_ = nullptr;
     ++generation_;
   }
   start_cv_.notify_all();
   run_chunk(0);
-  std::unique_lock<std::mutex> lock(mutex_);
-  done_cv_.wait(lock, [&] { return pending_ == 0; });
-  job_ = nullptr;
+  std::exception_ptr error;
+  {
+    std::unique_lock<std::mutex> lock(mutex_);
+    done_cv_.wait(lock, [&] { return pending_ == 0; });
+    job_ = nullptr;
+    std::swap(error, error_);
+  }
+  if (error) {
+    std::rethrow_exception(error);
+  }
 }
 
 }  // namespace swarmdrive

@@ -6,8 +6,17 @@
 /// with u₁, u₂ ~ U(0,1) drawn per dimension (∘: element-wise) from each particle's own random
 /// stream. Invalid particles keep moving but their fitness and personal best are not updated
 /// (paper §Movement of the swarm, §Adaptations).
+/// Details: a particle that was never valid has no x_p (that term is 0), without any valid
+/// particle there is no x_g (that term is 0). |v_d| <= max_velocity_fraction·(ub_d − lb_d).
+/// Absorbing wall: a coordinate that leaves [lb_d, ub_d] is set to the bound and its velocity
+/// component to 0. Stream i (make_stream(seed, i)) serves only particle i, one 64-bit draw per
+/// dimension and iteration (u₁, u₂ from its two halves), so results are bit-identical for any
+/// thread count.
 #include <Eigen/Core>
+#include <chrono>
+#include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <string>
 #include <vector>
@@ -37,7 +46,8 @@ struct PsoOptions {
   /// best so far is returned. The only option that can make results depend on machine speed.
   double time_budget_ms = 0.0;
   /// Stagnation: stop when the best fitness improved by less than stagnation_tolerance
-  /// (relative) over this many iterations; 0 = off.
+  /// (relative: (f_{t−k} − f_t) / |f_{t−k}|) over k = this many iterations; 0 = off. Not before
+  /// a valid particle exists at t−k.
   int stagnation_iterations = 0;
   double stagnation_tolerance = 1e-6;
   /// Loss of diversity: stop when the swarm's mean distance to its centroid, divided by the norm
@@ -61,58 +71,86 @@ const char* to_string(Termination t);
 
 /// The swarm: one column per particle.
 struct Swarm {
-  Eigen::MatrixXd position;       ///< d × N
-  Eigen::MatrixXd velocity;       ///< d × N
-  Eigen::MatrixXd best_position;  ///< d × N, personal bests x_p
-  Eigen::VectorXd best_fitness;   ///< N, +inf while a particle has never been valid
-  Eigen::VectorXd fitness;        ///< N, fitness at the current position (+inf if invalid)
+  Eigen::MatrixXd position;         ///< d × N
+  Eigen::MatrixXd velocity;         ///< d × N
+  Eigen::MatrixXd best_position;    ///< d × N, personal bests x_p
+  Eigen::VectorXd best_fitness;     ///< N, +inf while a particle has never been valid
+  Eigen::VectorXd fitness;          ///< N, fitness at the current position (+inf if invalid)
   std::vector<std::uint8_t> valid;  ///< N, current position satisfies every constraint
-  int global_best = -1;           ///< index of the particle whose personal best is x_g, −1: none
+  int global_best = -1;  ///< index of the particle whose personal best is x_g, −1: none
   int count_valid() const;
 };
 
 struct PsoResult {
   Termination termination = Termination::kMaxIterations;
-  int iterations = 0;        ///< iterations run after initialisation
-  int valid_initial = 0;     ///< valid particles after initialisation
-  int valid_final = 0;       ///< valid particles at the end
-  bool found = false;        ///< a valid particle was ever seen
+  int iterations = 0;     ///< iterations run after initialisation
+  int valid_initial = 0;  ///< valid particles after initialisation
+  int valid_final = 0;    ///< valid particles at the end
+  bool found = false;     ///< a valid particle was ever seen
   double best_fitness = std::numeric_limits<double>::infinity();
   Eigen::VectorXd best_position;  ///< x_g (size d) if found
-  int evaluations = 0;
+  int evaluations = 0;            ///< problem evaluations, the initial swarm's included
 };
 
 class SwarmEngine {
  public:
-  /// Throws std::invalid_argument on invalid options. `pool` may be shared; must outlive run().
+  /// Throws std::invalid_argument on invalid options, a dimension < 1 or bad bounds (non-finite,
+  /// lower >= upper). `problem` and `pool` (may be shared) must outlive the engine.
   SwarmEngine(const Problem& problem, const PsoOptions& options, ThreadPool& pool);
+  /// Not copyable: the evaluation job bound to the pool refers to this engine.
+  SwarmEngine(const SwarmEngine&) = delete;
+  SwarmEngine& operator=(const SwarmEngine&) = delete;
 
   /// Sets the initial swarm (d × N positions, clamped to the bounds) and evaluates it.
-  /// N >= 1. Velocities are drawn from the per-particle streams.
+  /// N >= 1. Velocities are drawn from the per-particle streams, which are (re)started here:
+  /// rngs_[i] = make_stream(seed, i). Allocates every buffer run() needs. Throws
+  /// std::invalid_argument for a row count != d, no columns or a non-finite entry.
   void initialise(const Eigen::MatrixXd& positions);
-  /// Iterates until a termination condition holds. Call initialise() first.
+  /// Iterates until a termination condition holds (checked after each iteration in the order
+  /// target fitness, max iterations, time budget, stagnation, lost diversity; target fitness and
+  /// max iterations also before the first). Call initialise() first (else std::logic_error).
+  /// Never allocates, except a second run() without initialise() (result vector).
   PsoResult run();
 
   const Swarm& swarm() const { return swarm_; }
 
-  // The steps of one iteration, public for tests and benchmarks.
+  // The steps of one iteration, public for tests and benchmarks. None allocates.
+  /// Eq. updateParticleVelocity, |v_d| clamped to max_velocity_fraction·(ub_d − lb_d).
   void update_velocities();
+  /// x += v, then the absorbing wall: a coordinate beyond a bound is set to it and its velocity
+  /// component to 0.
   void update_positions();
+  /// Evaluates every particle in one pool.parallel_for batch (fitness, valid); a NaN fitness
+  /// counts as infeasible.
   void evaluate();
+  /// Personal bests of the valid particles, then the global best (lowest best_fitness, ties to
+  /// the lowest index).
   void update_memory();
+  /// Mean Euclidean distance of the positions to their centroid, divided by ||ub − lb||.
+  double diversity() const;
 
  private:
-  double diversity() const;
+  void evaluate_particle(std::size_t i, int worker);
+  double global_best_fitness() const;
+  bool stagnated(int iteration) const;
+  bool check_termination(int iteration, std::chrono::steady_clock::time_point start,
+                         Termination* reason) const;
 
   const Problem& problem_;
   PsoOptions options_;
   ThreadPool& pool_;
   int dim_ = 0;
   Eigen::VectorXd lower_, upper_, vmax_;
+  double range_norm_ = 0.0;  ///< ||ub − lb||
   Swarm swarm_;
   std::vector<Rng> rngs_;
   int valid_initial_ = 0;
   int evaluations_ = 0;
+  bool initialised_ = false;
+  mutable Eigen::VectorXd centroid_;  ///< d scratch of diversity()
+  std::vector<double> best_history_;  ///< ring of global bests, stagnation_iterations + 1
+  std::function<void(std::size_t, int)> evaluate_job_;  ///< built once: no allocation per batch
+  PsoResult result_;                                    ///< preallocated, moved out by run()
 };
 
 }  // namespace swarmdrive::planner

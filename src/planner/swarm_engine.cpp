@@ -1,0 +1,313 @@
+#include "swarmdrive/planner/swarm_engine.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <span>
+#include <stdexcept>
+#include <string>
+
+namespace swarmdrive::planner {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::string format_value(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
+/// "pso.field: must be <what>, got <value>" (the planner prefixes "planner.").
+std::string bad(const char* field, const char* what, const std::string& value) {
+  return std::string("pso.") + field + ": must be " + what + ", got " + value;
+}
+
+std::string check_nonnegative(const char* field, double v) {
+  return std::isfinite(v) && v >= 0.0 ? std::string()
+                                      : bad(field, "finite and >= 0", format_value(v));
+}
+
+std::string check_fraction(const char* field, double v, bool zero_ok) {
+  const bool ok = (zero_ok ? v >= 0.0 : v > 0.0) && v <= 1.0;  // false for NaN
+  return ok ? std::string() : bad(field, zero_ok ? "in [0, 1]" : "in (0, 1]", format_value(v));
+}
+
+}  // namespace
+
+std::string PsoOptions::validate() const {
+  const std::string checks[] = {
+      check_nonnegative("w_v", w_v),
+      check_nonnegative("w_p", w_p),
+      check_nonnegative("w_g", w_g),
+      check_fraction("max_velocity_fraction", max_velocity_fraction, false),
+      check_fraction("initial_velocity_fraction", initial_velocity_fraction, true),
+      max_iterations >= 0 ? std::string()
+                          : bad("max_iterations", ">= 0", std::to_string(max_iterations)),
+      std::isnan(target_fitness) ? bad("target_fitness", "a number", "nan") : std::string(),
+      check_nonnegative("time_budget_ms", time_budget_ms),
+      stagnation_iterations >= 0
+          ? std::string()
+          : bad("stagnation_iterations", ">= 0", std::to_string(stagnation_iterations)),
+      check_nonnegative("stagnation_tolerance", stagnation_tolerance),
+      check_nonnegative("min_diversity", min_diversity),
+  };
+  for (const auto& message : checks) {
+    if (!message.empty()) {
+      return message;
+    }
+  }
+  return {};
+}
+
+const char* to_string(Termination t) {
+  switch (t) {
+    case Termination::kMaxIterations:
+      return "max_iterations";
+    case Termination::kTargetFitness:
+      return "target_fitness";
+    case Termination::kTimeBudget:
+      return "time_budget";
+    case Termination::kStagnation:
+      return "stagnation";
+    case Termination::kLostDiversity:
+      return "lost_diversity";
+  }
+  return "unknown";
+}
+
+int Swarm::count_valid() const {
+  return static_cast<int>(std::count(valid.begin(), valid.end(), std::uint8_t{1}));
+}
+
+SwarmEngine::SwarmEngine(const Problem& problem, const PsoOptions& options, ThreadPool& pool)
+    : problem_(problem), options_(options), pool_(pool) {
+  if (const std::string message = options_.validate(); !message.empty()) {
+    throw std::invalid_argument(message);
+  }
+  dim_ = problem_.dimension();
+  if (dim_ < 1) {
+    throw std::invalid_argument("SwarmEngine: problem dimension must be >= 1, got " +
+                                std::to_string(dim_));
+  }
+  lower_.resize(dim_);
+  upper_.resize(dim_);
+  problem_.bounds(std::span<double>(lower_.data(), static_cast<std::size_t>(dim_)),
+                  std::span<double>(upper_.data(), static_cast<std::size_t>(dim_)));
+  for (int k = 0; k < dim_; ++k) {
+    if (!std::isfinite(lower_[k]) || !std::isfinite(upper_[k]) || !(lower_[k] < upper_[k])) {
+      throw std::invalid_argument("SwarmEngine: bounds[" + std::to_string(k) +
+                                  "] must be finite with lower < upper, got [" +
+                                  format_value(lower_[k]) + ", " + format_value(upper_[k]) + "]");
+    }
+  }
+  vmax_ = options_.max_velocity_fraction * (upper_ - lower_);
+  range_norm_ = (upper_ - lower_).norm();
+  centroid_.resize(dim_);
+  best_history_.assign(static_cast<std::size_t>(options_.stagnation_iterations) + 1, kInf);
+  evaluate_job_ = [this](std::size_t i, int worker) { evaluate_particle(i, worker); };
+}
+
+void SwarmEngine::initialise(const Eigen::MatrixXd& positions) {
+  if (positions.rows() != dim_ || positions.cols() < 1) {
+    throw std::invalid_argument("SwarmEngine::initialise: positions must be " +
+                                std::to_string(dim_) + " x N with N >= 1, got " +
+                                std::to_string(positions.rows()) + " x " +
+                                std::to_string(positions.cols()));
+  }
+  if (!positions.allFinite()) {
+    throw std::invalid_argument("SwarmEngine::initialise: positions must be finite");
+  }
+  const auto n = static_cast<int>(positions.cols());
+  swarm_.position = positions.cwiseMax(lower_.replicate(1, n)).cwiseMin(upper_.replicate(1, n));
+  swarm_.velocity.resize(dim_, n);
+  swarm_.best_position = swarm_.position;
+  swarm_.best_fitness.setConstant(n, kInf);
+  swarm_.fitness.setConstant(n, kInf);
+  swarm_.valid.assign(static_cast<std::size_t>(n), 0);
+  swarm_.global_best = -1;
+
+  rngs_.clear();
+  rngs_.reserve(static_cast<std::size_t>(n));
+  const double f = options_.initial_velocity_fraction;
+  for (int i = 0; i < n; ++i) {
+    Rng& rng = rngs_.emplace_back(make_stream(options_.seed, static_cast<std::uint64_t>(i)));
+    for (int k = 0; k < dim_; ++k) {
+      const double a = f * (upper_[k] - lower_[k]);
+      swarm_.velocity(k, i) = f > 0.0 ? uniform(rng, -a, a) : 0.0;
+    }
+  }
+
+  evaluations_ = 0;
+  evaluate();
+  update_memory();
+  valid_initial_ = swarm_.count_valid();
+  result_.best_position.resize(dim_);
+  initialised_ = true;
+}
+
+void SwarmEngine::update_velocities() {
+  const int g = swarm_.global_best;
+  const double wv = options_.w_v;
+  const double wg = g >= 0 ? options_.w_g : 0.0;
+  const double* vm = vmax_.data();
+  for (Eigen::Index i = 0; i < swarm_.position.cols(); ++i) {
+    Rng& rng = rngs_[static_cast<std::size_t>(i)];
+    const double wp = swarm_.best_fitness[i] < kInf ? options_.w_p : 0.0;
+    const double* x = swarm_.position.col(i).data();
+    const double* xp = swarm_.best_position.col(i).data();
+    const double* xg = swarm_.best_position.col(g >= 0 ? g : i).data();
+    double* v = swarm_.velocity.col(i).data();
+    for (int k = 0; k < dim_; ++k) {  // one fused scalar pass: the draws dominate the cost
+      double u1 = 0.0;
+      double u2 = 0.0;
+      uniform01_pair(rng, &u1, &u2);  // one 64-bit draw per dimension, always
+      const double nv = wv * v[k] + wp * u1 * (xp[k] - x[k]) + wg * u2 * (xg[k] - x[k]);
+      const double low = nv < -vm[k] ? -vm[k] : nv;  // branch-free clamp
+      v[k] = low > vm[k] ? vm[k] : low;
+    }
+  }
+}
+
+void SwarmEngine::update_positions() {
+  const double* lo = lower_.data();
+  const double* hi = upper_.data();
+  for (Eigen::Index i = 0; i < swarm_.position.cols(); ++i) {
+    double* x = swarm_.position.col(i).data();
+    double* v = swarm_.velocity.col(i).data();
+    for (int k = 0; k < dim_; ++k) {  // branch-free selects: vectorised by the compiler
+      const double moved = x[k] + v[k];
+      const double above = moved < lo[k] ? lo[k] : moved;
+      const double clamped = above > hi[k] ? hi[k] : above;
+      v[k] = clamped == moved ? v[k] : 0.0;  // absorbing wall
+      x[k] = clamped;
+    }
+  }
+}
+
+void SwarmEngine::evaluate_particle(std::size_t i, int worker) {
+  const auto col = static_cast<Eigen::Index>(i);
+  double f = kInf;
+  const bool ok = problem_.evaluate(
+      std::span<const double>(swarm_.position.col(col).data(), static_cast<std::size_t>(dim_)),
+      worker, &f);
+  const bool valid = ok && !std::isnan(f);  // a NaN fitness counts as infeasible
+  swarm_.valid[i] = valid ? 1 : 0;
+  swarm_.fitness[col] = valid ? f : kInf;
+}
+
+void SwarmEngine::evaluate() {
+  pool_.parallel_for(static_cast<std::size_t>(swarm_.position.cols()), evaluate_job_);
+  evaluations_ += static_cast<int>(swarm_.position.cols());
+}
+
+void SwarmEngine::update_memory() {
+  int best = -1;
+  for (Eigen::Index i = 0; i < swarm_.position.cols(); ++i) {
+    if (swarm_.valid[static_cast<std::size_t>(i)] && swarm_.fitness[i] < swarm_.best_fitness[i]) {
+      swarm_.best_fitness[i] = swarm_.fitness[i];
+      swarm_.best_position.col(i) = swarm_.position.col(i);
+    }
+    if (swarm_.best_fitness[i] < (best >= 0 ? swarm_.best_fitness[best] : kInf)) {
+      best = static_cast<int>(i);  // strict <: ties keep the lowest index
+    }
+  }
+  swarm_.global_best = best;
+}
+
+double SwarmEngine::diversity() const {
+  const auto n = static_cast<double>(swarm_.position.cols());
+  centroid_.noalias() = swarm_.position.rowwise().sum() / n;
+  double sum = 0.0;
+  for (Eigen::Index i = 0; i < swarm_.position.cols(); ++i) {
+    sum += (swarm_.position.col(i) - centroid_).norm();
+  }
+  return sum / n / range_norm_;
+}
+
+double SwarmEngine::global_best_fitness() const {
+  return swarm_.global_best >= 0 ? swarm_.best_fitness[swarm_.global_best] : kInf;
+}
+
+bool SwarmEngine::stagnated(int iteration) const {
+  const int s = options_.stagnation_iterations;
+  if (s == 0 || iteration < s) {
+    return false;
+  }
+  const auto ring = best_history_.size();
+  const double before = best_history_[static_cast<std::size_t>(iteration - s) % ring];
+  const double now = best_history_[static_cast<std::size_t>(iteration) % ring];
+  if (!std::isfinite(before)) {
+    return false;  // nothing valid s iterations ago: keep searching
+  }
+  const double scale = std::max(std::abs(before), std::numeric_limits<double>::min());
+  return (before - now) / scale < options_.stagnation_tolerance;
+}
+
+bool SwarmEngine::check_termination(int iteration, std::chrono::steady_clock::time_point start,
+                                    Termination* reason) const {
+  const auto stop = [reason](Termination t) {
+    *reason = t;
+    return true;
+  };
+  if (swarm_.global_best >= 0 && global_best_fitness() <= options_.target_fitness) {
+    return stop(Termination::kTargetFitness);
+  }
+  if (iteration >= options_.max_iterations) {
+    return stop(Termination::kMaxIterations);
+  }
+  if (iteration == 0) {
+    return false;  // the remaining conditions are checked after iterations only
+  }
+  if (options_.time_budget_ms > 0.0) {
+    const std::chrono::duration<double, std::milli> elapsed =
+        std::chrono::steady_clock::now() - start;
+    if (elapsed.count() >= options_.time_budget_ms) {
+      return stop(Termination::kTimeBudget);
+    }
+  }
+  if (stagnated(iteration)) {
+    return stop(Termination::kStagnation);
+  }
+  if (options_.min_diversity > 0.0 && diversity() < options_.min_diversity) {
+    return stop(Termination::kLostDiversity);
+  }
+  return false;
+}
+
+PsoResult SwarmEngine::run() {
+  if (!initialised_) {
+    throw std::logic_error("SwarmEngine::run: call initialise() first");
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const auto ring = best_history_.size();
+  int iteration = 0;
+  best_history_[0] = global_best_fitness();
+  Termination reason = Termination::kMaxIterations;
+  while (!check_termination(iteration, start, &reason)) {
+    update_velocities();
+    update_positions();
+    evaluate();
+    update_memory();
+    ++iteration;
+    best_history_[static_cast<std::size_t>(iteration) % ring] = global_best_fitness();
+  }
+
+  PsoResult& r = result_;
+  r.termination = reason;
+  r.iterations = iteration;
+  r.valid_initial = valid_initial_;
+  r.valid_final = swarm_.count_valid();
+  r.found = swarm_.global_best >= 0;
+  r.best_fitness = global_best_fitness();
+  r.evaluations = evaluations_;
+  if (r.found) {
+    r.best_position.resize(dim_);  // no-op unless a previous run() moved the buffer out
+    r.best_position = swarm_.best_position.col(swarm_.global_best);
+  } else {
+    r.best_position.resize(0);
+  }
+  return std::move(result_);
+}
+
+}  // namespace swarmdrive::planner
