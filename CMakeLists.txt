@@ -26,6 +26,8 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 find_package(Threads REQUIRED)
+find_package(SUMO CONFIG REQUIRED PATHS /usr/share/sumo/cmake)
+find_package(CGAL REQUIRED)
 
 add_library(swarmdrive_warnings INTERFACE)
 target_compile_options(swarmdrive_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
@@ -48,6 +50,8 @@ endfunction()
 
 swarmdrive_module(common DEPS Eigen3::Eigen Threads::Threads)
 swarmdrive_module(geometry DEPS swarmdrive_common)
+# The exact degenerate-case rules of the polygon queries assume unfused multiply-adds.
+target_compile_options(swarmdrive_geometry PRIVATE -ffp-contract=off)
 swarmdrive_module(trajectory DEPS swarmdrive_geometry)
 swarmdrive_module(world DEPS swarmdrive_trajectory nlohmann_json::nlohmann_json)
 swarmdrive_module(planner DEPS swarmdrive_world)
@@ -56,11 +60,28 @@ swarmdrive_module(planner DEPS swarmdrive_world)
 add_library(swarmdrive_core INTERFACE)
 target_link_libraries(swarmdrive_core INTERFACE swarmdrive_planner)
 
+# Everything SUMO-specific: the bridge (the only code that includes libsumo) and the world builder.
+# CGAL (lane polygon union) is confined to src/sumo/lane_union.cpp, compiled in its own library so
+# its flags and compile time stay out of the other translation units.
+add_library(swarmdrive_lane_union STATIC ${PROJECT_SOURCE_DIR}/src/sumo/lane_union.cpp)
+target_include_directories(swarmdrive_lane_union PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(swarmdrive_lane_union PUBLIC swarmdrive_geometry PRIVATE CGAL::CGAL swarmdrive_warnings)
+file(GLOB _sumo_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/sumo/*.cpp)
+list(REMOVE_ITEM _sumo_srcs ${PROJECT_SOURCE_DIR}/src/sumo/lane_union.cpp)
+add_library(swarmdrive_sumo STATIC ${_sumo_srcs})
+target_include_directories(swarmdrive_sumo PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(swarmdrive_sumo PUBLIC swarmdrive_core swarmdrive_lane_union SUMO::libsumocpp
+                      PRIVATE swarmdrive_warnings)
+set_target_properties(swarmdrive_sumo PROPERTIES LINKER_LANGUAGE CXX)
+
+swarmdrive_module(sim DEPS swarmdrive_sumo nlohmann_json::nlohmann_json Boost::program_options)
+
 add_executable(swarmdrive src/cli/main.cpp)
 file(GLOB _cli_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/cli/*.cpp)
 list(REMOVE_ITEM _cli_srcs ${PROJECT_SOURCE_DIR}/src/cli/main.cpp)
 target_sources(swarmdrive PRIVATE ${_cli_srcs})
-target_link_libraries(swarmdrive PRIVATE swarmdrive_core Boost::program_options swarmdrive_warnings)
+target_link_libraries(swarmdrive PRIVATE swarmdrive_sim swarmdrive_core Boost::program_options
+                      swarmdrive_warnings)
 target_compile_definitions(swarmdrive PRIVATE SWARMDRIVE_VERSION="${PROJECT_VERSION}")
 
 if(SWARMDRIVE_BUILD_TESTS)

@@ -12,9 +12,9 @@ namespace swarmdrive::geometry {
 class DistanceGrid {
  public:
   struct Options {
-    double cell_size_m = 2.0;      ///< grid resolution; edges are bucketed per cell
-    double max_distance_m = 5.0;   ///< distances beyond this are reported as this value
-    double margin_m = 5.0;         ///< grid extends this far beyond the rings' bounding box
+    double cell_size_m = 2.0;     ///< grid resolution; edges are bucketed per cell
+    double max_distance_m = 5.0;  ///< distances beyond this are reported as this value
+    double margin_m = 5.0;        ///< grid extends this far beyond the rings' bounding box
   };
 
   DistanceGrid() = default;
@@ -40,18 +40,36 @@ class DistanceGrid {
   bool empty() const { return cells_x_ == 0; }
 
  private:
-  // (private layout is the implementer's choice)
+  /// An edge with its endpoints ordered lo < hi by (y, x), so every predicate that involves it
+  /// is evaluated with the same operands by the scanline and by query().
   struct Edge {
-    Vec2 a, b;
+    double lo_x, lo_y, hi_x, hi_y;  ///< m
+    double inv_length2;             ///< 1 / |hi - lo|², 1/m²
   };
+  /// One edge near a cell, sorted per cell by min_distance_m so a query can stop early.
+  struct Entry {
+    std::uint32_t edge_and_side;  ///< edge index; bit 31 set if the cell centre is left of it
+    float min_distance_m;         ///< lower bound of the distance from the cell centre to the edge
+  };
+  static constexpr std::uint32_t kLeftBit = 0x80000000U;
+
+  /// Cell centre (m); the one expression used for it everywhere, so results agree bit for bit.
+  double centre_x(int i) const { return origin_.x() + (i + 0.5) * cell_size_m_; }
+  double centre_y(int j) const { return origin_.y() + (j + 0.5) * cell_size_m_; }
+  void build_cells(double reach_m, double slack_m);
+  void build_centre_flags();
+
   Options options_{};
-  Vec2 origin_{0.0, 0.0};
+  Vec2 origin_{0.0, 0.0};       ///< m, lower-left corner of cell (0, 0)
+  double cell_size_m_ = 1.0;    ///< m
+  double inv_cell_size_ = 1.0;  ///< 1/m
+  double max_distance2_ = 0.0;  ///< m²
   int cells_x_ = 0;
   int cells_y_ = 0;
   std::vector<Edge> edges_;
-  std::vector<std::uint32_t> cell_start_;   ///< CSR offsets into cell_edges_, size cells + 1
-  std::vector<std::uint32_t> cell_edges_;   ///< edge indices of edges within reach of each cell
-  std::vector<std::uint8_t> centre_inside_; ///< inside flag of each cell centre
+  std::vector<std::uint32_t> cell_start_;    ///< CSR offsets into cell_entries_, size cells + 1
+  std::vector<Entry> cell_entries_;          ///< edges within reach of each cell
+  std::vector<std::uint8_t> centre_inside_;  ///< inside flag of each cell centre
 };
 
 }  // namespace swarmdrive::geometry

@@ -33,7 +33,8 @@ struct CircleCover {
 };
 
 /// Splits the rectangle into `count` equal slices along its length and circumscribes each:
-/// r = sqrt((L / 2n)² + (W / 2)²). Throws std::invalid_argument unless 1 <= count <= kMaxCircles.
+/// r = sqrt((L / 2n)² + (W / 2)²). Throws std::invalid_argument unless 1 <= count <= kMaxCircles
+/// and the shape's length and width are positive and finite.
 CircleCover make_circle_cover(const VehicleShape& shape, int count);
 
 }  // namespace swarmdrive::geometry

@@ -39,8 +39,9 @@ double segment_distance(const Vec2& a, const Vec2& b, const Vec2& p);
 /// non-adjacent edges that touch or cross (O(n²); used to validate input, not in hot loops).
 bool is_simple(const Polygon& poly);
 
-/// True if the two polygons overlap (share interior points or edges cross). Exact up to
-/// floating point; used by the independent safety check, not by the planner's hot loop.
+/// True if the two polygons, as closed sets, share a point: edges cross or touch, or one contains
+/// the other (touching boundaries count, which is the conservative answer for a collision check).
+/// Exact up to floating point; used by the independent safety check, not by the planner's hot loop.
 bool intersects(const Polygon& a, const Polygon& b);
 
 /// Rectangle of length (along yaw) × width centred on `centre`, counter-clockwise.

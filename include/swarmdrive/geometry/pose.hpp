@@ -12,6 +12,15 @@ using Vec2 = Eigen::Vector2d;
 
 /// Wraps an angle to (-π, π].
 inline double wrap_angle(double a) {
+  // Fast path for the common case (sums of two wrapped angles): one subtraction, no libm call.
+  if (a > std::numbers::pi && a <= 3.0 * std::numbers::pi) {
+    a -= 2.0 * std::numbers::pi;
+  } else if (a <= -std::numbers::pi && a > -3.0 * std::numbers::pi) {
+    a += 2.0 * std::numbers::pi;
+  }
+  if (a > -std::numbers::pi && a <= std::numbers::pi) {
+    return a;
+  }
   a = std::remainder(a, 2.0 * std::numbers::pi);
   return a <= -std::numbers::pi ? a + 2.0 * std::numbers::pi : a;
 }
@@ -42,7 +51,9 @@ inline Pose2 inverse(const Pose2& p) {
 }
 
 /// The relative pose of b seen from a: inverse(a) ⊕ b.
-inline Pose2 between(const Pose2& a, const Pose2& b) { return compose(inverse(a), b); }
+inline Pose2 between(const Pose2& a, const Pose2& b) {
+  return compose(inverse(a), b);
+}
 
 /// Maps a point given in the pose's local frame (x forward, y left) to the world.
 inline Vec2 to_world(const Pose2& p, const Vec2& local) {
@@ -52,6 +63,8 @@ inline Vec2 to_world(const Pose2& p, const Vec2& local) {
 }
 
 /// 2D cross product (z component).
-inline double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+inline double cross(const Vec2& a, const Vec2& b) {
+  return a.x() * b.y() - a.y() * b.x();
+}
 
 }  // namespace swarmdrive::geometry
