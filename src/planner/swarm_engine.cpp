@@ -158,6 +158,19 @@ void SwarmEngine::update_velocities() {
     const double* xp = swarm_.best_position.col(i).data();
     const double* xg = swarm_.best_position.col(g >= 0 ? g : i).data();
     double* v = swarm_.velocity.col(i).data();
+    if (options_.per_particle_draws) {
+      double u1 = 0.0;
+      double u2 = 0.0;
+      uniform01_pair(rng, &u1, &u2);  // one draw per particle and iteration
+      const double cp = wp * u1;
+      const double cg = wg * u2;
+      for (int k = 0; k < dim_; ++k) {
+        const double nv = wv * v[k] + cp * (xp[k] - x[k]) + cg * (xg[k] - x[k]);
+        const double low = nv < -vm[k] ? -vm[k] : nv;
+        v[k] = low > vm[k] ? vm[k] : low;
+      }
+      continue;
+    }
     for (int k = 0; k < dim_; ++k) {  // one fused scalar pass: the draws dominate the cost
       double u1 = 0.0;
       double u2 = 0.0;

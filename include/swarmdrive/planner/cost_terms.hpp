@@ -8,15 +8,15 @@
 namespace swarmdrive::planner {
 
 enum class CostTerm : std::size_t {
-  kVelocity = 0,      ///< deviation from the desired speed
-  kAcceleration,      ///< acceleration relative to its limit
-  kJolt,              ///< jerk relative to its limit
-  kDrivingArea,       ///< closeness to the driving-area boundary
-  kOrientation,       ///< heading against the lane direction
-  kYawRate,           ///< yaw rate relative to its limit
-  kHalting,           ///< speed above a smooth stopping profile before an active stop line
-  kObstacle,          ///< closeness to obstacles, safe distance grows with speed
-  kLateralBias,       ///< lateral offset from the reference line + bias
+  kVelocity = 0,  ///< deviation from the desired speed
+  kAcceleration,  ///< acceleration relative to its limit
+  kJolt,          ///< jerk relative to its limit
+  kDrivingArea,   ///< closeness to the driving-area boundary
+  kOrientation,   ///< heading against the lane direction
+  kYawRate,       ///< yaw rate relative to its limit
+  kHalting,       ///< speed above a smooth stopping profile before an active stop line
+  kObstacle,      ///< closeness to obstacles, safe distance grows with speed
+  kLateralBias,   ///< lateral offset from the reference line + bias
 };
 inline constexpr std::size_t kNumCostTerms = 9;
 

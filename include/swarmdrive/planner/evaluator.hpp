@@ -12,8 +12,8 @@ namespace swarmdrive::planner {
 /// The first hard constraint a trajectory violates.
 enum class Violation {
   kNone,
-  kReverse,      ///< v < 0 while reversing is not allowed
-  kSpeedLimit,   ///< v above the limit (or above the braking envelope towards it)
+  kReverse,     ///< v < 0 while reversing is not allowed
+  kSpeedLimit,  ///< v above the limit (or above the braking envelope towards it)
   kAcceleration,
   kJerk,
   kYawRate,

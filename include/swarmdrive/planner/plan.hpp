@@ -18,17 +18,24 @@ const char* to_string(PlanStatus s);
 struct Plan {
   PlanStatus status = PlanStatus::kFallback;
   trajectory::Trajectory trajectory;  ///< the chosen (best) trajectory
-  CostVector costs{};                 ///< unweighted C_k of the chosen trajectory
-  CostVector weighted_costs{};        ///< w_k·C_k
-  double total_cost = 0.0;            ///< Σ w_k·C_k
-  int valid_initial = 0;              ///< valid particles after initialisation
-  int valid_final = 0;                ///< valid particles after optimisation
+  /// Simulation time (s) of the trajectory's pose 0. Plans stay on the time grid of the plan they
+  /// continue (start_time = previous start + k·Δt), so pose 0 may lie up to one Δt in the past;
+  /// the pose at time t is trajectory::pose_at(start, controls, Δt, t − start_time_s).
+  double start_time_s = 0.0;
+  /// snapshot time − start_time_s, in [0, Δt).
+  double time_offset_s = 0.0;
+  int frozen_controls = 0;      ///< leading controls taken unchanged from the previous plan
+  CostVector costs{};           ///< unweighted C_k of the chosen trajectory
+  CostVector weighted_costs{};  ///< w_k·C_k
+  double total_cost = 0.0;      ///< Σ w_k·C_k
+  int valid_initial = 0;        ///< valid particles after initialisation
+  int valid_final = 0;          ///< valid particles after optimisation
   int iterations = 0;
   int evaluations = 0;
-  int sampling_rounds = 0;            ///< resampling rounds used to reach min_valid_initial
+  int sampling_rounds = 0;  ///< resampling rounds used to reach min_valid_initial
   Termination termination = Termination::kMaxIterations;
-  double wall_ms = 0.0;               ///< wall time of plan()
-  bool warm_started = false;          ///< previous cycle's swarm was used
+  double wall_ms = 0.0;       ///< wall time of plan()
+  bool warm_started = false;  ///< previous cycle's swarm was used
   /// Minimum over the trajectory of the ego-circle distance to any obstacle (m), capped at 50.
   double min_clearance_m = 0.0;
   std::vector<std::string> warnings;  ///< e.g. "ego starts inside obstacle car_3"

@@ -18,23 +18,23 @@ using geometry::Vec2;
 
 /// Obstacles at one pose time, flattened (structure of arrays).
 struct StepObstacles {
-  std::vector<Vec2> vertices;          ///< all polygons' vertices, world frame
-  std::vector<std::uint32_t> begin;    ///< polygon p: vertices[begin[p] .. begin[p+1])
-  std::vector<Vec2> centre;            ///< bounding-circle centre per polygon
-  std::vector<double> radius;          ///< bounding-circle radius per polygon (m)
-  std::vector<int> obstacle;           ///< index into Snapshot::obstacles
+  std::vector<Vec2> vertices;        ///< all polygons' vertices, world frame
+  std::vector<std::uint32_t> begin;  ///< polygon p: vertices[begin[p] .. begin[p+1])
+  std::vector<Vec2> centre;          ///< bounding-circle centre per polygon
+  std::vector<double> radius;        ///< bounding-circle radius per polygon (m)
+  std::vector<int> obstacle;         ///< index into Snapshot::obstacles
   int size() const { return static_cast<int>(centre.size()); }
 };
 
 /// Reference line with arc lengths, for projections (s along, d lateral, lane yaw).
 struct ReferencePath {
   std::vector<Vec2> points;
-  std::vector<double> s;     ///< cumulative arc length at each point
-  std::vector<double> yaw;   ///< direction of segment i (size points − 1)
+  std::vector<double> s;    ///< cumulative arc length at each point
+  std::vector<double> yaw;  ///< direction of segment i (size points − 1)
   struct Projection {
-    double s_m = 0.0;        ///< arc length of the foot point
-    double d_m = 0.0;        ///< signed lateral offset, + = left of the line
-    double yaw_rad = 0.0;    ///< lane direction at the foot point
+    double s_m = 0.0;      ///< arc length of the foot point
+    double d_m = 0.0;      ///< signed lateral offset, + = left of the line
+    double yaw_rad = 0.0;  ///< lane direction at the foot point
     int segment = 0;
   };
   /// Projects p; `hint` is a segment index to search around (a windowed search of ±window
@@ -44,7 +44,7 @@ struct ReferencePath {
 };
 
 struct Scene {
-  int controls = 24;             ///< controls per trajectory
+  int controls = 24;  ///< controls per trajectory
   double dt_s = 0.3;
   geometry::Pose2 start;
   trajectory::Prefix prefix;
@@ -57,17 +57,21 @@ struct Scene {
   double desired_speed_mps = 13.9;
   double start_speed_mps = 0.0;
   double lateral_bias_m = 0.0;
-  std::optional<double> stop_s_m;  ///< active stop line (arc length on the reference path)
-  bool stop_line_enforced = false; ///< the ego can still stop before it: hard constraint
-  std::vector<StepObstacles> steps;  ///< controls + 1 entries: obstacles at t_i = i·Δt
+  std::optional<double> stop_s_m;   ///< active stop line (arc length on the reference path)
+  bool stop_line_enforced = false;  ///< the ego can still stop before it: hard constraint
+  /// Snapshot time − time of pose 0 (s, in [0, Δt)): pose i is at i·Δt − time_offset_s
+  /// relative to the snapshot, and obstacles are predicted for that time.
+  double time_offset_s = 0.0;
+  std::vector<StepObstacles> steps;  ///< controls + 1 entries: obstacles at pose i's time
   geometry::DistanceGrid area;
   ReferencePath reference;
   const Options* options = nullptr;
 };
 
-/// Builds the scene. `start`/`prefix`/`frozen` come from the planner's continuity logic.
+/// Builds the scene. `start`/`prefix`/`frozen`/`time_offset_s` come from the planner's
+/// continuity logic (pose 0 is `time_offset_s` before the snapshot time).
 Scene build_scene(const world::Snapshot& snapshot, const Options& options,
                   const geometry::Pose2& start, const trajectory::Prefix& prefix,
-                  std::span<const trajectory::Control> frozen);
+                  std::span<const trajectory::Control> frozen, double time_offset_s = 0.0);
 
 }  // namespace swarmdrive::planner

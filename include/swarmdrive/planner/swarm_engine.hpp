@@ -36,6 +36,11 @@ struct PsoOptions {
   double w_g = 1.49618;
   /// |v_d| is clamped to this fraction of the bound range (upper_d − lower_d).
   double max_velocity_fraction = 0.25;
+  /// How u₁, u₂ are drawn: false = per dimension (the classic PSO), true = once per particle and
+  /// iteration, so a particle moves along the straight line combination of x_p − x and x_g − x.
+  /// Per-particle draws keep the smoothness of trajectories (a linear combination of smooth
+  /// control sequences is smooth), which matters for jerk and steering-rate limits.
+  bool per_particle_draws = false;
   /// Initial velocities are drawn in ±this fraction of the bound range (0: start at rest).
   double initial_velocity_fraction = 0.05;
   /// Iteration limit (one iteration = one generation of every particle).

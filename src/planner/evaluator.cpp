@@ -1,0 +1,333 @@
+#include "swarmdrive/planner/evaluator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace swarmdrive::planner {
+
+using geometry::Pose2;
+using trajectory::Control;
+using trajectory::StepKinematics;
+
+const char* to_string(Violation v) {
+  switch (v) {
+    case Violation::kNone:
+      return "none";
+    case Violation::kReverse:
+      return "reverse";
+    case Violation::kSpeedLimit:
+      return "speed_limit";
+    case Violation::kAcceleration:
+      return "acceleration";
+    case Violation::kJerk:
+      return "jerk";
+    case Violation::kYawRate:
+      return "yaw_rate";
+    case Violation::kCurvature:
+      return "curvature";
+    case Violation::kSteerRate:
+      return "steer_rate";
+    case Violation::kStopLine:
+      return "stop_line";
+    case Violation::kDrivingArea:
+      return "driving_area";
+    case Violation::kCollision:
+      return "collision";
+  }
+  return "unknown";
+}
+
+Workspace::Workspace(int count)
+    : controls(static_cast<std::size_t>(count)),
+      poses(static_cast<std::size_t>(count) + 1),
+      kinematics(static_cast<std::size_t>(count)) {}
+
+namespace {
+
+/// Relative slack on the internal limits, so trajectories built exactly at a limit (sampler,
+/// fallback) are not rejected for rounding.
+constexpr double kLimitSlack = 1e-6;
+/// Clearance reported when no obstacle is within reach (m).
+constexpr double kFarClearance = 50.0;
+
+/// Signed distance (m, negative inside) from p to the polygon vertices[b, e) (even-odd).
+double polygon_signed_distance(const std::vector<Vec2>& vertices, std::uint32_t b, std::uint32_t e,
+                               const Vec2& p) {
+  double best = std::numeric_limits<double>::infinity();
+  bool inside = false;
+  for (std::uint32_t i = b, j = e - 1; i < e; j = i++) {
+    const Vec2& a = vertices[j];
+    const Vec2& c = vertices[i];
+    const Vec2 ac = c - a;
+    const Vec2 ap = p - a;
+    const double len2 = ac.squaredNorm();
+    const double t = len2 > 0.0 ? std::clamp(ap.dot(ac) / len2, 0.0, 1.0) : 0.0;
+    best = std::min(best, (ap - t * ac).squaredNorm());
+    if ((a.y() > p.y()) != (c.y() > p.y()) && p.x() < a.x() + (p.y() - a.y()) * ac.x() / ac.y()) {
+      inside = !inside;
+    }
+  }
+  const double d = std::sqrt(best);
+  return inside ? -d : d;
+}
+
+double squared(double x) {
+  return x * x;
+}
+
+/// Speed (m/s) of the halting profile at the front-bumper arc length s: a comfortable stop at the
+/// line, v = sqrt(2·a·max(0, s_stop − s)).
+double halting_speed(double stop_s, double s_front, double decel) {
+  return std::sqrt(2.0 * decel * std::max(0.0, stop_s - s_front));
+}
+
+}  // namespace
+
+TrajectoryEvaluator::TrajectoryEvaluator(const Scene& scene) : scene_(scene) {}
+
+Evaluation TrajectoryEvaluator::evaluate(std::span<const Control> controls, Workspace& ws,
+                                         bool early_exit) const {
+  const Scene& sc = scene_;
+  const Options& opt = *sc.options;
+  const world::VehicleLimits& lim = sc.limits;
+  const int n = static_cast<int>(controls.size());
+  const int first_free = static_cast<int>(sc.frozen.size());
+  const double dt = sc.dt_s;
+  Evaluation ev;
+  auto violate = [&](Violation v, int step) {
+    if (ev.violation == Violation::kNone) {
+      ev.violation = v;
+      ev.violation_step = step;
+    }
+  };
+
+  std::span<Pose2> poses(ws.poses.data(), static_cast<std::size_t>(n) + 1);
+  std::span<StepKinematics> kin(ws.kinematics.data(), static_cast<std::size_t>(n));
+  trajectory::rollout(sc.start, controls, poses);
+  trajectory::derive_kinematics(sc.prefix, controls, dt, sc.shape.wheelbase_m, kin);
+
+  // --- Internal constraints (paper §Constraints) on the steps the planner may still change.
+  // A prefix already beyond the acceleration limits (e.g. hard braking before takeover) may not
+  // be left within one jerk-limited step, so the first free step's jerk is not checked then.
+  const double prefix_accel =
+      (trajectory::arc_length(sc.prefix.last) - trajectory::arc_length(sc.prefix.before_last)) /
+      (dt * dt);
+  const bool prefix_beyond_limits =
+      prefix_accel > lim.max_accel_mps2 || prefix_accel < -lim.max_decel_mps2;
+  const double tol = 1.0 + kLimitSlack;
+  for (int i = first_free; i < n && (!early_exit || ev.violation == Violation::kNone); ++i) {
+    const StepKinematics& k = kin[static_cast<std::size_t>(i)];
+    const double t_end = (i + 1) * dt;
+    const double envelope =
+        std::max(sc.speed_limit_mps, sc.start_speed_mps - lim.max_decel_mps2 * t_end);
+    if (!lim.allow_reverse && k.speed_mps < -1e-9) {
+      violate(Violation::kReverse, i);
+    } else if (std::abs(k.speed_mps) > envelope * (1.0 + opt.speed_tolerance) + 1e-6) {
+      violate(Violation::kSpeedLimit, i);
+    } else if (k.accel_mps2 > lim.max_accel_mps2 * tol ||
+               k.accel_mps2 < -lim.max_decel_mps2 * tol) {
+      violate(Violation::kAcceleration, i);
+    } else if (std::abs(k.jerk_mps3) > lim.max_jerk_mps3 * tol &&
+               !(i == first_free && prefix_beyond_limits)) {
+      violate(Violation::kJerk, i);
+    } else if (std::abs(k.yaw_rate_radps) > lim.max_yaw_rate_radps * tol) {
+      violate(Violation::kYawRate, i);
+    } else if (std::abs(k.curvature_1pm) > sc.max_curvature_1pm * tol) {
+      violate(Violation::kCurvature, i);
+    } else if (std::abs(k.steer_rate_radps) > lim.max_steer_rate_radps * tol) {
+      violate(Violation::kSteerRate, i);
+    }
+  }
+  if (early_exit && ev.violation != Violation::kNone) {
+    return ev;
+  }
+
+  // --- External constraints and the geometric cost terms, pose by pose (pose 0 is where the ego
+  // already is and cannot be changed, so it is not checked).
+  const geometry::CircleCover& cc = sc.circles;
+  const double r = cc.radius_m;
+  const double front_m = sc.shape.length_m - sc.shape.rear_overhang_m;
+  const double centre_m = sc.shape.centre_offset_m();
+  const double ego_radius = std::hypot(0.5 * sc.shape.length_m, 0.5 * sc.shape.width_m);
+  const CostShape& shp = opt.shape;
+  const double v_scale_max = std::max(sc.speed_limit_mps, sc.start_speed_mps) * 1.1;
+  const double clearance_range = shp.clearance_base_m + shp.clearance_time_gap_s * v_scale_max;
+  const bool has_area = !sc.area.empty();
+  const bool has_ref = sc.reference.points.size() >= 2;
+  int hint = -1;
+
+  double area_cost = 0.0;
+  double obstacle_cost = 0.0;
+  double orientation_cost = 0.0;
+  double lateral_cost = 0.0;
+  double halting_cost = 0.0;
+  double velocity_cost = 0.0;
+  double min_gap = kFarClearance;
+  std::array<Vec2, geometry::kMaxCircles> centres;
+
+  for (int p = 1; p <= n && (!early_exit || ev.violation == Violation::kNone); ++p) {
+    const Pose2& pose = poses[static_cast<std::size_t>(p)];
+    const double c = std::cos(pose.yaw_rad);
+    const double s = std::sin(pose.yaw_rad);
+    for (int j = 0; j < cc.count; ++j) {
+      const double off = cc.offsets_m[static_cast<std::size_t>(j)];
+      centres[static_cast<std::size_t>(j)] = Vec2(pose.x + c * off, pose.y + s * off);
+    }
+    const double v = std::abs(kin[static_cast<std::size_t>(p) - 1].speed_mps);
+
+    // Driving area: every circle inside, cost from the closest one's gap to the edge.
+    if (has_area) {
+      double area_gap = std::numeric_limits<double>::infinity();
+      for (int j = 0; j < cc.count; ++j) {
+        area_gap = std::min(
+            area_gap, sc.area.signed_inside_distance(centres[static_cast<std::size_t>(j)]) - r);
+      }
+      if (area_gap < opt.area_margin_m) {
+        violate(Violation::kDrivingArea, p);
+      }
+      area_cost +=
+          squared(std::max(0.0, 1.0 - (area_gap - opt.area_margin_m) / shp.area_comfort_m));
+    }
+
+    // Obstacles at this pose's time: bounding-circle culling, then exact circle-polygon distance.
+    const StepObstacles& obs = sc.steps[static_cast<std::size_t>(p)];
+    const Vec2 ego_centre(pose.x + c * centre_m, pose.y + s * centre_m);
+    double step_gap = kFarClearance;
+    for (int o = 0; o < obs.size(); ++o) {
+      const double reach = ego_radius + obs.radius[static_cast<std::size_t>(o)] + clearance_range;
+      if ((obs.centre[static_cast<std::size_t>(o)] - ego_centre).squaredNorm() > reach * reach) {
+        continue;
+      }
+      const std::uint32_t b = obs.begin[static_cast<std::size_t>(o)];
+      const std::uint32_t e = obs.begin[static_cast<std::size_t>(o) + 1];
+      for (int j = 0; j < cc.count; ++j) {
+        step_gap = std::min(
+            step_gap,
+            polygon_signed_distance(obs.vertices, b, e, centres[static_cast<std::size_t>(j)]) - r);
+      }
+    }
+    if (step_gap < opt.safety_margin_m) {
+      violate(Violation::kCollision, p);
+    }
+    min_gap = std::min(min_gap, step_gap);
+    const double safe = shp.clearance_base_m + shp.clearance_time_gap_s * v;
+    obstacle_cost += squared(std::max(0.0, 1.0 - (step_gap - opt.safety_margin_m) / safe));
+
+    // Reference line: orientation, lateral bias, halting.
+    const Control& ctl = controls[static_cast<std::size_t>(p) - 1];
+    double v_target = sc.desired_speed_mps;
+    if (has_ref) {
+      const ReferencePath::Projection pr =
+          sc.reference.project(Vec2(pose.x + c * centre_m, pose.y + s * centre_m), hint);
+      hint = pr.segment;
+      orientation_cost += 1.0 - std::cos(pose.yaw_rad - pr.yaw_rad);
+      lateral_cost += squared((pr.d_m - sc.lateral_bias_m) / shp.lateral_scale_m);
+      if (sc.stop_s_m) {
+        const double s_front = pr.s_m + (front_m - centre_m);
+        if (sc.stop_line_enforced && s_front > *sc.stop_s_m) {
+          violate(Violation::kStopLine, p);
+        }
+        const double v_stop = halting_speed(*sc.stop_s_m, s_front, shp.halting_decel_mps2);
+        halting_cost += squared(std::max(0.0, v - v_stop) / shp.halting_speed_scale_mps);
+        v_target = std::min(v_target, v_stop);
+      }
+    }
+    velocity_cost +=
+        squared((std::abs(trajectory::arc_length(ctl)) / dt - v_target) / shp.speed_scale_mps);
+  }
+  ev.min_clearance_m = min_gap;
+  if (early_exit && ev.violation != Violation::kNone) {
+    return ev;
+  }
+
+  // --- Kinematic cost terms over all steps.
+  double accel_cost = 0.0;
+  double jerk_cost = 0.0;
+  double yaw_cost = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const StepKinematics& k = kin[static_cast<std::size_t>(i)];
+    const double a_lim = k.accel_mps2 >= 0.0 ? lim.max_accel_mps2 : lim.max_decel_mps2;
+    accel_cost += squared(k.accel_mps2 / a_lim);
+    jerk_cost += squared(k.jerk_mps3 / lim.max_jerk_mps3);
+    yaw_cost += squared(k.yaw_rate_radps / lim.max_yaw_rate_radps);
+  }
+  const double inv_n = 1.0 / std::max(1, n);
+  ev.costs[static_cast<std::size_t>(CostTerm::kVelocity)] = velocity_cost * inv_n;
+  ev.costs[static_cast<std::size_t>(CostTerm::kAcceleration)] = accel_cost * inv_n;
+  ev.costs[static_cast<std::size_t>(CostTerm::kJolt)] = jerk_cost * inv_n;
+  ev.costs[static_cast<std::size_t>(CostTerm::kDrivingArea)] = area_cost * inv_n;
+  ev.costs[static_cast<std::size_t>(CostTerm::kOrientation)] = orientation_cost * inv_n;
+  ev.costs[static_cast<std::size_t>(CostTerm::kYawRate)] = yaw_cost * inv_n;
+  ev.costs[static_cast<std::size_t>(CostTerm::kHalting)] = halting_cost * inv_n;
+  ev.costs[static_cast<std::size_t>(CostTerm::kObstacle)] = obstacle_cost * inv_n;
+  ev.costs[static_cast<std::size_t>(CostTerm::kLateralBias)] = lateral_cost * inv_n;
+  ev.total = 0.0;
+  for (std::size_t k = 0; k < kNumCostTerms; ++k) {
+    ev.total += opt.weights[k] * ev.costs[k];
+  }
+  return ev;
+}
+
+// ----------------------------------------------------------------------------------------------
+
+TrajectoryProblem::TrajectoryProblem(const Scene& scene, int workers)
+    : scene_(scene), evaluator_(scene) {
+  workspaces_.reserve(static_cast<std::size_t>(workers));
+  for (int w = 0; w < workers; ++w) {
+    workspaces_.emplace_back(scene.controls);
+  }
+}
+
+int TrajectoryProblem::dimension() const {
+  return 2 * (scene_.controls - static_cast<int>(scene_.frozen.size()));
+}
+
+void TrajectoryProblem::bounds(std::span<double> lower, std::span<double> upper) const {
+  const Options& opt = *scene_.options;
+  const double v_max =
+      std::max(scene_.speed_limit_mps, scene_.start_speed_mps) * (1.0 + opt.speed_tolerance) + 0.1;
+  const double l_max = v_max * scene_.dt_s;
+  const double l_min = scene_.limits.allow_reverse ? -l_max : 0.0;
+  // Control curvature κ relates to the arc curvature by 2·sin(κl/2)/l; 10 % headroom keeps
+  // every feasible arc inside the box.
+  const double k_max = 1.1 * scene_.max_curvature_1pm;
+  for (std::size_t i = 0; i + 1 < lower.size(); i += 2) {
+    lower[i] = l_min;
+    upper[i] = l_max;
+    lower[i + 1] = -k_max;
+    upper[i + 1] = k_max;
+  }
+}
+
+void TrajectoryProblem::to_controls(std::span<const double> x,
+                                    std::span<trajectory::Control> out) const {
+  const std::size_t frozen = scene_.frozen.size();
+  std::copy(scene_.frozen.begin(), scene_.frozen.end(), out.begin());
+  for (std::size_t i = frozen; i < out.size(); ++i) {
+    out[i] = {x[2 * (i - frozen)], x[2 * (i - frozen) + 1]};
+  }
+}
+
+void TrajectoryProblem::to_decision(std::span<const trajectory::Control> controls,
+                                    std::span<double> x) const {
+  const std::size_t frozen = scene_.frozen.size();
+  for (std::size_t i = frozen; i < controls.size(); ++i) {
+    x[2 * (i - frozen)] = controls[i].l_m;
+    x[2 * (i - frozen) + 1] = controls[i].kappa_1pm;
+  }
+}
+
+bool TrajectoryProblem::evaluate(std::span<const double> x, int worker, double* fitness) const {
+  Workspace& ws = workspaces_[static_cast<std::size_t>(worker)];
+  std::span<trajectory::Control> controls(ws.controls.data(), ws.controls.size());
+  to_controls(x, controls);
+  const Evaluation ev = evaluator_.evaluate(controls, ws, true);
+  if (ev.violation != Violation::kNone) {
+    return false;
+  }
+  *fitness = ev.total;
+  return true;
+}
+
+}  // namespace swarmdrive::planner

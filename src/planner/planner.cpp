@@ -1,0 +1,370 @@
+#include "swarmdrive/planner/planner.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+
+#include "swarmdrive/common/error.hpp"
+#include "swarmdrive/common/random.hpp"
+#include "swarmdrive/common/thread_pool.hpp"
+#include "swarmdrive/geometry/footprint.hpp"
+#include "swarmdrive/planner/evaluator.hpp"
+#include "swarmdrive/planner/fallback.hpp"
+#include "swarmdrive/planner/sampler.hpp"
+#include "swarmdrive/planner/scene.hpp"
+
+namespace swarmdrive::planner {
+
+using geometry::Pose2;
+using trajectory::Control;
+using Clock = std::chrono::steady_clock;
+
+const char* to_string(PlanStatus s) {
+  return s == PlanStatus::kOptimised ? "optimised" : "fallback";
+}
+
+namespace {
+
+/// Warm start is refused when the ego is farther than this from where the previous plan said
+/// it would be (m, rad): the previous swarm no longer describes the situation.
+constexpr double kMaxStartDeviationM = 1.0;
+constexpr double kMaxStartDeviationRad = 0.25;
+
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+trajectory::Prefix make_prefix(const world::EgoState& ego, double dt) {
+  const std::size_t n = ego.past_poses.size();
+  if (n >= 2 && std::abs(ego.past_dt_s - dt) < 1e-9) {
+    return trajectory::prefix_from_poses(ego.past_poses[n - 2], ego.past_poses[n - 1], ego.pose);
+  }
+  const double v = ego.speed_mps;
+  const double curvature = std::abs(v) > 0.1 ? ego.yaw_rate_radps / v : 0.0;
+  return trajectory::prefix_from_state(v, ego.accel_mps2, curvature, dt);
+}
+
+/// Warnings about a start the planner cannot fix: the ego's exact footprint already overlaps an
+/// obstacle or sticks out of the driving area (the plan will usually be the fallback).
+void check_start(const world::Snapshot& snapshot, const Scene& scene,
+                 std::vector<std::string>& warnings) {
+  const geometry::Polygon ego = geometry::footprint_polygon(scene.shape, snapshot.ego.pose);
+  const StepObstacles& now = scene.steps.front();
+  for (int o = 0; o < now.size(); ++o) {
+    geometry::Polygon poly;
+    poly.vertices.assign(now.vertices.begin() + now.begin[static_cast<std::size_t>(o)],
+                         now.vertices.begin() + now.begin[static_cast<std::size_t>(o) + 1]);
+    if (geometry::intersects(ego, poly)) {
+      warnings.push_back(
+          "ego starts inside obstacle " +
+          snapshot.obstacles[static_cast<std::size_t>(now.obstacle[static_cast<std::size_t>(o)])]
+              .id);
+    }
+  }
+  if (!scene.area.empty()) {
+    for (const Vec2& v : ego.vertices) {
+      if (!scene.area.query(v).inside) {
+        warnings.emplace_back("ego starts (partly) outside the driving area");
+        break;
+      }
+    }
+  }
+}
+
+std::vector<Pose2> rollout_poses(const Pose2& start, std::span<const Control> controls) {
+  std::vector<Pose2> poses(controls.size() + 1);
+  trajectory::rollout(start, controls, poses);
+  return poses;
+}
+
+}  // namespace
+
+struct Planner::Impl {
+  Options options;
+  ThreadPool pool;
+  std::uint64_t cycle = 0;
+
+  // Memory of the previous cycle (paper §Adaptations: warm start, frozen horizon).
+  bool has_previous = false;
+  double previous_start_time_s = 0.0;  ///< time of the previous plan's pose 0
+  Pose2 previous_start;
+  /// The previous plan's prefix and controls in one sequence: [c_{-2}, c_{-1}, c_0, c_1, ...].
+  std::vector<Control> previous_history;
+  std::vector<std::vector<Control>> previous_swarm;  ///< final positions as full controls
+
+  explicit Impl(const Options& o) : options(o), pool(o.threads) {}
+
+  Plan plan(const world::Snapshot& snapshot, bool keep_swarms);
+};
+
+namespace {
+
+/// Continuity with the previous plan: where the new plan starts, on which time grid, and which
+/// controls it must keep.
+struct Continuation {
+  bool warm = false;
+  int steps = 0;              ///< whole Δt steps since the previous plan's pose 0
+  double start_time_s = 0.0;  ///< time of the new pose 0
+  Pose2 start;
+  trajectory::Prefix prefix;
+  std::vector<Control> shifted;  ///< previous controls advanced by `steps` (last one repeated)
+  int frozen = 0;
+};
+
+/// Controls of `c` advanced by k whole steps, the last control repeated at the end.
+void advance(std::span<const Control> c, int k, std::span<Control> out) {
+  const auto n = static_cast<int>(c.size());
+  for (int i = 0; i < static_cast<int>(out.size()); ++i) {
+    out[static_cast<std::size_t>(i)] = c[static_cast<std::size_t>(std::min(i + k, n - 1))];
+  }
+}
+
+}  // namespace
+
+Plan Planner::Impl::plan(const world::Snapshot& snapshot, bool keep_swarms) {
+  const Clock::time_point t0 = Clock::now();
+  const Options& opt = options;
+  const int n = opt.controls();
+  const double dt = opt.dt_s;
+  const std::uint64_t cycle_seed = splitmix64(opt.pso.seed + 0x5EEDULL * (cycle + 1));
+  ++cycle;
+  Plan plan;
+
+  // --- Continuity: stay on the previous plan's time grid, keep its controls up to the frozen
+  // horizon unchanged (exactly: the same controls, not a resampling), start from its pose.
+  Continuation cont;
+  cont.shifted.resize(static_cast<std::size_t>(n));
+  cont.start_time_s = snapshot.time_s;
+  cont.start = snapshot.ego.pose;
+  cont.prefix = make_prefix(snapshot.ego, dt);
+  if (has_previous) {
+    const double elapsed = snapshot.time_s - previous_start_time_s;
+    const int k = static_cast<int>(std::floor(elapsed / dt + 1e-9));
+    const double offset = elapsed - k * dt;
+    const int frozen =
+        opt.frozen_controls() == 0
+            ? 0
+            : static_cast<int>(std::ceil((offset + opt.frozen_horizon_s) / dt - 1e-9));
+    if (elapsed >= 0.0 && k + frozen < n) {
+      std::span<const Control> prev(previous_history.data() + 2, static_cast<std::size_t>(n));
+      const Pose2 expected = trajectory::pose_at(previous_start, prev, dt, elapsed);
+      const double dev = (expected.position() - snapshot.ego.pose.position()).norm();
+      const double dyaw =
+          std::abs(geometry::wrap_angle(expected.yaw_rad - snapshot.ego.pose.yaw_rad));
+      if (dev <= kMaxStartDeviationM && dyaw <= kMaxStartDeviationRad) {
+        cont.warm = true;
+        cont.steps = k;
+        cont.start_time_s = previous_start_time_s + k * dt;
+        cont.start = trajectory::pose_at(previous_start, prev, dt, k * dt);
+        cont.prefix = {previous_history[static_cast<std::size_t>(k)],
+                       previous_history[static_cast<std::size_t>(k) + 1]};
+        advance(prev, k, cont.shifted);
+        cont.frozen = frozen;
+      } else {
+        plan.warnings.push_back("ego is " + std::to_string(dev) + " m / " + std::to_string(dyaw) +
+                                " rad off the previous plan: cold start");
+      }
+    }
+  }
+  const bool warm = cont.warm;
+  const std::span<const Control> frozen(cont.shifted.data(), static_cast<std::size_t>(cont.frozen));
+  const trajectory::Prefix prefix = cont.prefix;
+  plan.start_time_s = cont.start_time_s;
+  plan.time_offset_s = snapshot.time_s - cont.start_time_s;
+  plan.frozen_controls = cont.frozen;
+  const Scene scene = build_scene(snapshot, opt, cont.start, prefix, frozen, plan.time_offset_s);
+  check_start(snapshot, scene, plan.warnings);
+  TrajectoryProblem problem(scene, pool.size());
+  const Sampler sampler(scene);
+  const int d = problem.dimension();
+  const int particles = opt.particles;
+
+  // --- Initial swarm: previous best, surviving previous particles, then heuristic samples.
+  Eigen::MatrixXd positions(d, particles);
+  std::vector<std::uint8_t> from_memory(static_cast<std::size_t>(particles), 0);
+  int filled = 0;
+  std::vector<Control> controls(static_cast<std::size_t>(n));
+  auto put = [&](std::span<const Control> c, bool memory) {
+    problem.to_decision(
+        c, std::span<double>(positions.col(filled).data(), static_cast<std::size_t>(d)));
+    from_memory[static_cast<std::size_t>(filled)] = memory ? 1 : 0;
+    ++filled;
+  };
+  Rng rng = make_stream(cycle_seed, 1'000'003ULL);
+  if (warm) {
+    plan.warm_started = true;
+    put(cont.shifted, true);
+    std::vector<std::size_t> survivors;
+    for (std::size_t k = 0; k < previous_swarm.size(); ++k) {
+      advance(previous_swarm[k], cont.steps, controls);
+      // Only the free part is taken over; the frozen part is the same for every particle.
+      std::copy(frozen.begin(), frozen.end(), controls.begin());
+      Eigen::VectorXd x(d);
+      problem.to_decision(controls, std::span<double>(x.data(), static_cast<std::size_t>(d)));
+      double f = 0.0;
+      if (problem.evaluate(std::span<const double>(x.data(), static_cast<std::size_t>(d)), 0, &f)) {
+        survivors.push_back(k);
+      }
+    }
+    // Drop a share of the surviving particles at random (exploration, responsiveness).
+    for (std::size_t k = survivors.size(); k > 1; --k) {
+      std::swap(survivors[k - 1], survivors[static_cast<std::size_t>(rng() % k)]);
+    }
+    const auto keep = static_cast<std::size_t>(
+        std::floor(static_cast<double>(survivors.size()) * (1.0 - opt.drop_fraction) + 1e-9));
+    survivors.resize(std::min<std::size_t>(keep, static_cast<std::size_t>(particles - 1)));
+    std::sort(survivors.begin(), survivors.end());
+    for (const std::size_t k : survivors) {
+      advance(previous_swarm[k], cont.steps, controls);
+      std::copy(frozen.begin(), frozen.end(), controls.begin());
+      put(controls, true);
+    }
+  }
+  const int memory_count = filled;
+  std::vector<Rng> sample_rngs;
+  sample_rngs.reserve(static_cast<std::size_t>(particles));
+  for (int k = 0; k < particles; ++k) {
+    sample_rngs.push_back(make_stream(cycle_seed, static_cast<std::uint64_t>(k)));
+  }
+  std::vector<std::vector<Control>> sample_buf(static_cast<std::size_t>(pool.size()),
+                                               std::vector<Control>(static_cast<std::size_t>(n)));
+  std::vector<std::uint8_t> valid(static_cast<std::size_t>(particles), 0);
+  // Slot k (>= memory_count) gets a fresh sample from its own stream; slot memory_count is the
+  // nominal sample on a cold start's first round.
+  auto sample_slot = [&](std::size_t k, int worker, bool first_round) {
+    Rng& r = sample_rngs[k];
+    const SampleSpec spec = (first_round && static_cast<int>(k) == memory_count && !warm)
+                                ? sampler.nominal()
+                                : sampler.draw(r);
+    std::vector<Control>& buf = sample_buf[static_cast<std::size_t>(worker)];
+    sampler.generate(spec, r, buf);
+    problem.to_decision(buf, std::span<double>(positions.col(static_cast<Eigen::Index>(k)).data(),
+                                               static_cast<std::size_t>(d)));
+  };
+  auto check_slot = [&](std::size_t k, int worker) {
+    double f = 0.0;
+    valid[k] =
+        problem.evaluate(std::span<const double>(positions.col(static_cast<Eigen::Index>(k)).data(),
+                                                 static_cast<std::size_t>(d)),
+                         worker, &f)
+            ? 1
+            : 0;
+  };
+  pool.parallel_for(static_cast<std::size_t>(particles), [&](std::size_t k, int worker) {
+    if (static_cast<int>(k) >= memory_count) {
+      sample_slot(k, worker, true);
+    }
+    check_slot(k, worker);
+  });
+  int rounds = 1;
+  auto count_valid = [&] { return static_cast<int>(std::count(valid.begin(), valid.end(), 1)); };
+  while (count_valid() < opt.min_valid_initial && rounds < opt.max_sampling_rounds) {
+    pool.parallel_for(static_cast<std::size_t>(particles), [&](std::size_t k, int worker) {
+      if (static_cast<int>(k) >= memory_count && valid[k] == 0) {
+        sample_slot(k, worker, false);
+        check_slot(k, worker);
+      }
+    });
+    ++rounds;
+  }
+  plan.sampling_rounds = rounds;
+
+  // --- Optimise.
+  PsoOptions pso = opt.pso;
+  pso.seed = cycle_seed;
+  if (opt.pso.time_budget_ms > 0.0) {
+    pso.time_budget_ms = std::max(0.01, opt.pso.time_budget_ms - ms_since(t0));
+  }
+  SwarmEngine engine(problem, pso, pool);
+  engine.initialise(positions);
+  const PsoResult result = engine.run();
+  plan.valid_initial = result.valid_initial;
+  plan.valid_final = result.valid_final;
+  plan.iterations = result.iterations;
+  plan.evaluations = result.evaluations;
+  plan.termination = result.termination;
+
+  Workspace ws(n);
+  std::vector<Control> best(static_cast<std::size_t>(n));
+  if (result.found) {
+    plan.status = PlanStatus::kOptimised;
+    problem.to_controls(
+        std::span<const double>(result.best_position.data(), static_cast<std::size_t>(d)), best);
+  } else {
+    plan.status = PlanStatus::kFallback;
+    fallback_controls(
+        scene, warm ? std::span<const Control>(cont.shifted) : std::span<const Control>(), best);
+  }
+  const Evaluation ev = problem.evaluator().evaluate(best, ws, false);
+  if (plan.status == PlanStatus::kFallback) {
+    plan.warnings.push_back(std::string("no valid trajectory: fallback braking") +
+                            (ev.violation != Violation::kNone
+                                 ? std::string(" (it violates ") + to_string(ev.violation) +
+                                       " at step " + std::to_string(ev.violation_step) + ")"
+                                 : std::string()));
+  }
+  plan.costs = ev.costs;
+  plan.total_cost = 0.0;
+  for (std::size_t k = 0; k < kNumCostTerms; ++k) {
+    plan.weighted_costs[k] = opt.weights[k] * ev.costs[k];
+    plan.total_cost += plan.weighted_costs[k];
+  }
+  plan.min_clearance_m = ev.min_clearance_m;
+  plan.trajectory =
+      trajectory::make_trajectory(scene.start, best, dt, prefix, scene.shape.wheelbase_m);
+
+  // --- Remember this cycle for the next one.
+  const Swarm& swarm = engine.swarm();
+  previous_swarm.assign(static_cast<std::size_t>(particles),
+                        std::vector<Control>(static_cast<std::size_t>(n)));
+  for (int k = 0; k < particles; ++k) {
+    problem.to_controls(
+        std::span<const double>(swarm.position.col(k).data(), static_cast<std::size_t>(d)),
+        previous_swarm[static_cast<std::size_t>(k)]);
+  }
+  if (keep_swarms) {
+    for (int k = 0; k < particles; ++k) {
+      problem.to_controls(
+          std::span<const double>(positions.col(k).data(), static_cast<std::size_t>(d)), controls);
+      plan.initial_swarm.push_back(rollout_poses(scene.start, controls));
+      plan.final_swarm.push_back(
+          rollout_poses(scene.start, previous_swarm[static_cast<std::size_t>(k)]));
+    }
+  }
+  has_previous = true;
+  previous_start_time_s = cont.start_time_s;
+  previous_start = scene.start;
+  previous_history.assign({prefix.before_last, prefix.last});
+  previous_history.insert(previous_history.end(), best.begin(), best.end());
+  plan.wall_ms = ms_since(t0);
+  return plan;
+}
+
+Planner::Planner(const Options& options) {
+  options.validate();
+  impl_ = std::make_unique<Impl>(options);
+}
+Planner::~Planner() = default;
+Planner::Planner(Planner&&) noexcept = default;
+Planner& Planner::operator=(Planner&&) noexcept = default;
+
+Plan Planner::plan(const world::Snapshot& snapshot, bool keep_swarms) {
+  if (const std::string err = world::validate(snapshot); !err.empty()) {
+    throw InputError("snapshot: " + err);
+  }
+  return impl_->plan(snapshot, keep_swarms);
+}
+
+void Planner::reset() {
+  impl_->has_previous = false;
+  impl_->previous_history.clear();
+  impl_->previous_swarm.clear();
+  impl_->cycle = 0;
+}
+
+const Options& Planner::options() const {
+  return impl_->options;
+}
+
+}  // namespace swarmdrive::planner

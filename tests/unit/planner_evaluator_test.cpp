@@ -1,0 +1,191 @@
+// Hard constraints and cost terms of the evaluator, one behaviour at a time.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "planner_test_scenes.hpp"
+#include "swarmdrive/planner/evaluator.hpp"
+#include "swarmdrive/planner/sampler.hpp"
+
+namespace swarmdrive::test {
+namespace {
+
+using planner::CostTerm;
+using planner::Options;
+using planner::Violation;
+using trajectory::Control;
+
+struct Fixture {
+  world::Snapshot snapshot;
+  Options options;
+  planner::Scene scene;
+  planner::Workspace ws{24};
+
+  explicit Fixture(world::Snapshot s, double v0 = 10.0) : snapshot(std::move(s)) {
+    const auto prefix = trajectory::prefix_from_state(v0, 0.0, 0.0, options.dt_s);
+    scene = planner::build_scene(snapshot, options, snapshot.ego.pose, prefix, {});
+  }
+  planner::Evaluation eval(const std::vector<Control>& c, bool early = true) {
+    planner::TrajectoryEvaluator ev(scene);
+    return ev.evaluate(c, ws, early);
+  }
+};
+
+/// Constant speed v, constant exact curvature k, for 24 steps of 0.3 s.
+std::vector<Control> constant(double v, double k = 0.0) {
+  return std::vector<Control>(24, planner::control_from_arc(v * 0.3, k));
+}
+
+double cost(const planner::Evaluation& e, CostTerm t) {
+  return e.costs[static_cast<std::size_t>(t)];
+}
+
+TEST(Evaluator, StraightAtDesiredSpeedIsValidAndCheap) {
+  Fixture f(straight_road(-20, 400, -1.75, 1.75, 10, 10));
+  const auto e = f.eval(constant(10.0));
+  ASSERT_EQ(e.violation, Violation::kNone);
+  EXPECT_NEAR(cost(e, CostTerm::kVelocity), 0.0, 1e-12);
+  EXPECT_NEAR(cost(e, CostTerm::kAcceleration), 0.0, 1e-12);
+  EXPECT_NEAR(cost(e, CostTerm::kJolt), 0.0, 1e-12);
+  EXPECT_NEAR(cost(e, CostTerm::kOrientation), 0.0, 1e-12);
+  EXPECT_NEAR(cost(e, CostTerm::kLateralBias), 0.0, 1e-12);
+  EXPECT_NEAR(cost(e, CostTerm::kHalting), 0.0, 1e-12);
+  EXPECT_NEAR(cost(e, CostTerm::kObstacle), 0.0, 1e-12);
+  EXPECT_GT(cost(e, CostTerm::kDrivingArea), 0.0) << "a 3.5 m lane is within the comfort band";
+}
+
+TEST(Evaluator, EachInternalLimitIsDetected) {
+  Fixture f(straight_road(-20, 400, -10, 10, 10, 10));
+  // Too fast for the 13.9 m/s limit.
+  EXPECT_EQ(f.eval(constant(16.0)).violation, Violation::kSpeedLimit);
+  // A sudden jump of speed at step 5: acceleration (and jerk) beyond the limits.
+  auto c = constant(10.0);
+  for (std::size_t i = 5; i < c.size(); ++i) c[i] = planner::control_from_arc(12.0 * 0.3, 0.0);
+  EXPECT_EQ(f.eval(c).violation, Violation::kAcceleration);
+  // Reversing is not allowed.
+  c = constant(10.0);
+  c[3].l_m = -0.5;
+  EXPECT_EQ(f.eval(c).violation, Violation::kReverse);
+  // Curvature beyond tan(0.6)/2.7 = 0.253 1/m at low speed (yaw rate within limit).
+  Fixture slow(straight_road(-20, 400, -30, 30, 1, 1), 1.0);
+  EXPECT_EQ(slow.eval(constant(1.0, 0.3)).violation, Violation::kCurvature);
+  // Yaw rate 10 m/s · 0.1 1/m = 1 rad/s > 0.8.
+  EXPECT_EQ(f.eval(constant(10.0, 0.1)).violation, Violation::kYawRate);
+  // A steering step from 0 to 0.1 1/m at step 4: steer rate atan(0.27) / 0.3 s = 0.88 rad/s.
+  Fixture medium(straight_road(-20, 400, -10, 10, 5, 5), 5.0);
+  c = constant(5.0);
+  for (std::size_t i = 4; i < c.size(); ++i) c[i] = planner::control_from_arc(1.5, 0.1);
+  EXPECT_EQ(medium.eval(c).violation, Violation::kSteerRate);
+}
+
+TEST(Evaluator, ReversingOnlyWhenAllowed) {
+  world::Snapshot s = straight_road(-40, 400, -10, 10, 0, 0);
+  Fixture f(s, 0.0);
+  std::vector<Control> c(24, Control{-0.0001, 0.0});
+  EXPECT_EQ(f.eval(c).violation, Violation::kReverse);
+  s.ego.limits.allow_reverse = true;
+  Fixture g(s, 0.0);
+  EXPECT_NE(g.eval(c).violation, Violation::kReverse);
+}
+
+TEST(Evaluator, CollisionAndAreaAreHardConstraints) {
+  world::Snapshot s = straight_road(-20, 400, -1.75, 1.75, 10, 10);
+  s.obstacles.push_back(parked_car("p", 50.0, 0.0));
+  Fixture f(s);
+  auto e = f.eval(constant(10.0));
+  EXPECT_EQ(e.violation, Violation::kCollision);
+  EXPECT_GE(e.violation_step, 4) << "reached after about 45 m";
+  // Leaving the lane sideways.
+  Fixture g(straight_road(-20, 400, -1.75, 1.75, 10, 10));
+  auto c = constant(10.0);
+  for (std::size_t i = 2; i < 8; ++i) c[i] = planner::control_from_arc(3.0, 0.05);
+  EXPECT_EQ(g.eval(c).violation, Violation::kDrivingArea);
+}
+
+TEST(Evaluator, ObstacleCostGrowsWhenPassingCloserAndFaster) {
+  // A 300 m long barrier beside the lane, so every pose sees the same gap.
+  auto barrier = [](double y) {
+    world::Obstacle o;
+    o.id = "barrier";
+    o.is_static = true;
+    o.shape = geometry::oriented_box({0.0, 0.0, 0.0}, 300.0, 1.0);
+    o.predicted = {{140.0, y, 0.0}};
+    return o;
+  };
+  world::Snapshot s = straight_road(-20, 400, -6, 6, 8, 8);
+  s.obstacles.push_back(barrier(2.5));  // inner edge 2.0 m left of the lane centre
+  Fixture f(s, 8.0);
+  const auto near = f.eval(constant(8.0));
+  ASSERT_EQ(near.violation, Violation::kNone);
+  s.obstacles[0].predicted[0].y = 3.0;
+  Fixture g(s, 8.0);
+  const auto far = g.eval(constant(8.0));
+  ASSERT_EQ(far.violation, Violation::kNone);
+  EXPECT_GT(cost(near, CostTerm::kObstacle), cost(far, CostTerm::kObstacle));
+  EXPECT_NEAR(far.min_clearance_m - near.min_clearance_m, 0.5, 1e-6);
+  // Faster along the same barrier: the safe distance grows with speed, so does the cost.
+  s.obstacles[0].predicted[0].y = 2.5;
+  s.mode.speed_limit_mps = 20;
+  Fixture h(s, 12.0);
+  const auto fast = h.eval(constant(12.0));
+  ASSERT_EQ(fast.violation, Violation::kNone);
+  EXPECT_NEAR(fast.min_clearance_m, near.min_clearance_m, 1e-9);
+  EXPECT_GT(cost(fast, CostTerm::kObstacle), cost(near, CostTerm::kObstacle));
+}
+
+TEST(Evaluator, LateralBiasOrientationAndStopLine) {
+  world::Snapshot s = straight_road(-20, 400, -6, 6, 10, 10);
+  s.ego.pose.y = 1.0;
+  Fixture f(s);
+  const auto off = f.eval(constant(10.0));
+  ASSERT_EQ(off.violation, Violation::kNone);
+  EXPECT_NEAR(cost(off, CostTerm::kLateralBias), 1.0, 1e-9) << "1 m off, scale 1 m";
+  s.mode.lateral_bias_m = 1.0;
+  Fixture g(s);
+  EXPECT_NEAR(cost(g.eval(constant(10.0)), CostTerm::kLateralBias), 0.0, 1e-9);
+  // Heading 0.1 rad against the lane.
+  s.ego.pose.yaw_rad = 0.02;
+  Fixture h(s);
+  EXPECT_GT(cost(h.eval(constant(10.0), false), CostTerm::kOrientation), 0.0);
+  // Stop line 40 m ahead of the start: constant 10 m/s crosses it.
+  s = straight_road(-20, 400, -6, 6, 10, 10);
+  s.mode.stop_line = world::StopLine{60.0, "red"};
+  Fixture k(s);
+  ASSERT_TRUE(k.scene.stop_line_enforced);
+  const auto crossing = k.eval(constant(10.0));
+  EXPECT_EQ(crossing.violation, Violation::kStopLine);
+  const auto full = k.eval(constant(10.0), false);
+  EXPECT_GT(cost(full, CostTerm::kHalting), 0.0);
+}
+
+TEST(Evaluator, StopLineTooCloseToStopIsNotEnforced) {
+  world::Snapshot s = straight_road(-20, 400, -6, 6, 13, 13);
+  s.mode.stop_line = world::StopLine{25.0, "yellow"};  // 1.5 m ahead of the bumper at 13 m/s
+  Fixture f(s, 13.0);
+  EXPECT_FALSE(f.scene.stop_line_enforced);
+}
+
+TEST(Sampler, SamplesRespectInternalLimits) {
+  world::Snapshot s = straight_road(-20, 400, -1.75, 5.25, 8, 12);
+  Fixture f(s, 8.0);
+  const planner::Sampler sampler(f.scene);
+  EXPECT_LE(sampler.lateral_min_m(), -0.5);
+  EXPECT_GE(sampler.lateral_max_m(), 3.0);
+  Rng rng = make_stream(7, 0);
+  std::vector<Control> c(24);
+  int valid = 0;
+  for (int k = 0; k < 200; ++k) {
+    const planner::SampleSpec spec = k == 0 ? sampler.nominal() : sampler.draw(rng);
+    sampler.generate(spec, rng, c);
+    const auto e = f.eval(c);
+    EXPECT_TRUE(e.violation == Violation::kNone || e.violation == Violation::kDrivingArea ||
+                e.violation == Violation::kCollision)
+        << "sample " << k << " broke an internal limit: " << planner::to_string(e.violation)
+        << " at step " << e.violation_step;
+    valid += e.violation == Violation::kNone ? 1 : 0;
+  }
+  EXPECT_GT(valid, 120) << "most samples on an empty road are valid";
+}
+
+}  // namespace
+}  // namespace swarmdrive::test
