@@ -1,0 +1,269 @@
+// planner::Options <-> "planner.<name>" program options (src/cli/options_binding.hpp).
+#include "options_binding.hpp"
+
+#include <array>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <string_view>
+#include <system_error>
+#include <type_traits>
+
+namespace swarmdrive::cli {
+namespace po = boost::program_options;
+
+namespace {
+
+/// What each cost term measures (for the weight descriptions); order of planner::CostTerm.
+constexpr std::array<const char*, planner::kNumCostTerms> kCostTermMeaning = {
+    "deviation from the desired speed",
+    "acceleration relative to its limit",
+    "jerk relative to its limit",
+    "closeness to the driving-area boundary",
+    "heading against the lane direction",
+    "yaw rate relative to its limit",
+    "speed above the stopping profile before a stop line",
+    "closeness to obstacles (safe distance grows with speed)",
+    "lateral offset from the reference line + bias",
+};
+
+/// Calls f(name, field, description) for every field of planner::Options, name without the
+/// "planner." prefix. The one place that lists the keys: registration, table and docs follow it.
+template <class F>
+void for_each_field(planner::Options& o, F&& f) {
+  f("poses", o.poses, "poses per trajectory, the start included (controls = poses - 1)");
+  f("dt", o.dt_s, "time between poses (s)");
+  f("frozen_horizon", o.frozen_horizon_s,
+    "leading part kept from the previous plan, rounded up to whole steps (s)");
+  f("particles", o.particles, "particles in the swarm");
+  f("iterations", o.pso.max_iterations, "PSO iteration limit");
+  f("w_v", o.pso.w_v, "PSO inertia weight w_v (-)");
+  f("w_p", o.pso.w_p, "PSO cognitive weight w_p: pull towards the particle's own best (-)");
+  f("w_g", o.pso.w_g, "PSO social weight w_g: pull towards the swarm's best (-)");
+  f("max_velocity_fraction", o.pso.max_velocity_fraction,
+    "PSO |velocity| limit per dimension, as a fraction of the bound range (-)");
+  f("per_particle_draws", o.pso.per_particle_draws,
+    "draw the PSO factors u1, u2 once per particle instead of per dimension (true/false)");
+  f("initial_velocity_fraction", o.pso.initial_velocity_fraction,
+    "initial PSO velocities within +-this fraction of the bound range (-)");
+  f("target_fitness", o.pso.target_fitness, "stop once the best fitness <= this (-; -inf: off)");
+  f("time_budget_ms", o.pso.time_budget_ms,
+    "wall-clock budget of the PSO (ms; 0: none; > 0 makes results machine dependent)");
+  f("stagnation_iterations", o.pso.stagnation_iterations,
+    "stop when the best fitness improved less than stagnation_tolerance over this many "
+    "iterations (0: off)");
+  f("stagnation_tolerance", o.pso.stagnation_tolerance,
+    "relative improvement that still counts as progress (-)");
+  f("min_diversity", o.pso.min_diversity,
+    "stop when the swarm's mean distance to its centroid / bound-range norm < this (-; 0: off)");
+  f("seed", o.pso.seed, "seed of the per-particle random streams");
+  f("threads", o.threads, "evaluation threads (results do not depend on it)");
+  f("drop_fraction", o.drop_fraction,
+    "share of still-valid previous particles dropped at random on a warm start (-)");
+  f("min_valid_initial", o.min_valid_initial,
+    "resample until at least this many initial particles are valid");
+  f("max_sampling_rounds", o.max_sampling_rounds,
+    "resampling rounds before giving up (then the fallback trajectory)");
+  f("ego_circles", o.ego_circles, "circles covering the ego footprint (1..8)");
+  f("safety_margin", o.safety_margin_m, "hard constraint: circle-to-obstacle distance >= this (m)");
+  f("area_margin", o.area_margin_m,
+    "hard constraint: circles stay this far inside the driving area (m)");
+  f("speed_tolerance", o.speed_tolerance,
+    "fraction by which the speed limit may be exceeded, for numerics (-)");
+  for (std::size_t k = 0; k < planner::kNumCostTerms; ++k) {
+    f(std::string("weight.") + planner::kCostTermNames[k], o.weights[k],
+      std::string("weight of the ") + planner::kCostTermNames[k] +
+          " cost term: " + kCostTermMeaning[k] + " (-)");
+  }
+  f("shape.speed_scale", o.shape.speed_scale_mps, "velocity term: ((v - v_des) / this)^2 (m/s)");
+  f("shape.area_comfort", o.shape.area_comfort_m,
+    "driving-area term grows inside this distance to the edge (m)");
+  f("shape.clearance_base", o.shape.clearance_base_m,
+    "obstacle term: safe distance = clearance_base + clearance_time_gap * v (m)");
+  f("shape.clearance_time_gap", o.shape.clearance_time_gap_s,
+    "obstacle term: growth of the safe distance with speed (s)");
+  f("shape.lateral_scale", o.shape.lateral_scale_m, "lateral-bias term: ((d - bias) / this)^2 (m)");
+  f("shape.halting_decel", o.shape.halting_decel_mps2,
+    "comfortable deceleration of the halting profile (m/s^2)");
+  f("shape.halting_speed_scale", o.shape.halting_speed_scale_mps,
+    "halting term: (max(0, v - v_stop(s)) / this)^2 (m/s)");
+  f("fallback_decel", o.fallback_decel_mps2,
+    "braking of the fallback trajectory (m/s^2, <= the ego's max deceleration)");
+}
+
+/// The only planner key whose value may be infinite.
+bool allows_infinite(std::string_view name) {
+  return name == "target_fitness";
+}
+
+/// Shortest text that parses back to exactly v ("0.3", "1e-06", "-inf").
+std::string format_value(double v) {
+  if (std::isinf(v)) return v < 0 ? "-inf" : "inf";
+  std::array<char, 64> buf{};
+  const auto r = std::to_chars(buf.data(), buf.data() + buf.size(), v);
+  return {buf.data(), r.ptr};
+}
+std::string format_value(bool v) {
+  return v ? "true" : "false";
+}
+template <class T>
+std::string format_value(T v) {
+  return std::to_string(v);
+}
+
+template <class T>
+const char* value_name() {
+  if constexpr (std::is_floating_point_v<T>) {
+    return "X";
+  } else if constexpr (std::is_same_v<T, bool>) {
+    return "true|false";
+  } else {
+    return "N";
+  }
+}
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
+    s.remove_suffix(1);
+  return s;
+}
+
+}  // namespace
+
+template <>
+bool parse_option_value<bool>(const std::string& key, const std::string& text, bool /*unused*/) {
+  const std::string_view s = trim(text);
+  if (s == "true" || s == "1" || s == "yes" || s == "on") return true;
+  if (s == "false" || s == "0" || s == "no" || s == "off") return false;
+  throw InputError(key + ": expected true or false, got '" + text + "'");
+}
+
+template <class T>
+T parse_option_value(const std::string& key, const std::string& text, bool allow_infinite) {
+  std::string_view s = trim(text);
+  if (s.size() > 1 && s.front() == '+' && s[1] != '-') s.remove_prefix(1);  // from_chars: no '+'
+  T value{};
+  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
+  const bool complete = ec == std::errc() && ptr == s.data() + s.size() && !s.empty();
+  const auto fail = [&](const std::string& expected) {
+    return InputError(key + ": expected " + expected + ", got '" + text + "'");
+  };
+  if constexpr (std::is_floating_point_v<T>) {
+    if (ec == std::errc::result_out_of_range) throw fail("a finite number");
+    if (!complete || std::isnan(value)) throw fail("a number");
+    if (!allow_infinite && std::isinf(value)) throw fail("a finite number");
+  } else if constexpr (std::is_unsigned_v<T>) {
+    if (ec == std::errc::result_out_of_range) {
+      throw fail("an integer in [0, " + std::to_string(std::numeric_limits<T>::max()) + "]");
+    }
+    if (!complete) throw fail("a non-negative integer");
+  } else {
+    if (ec == std::errc::result_out_of_range) {
+      throw fail("an integer in [" + std::to_string(std::numeric_limits<T>::min()) + ", " +
+                 std::to_string(std::numeric_limits<T>::max()) + "]");
+    }
+    if (!complete) throw fail("an integer");
+  }
+  return value;
+}
+
+template int parse_option_value<int>(const std::string&, const std::string&, bool);
+template std::uint64_t parse_option_value<std::uint64_t>(const std::string&, const std::string&,
+                                                         bool);
+template double parse_option_value<double>(const std::string&, const std::string&, bool);
+
+std::vector<OptionInfo> planner_option_table(const planner::Options& defaults) {
+  planner::Options copy = defaults;
+  std::vector<OptionInfo> table;
+  for_each_field(copy, [&table](const std::string& name, auto& field, const std::string& text) {
+    table.push_back({"planner." + name, format_value(field), text});
+  });
+  return table;
+}
+
+void add_planner_options(po::options_description& desc, planner::Options& target) {
+  auto add = desc.add_options();
+  for_each_field(target, [&add](const std::string& name, auto& field, const std::string& text) {
+    using T = std::remove_reference_t<decltype(field)>;
+    const std::string key = "planner." + name;
+    const bool infinite = allows_infinite(name);
+    // Values are taken as text and converted here (not by boost::lexical_cast), so that a bad
+    // one is an InputError naming the key and the value, from the command line or a file.
+    add(key.c_str(),
+        po::value<std::string>()
+            ->value_name(value_name<T>())
+            ->default_value(format_value(field))
+            ->notifier([&field, key, infinite](const std::string& v) {
+              field = parse_option_value<T>(key, v, infinite);
+            }),
+        text.c_str());
+  });
+}
+
+void validate_options(const planner::Options& options) {
+  options.validate();
+}
+
+InputError to_input_error(const po::error& e, const std::string& source) {
+  std::string name;
+  if (const auto* named = dynamic_cast<const po::error_with_option_name*>(&e)) {
+    name = named->get_option_name();
+  }
+  std::string what;
+  if (dynamic_cast<const po::unknown_option*>(&e) != nullptr) {
+    what = "unknown option";
+  } else if (dynamic_cast<const po::multiple_occurrences*>(&e) != nullptr) {
+    what = "given more than once";
+  } else if (const auto* syntax = dynamic_cast<const po::invalid_syntax*>(&e);
+             syntax != nullptr && syntax->kind() == po::invalid_syntax::missing_parameter) {
+    what = "expected a value";
+  } else if (dynamic_cast<const po::too_many_positional_options_error*>(&e) != nullptr) {
+    what = "too many arguments";
+  } else {
+    what = e.what();
+  }
+  std::string message = name.empty() ? what : name + ": " + what;
+  for (char& ch : message) {
+    if (ch == '\n') ch = ' ';
+  }
+  return InputError(source.empty() ? message : source + ": " + message);
+}
+
+planner::Options parse_planner_config(std::istream& in, const std::string& source,
+                                      const planner::Options& base, bool other_sections_allowed) {
+  planner::Options options = base;
+  po::options_description desc;
+  add_planner_options(desc, options);
+  try {
+    const po::parsed_options parsed = po::parse_config_file(in, desc, /*allow_unregistered=*/true);
+    for (const po::option& o : parsed.options) {
+      const bool planner_key = o.string_key.rfind("planner.", 0) == 0;
+      if (o.unregistered && (planner_key || !other_sections_allowed)) {
+        throw InputError(o.string_key + ": unknown key");
+      }
+    }
+    po::variables_map vm;
+    po::store(parsed, vm);
+    po::notify(vm);
+    validate_options(options);
+  } catch (const po::error& e) {
+    throw to_input_error(e, source);
+  } catch (const InputError& e) {
+    throw InputError(source + ": " + e.what());
+  }
+  return options;
+}
+
+planner::Options load_planner_config(const std::string& path, const planner::Options& base,
+                                     bool other_sections_allowed) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open file (" + std::strerror(errno) + ")");
+  return parse_planner_config(in, path, base, other_sections_allowed);
+}
+
+}  // namespace swarmdrive::cli
