@@ -147,4 +147,13 @@ Polygon counter_clockwise(Polygon poly) {
   return poly;
 }
 
+double polygon_distance(const Polygon& a, const Polygon& b) {
+  if (intersects(a, b)) return 0.0;
+  // Disjoint: the closest pair involves a vertex of one polygon and an edge of the other.
+  double best = std::numeric_limits<double>::infinity();
+  for (const Vec2& v : a.vertices) best = std::min(best, boundary_distance(b, v));
+  for (const Vec2& v : b.vertices) best = std::min(best, boundary_distance(a, v));
+  return best;
+}
+
 }  // namespace swarmdrive::geometry

@@ -195,3 +195,44 @@ TEST(GeometryPolygon, IntersectsIsSymmetricAndDetectsContainmentAndSeparation) {
 
 }  // namespace
 }  // namespace swarmdrive::geometry
+
+namespace swarmdrive::geometry {
+namespace {
+
+TEST(PolygonDistance, ParallelAndRotatedBoxes) {
+  const Polygon a = oriented_box({0.0, 0.0, 0.0}, 4.0, 2.0);
+  EXPECT_NEAR(polygon_distance(a, oriented_box({0.0, 3.5, 0.0}, 4.0, 2.0)), 1.5, 1e-12);
+  EXPECT_NEAR(polygon_distance(a, oriented_box({7.0, 0.0, 0.0}, 4.0, 2.0)), 3.0, 1e-12);
+  EXPECT_EQ(polygon_distance(a, oriented_box({1.0, 1.0, 0.3}, 4.0, 2.0)), 0.0);
+  // Corner to corner along the diagonal: boxes offset by (5, 3) → gap (1, 1).
+  EXPECT_NEAR(polygon_distance(a, oriented_box({5.0, 3.0, 0.0}, 4.0, 2.0)), std::sqrt(2.0), 1e-12);
+}
+
+TEST(PolygonDistance, MatchesDenseSamplingOnRandomBoxes) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> pos(-10.0, 10.0);
+  std::uniform_real_distribution<double> ang(-3.1, 3.1);
+  for (int k = 0; k < 200; ++k) {
+    const Polygon a = oriented_box({pos(rng), pos(rng), ang(rng)}, 4.5, 1.8);
+    const Polygon b = oriented_box({pos(rng), pos(rng), ang(rng)}, 3.0, 2.0);
+    const double d = polygon_distance(a, b);
+    // Independent estimate: boundary points of a sampled densely, distance to b's boundary.
+    double sampled = 1e9;
+    for (std::size_t i = 0; i < a.vertices.size(); ++i) {
+      const Vec2& p = a.vertices[i];
+      const Vec2& q = a.vertices[(i + 1) % a.vertices.size()];
+      for (int s = 0; s <= 400; ++s) {
+        sampled = std::min(sampled, boundary_distance(b, p + (q - p) * (s / 400.0)));
+      }
+    }
+    if (intersects(a, b)) {
+      EXPECT_EQ(d, 0.0);
+    } else {
+      EXPECT_LE(d, sampled + 1e-12);
+      EXPECT_GE(d, sampled - 0.012) << "sampling step is 4.5/400 m";
+    }
+  }
+}
+
+}  // namespace
+}  // namespace swarmdrive::geometry

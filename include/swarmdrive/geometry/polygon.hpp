@@ -44,6 +44,10 @@ bool is_simple(const Polygon& poly);
 /// Exact up to floating point; used by the independent safety check, not by the planner's hot loop.
 bool intersects(const Polygon& a, const Polygon& b);
 
+/// Distance (m) between two polygons: 0 if they intersect (see intersects), else the smallest
+/// distance between their boundaries.
+double polygon_distance(const Polygon& a, const Polygon& b);
+
 /// Rectangle of length (along yaw) × width centred on `centre`, counter-clockwise.
 Polygon oriented_box(const Pose2& centre, double length_m, double width_m);
 
