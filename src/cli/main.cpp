@@ -15,8 +15,8 @@
 #include <vector>
 
 #include "options_binding.hpp"
-#include "plan_json.hpp"
 #include "swarmdrive/common/error.hpp"
+#include "swarmdrive/planner/plan_json.hpp"
 #include "swarmdrive/planner/planner.hpp"
 #include "swarmdrive/world/snapshot_json.hpp"
 
@@ -181,7 +181,7 @@ int run_plan(const std::vector<std::string>& args) {
   }
 
   const nlohmann::json result = {
-      {"plan", plan_to_json(*first, a.swarms)},
+      {"plan", planner::plan_to_json(*first, a.swarms)},
       {"timing_ms", timing_json(times_ms)},
       {"threads", options.threads},
       {"seed", options.pso.seed},

@@ -1,4 +1,9 @@
 // planner::Options <-> "planner.<name>" program options (src/cli/options_binding.hpp).
+//
+// Compiled as part of swarmdrive_sim (src/sim/scenario.cpp includes this file with the macro
+// below defined), so that the scenario loader and the executable share one binding; in the
+// executable's own build of this file the body is empty (no duplicate symbols).
+#ifdef SWARMDRIVE_OPTIONS_BINDING_IMPL
 #include "options_binding.hpp"
 
 #include <array>
@@ -267,3 +272,5 @@ planner::Options load_planner_config(const std::string& path, const planner::Opt
 }
 
 }  // namespace swarmdrive::cli
+
+#endif  // SWARMDRIVE_OPTIONS_BINDING_IMPL

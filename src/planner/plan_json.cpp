@@ -1,10 +1,10 @@
-// planner::Plan -> JSON (src/cli/plan_json.hpp).
-#include "plan_json.hpp"
+// planner::Plan -> JSON (include/swarmdrive/planner/plan_json.hpp).
+#include "swarmdrive/planner/plan_json.hpp"
 
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-namespace swarmdrive::cli {
+namespace swarmdrive::planner {
 namespace {
 
 using nlohmann::json;
@@ -96,4 +96,4 @@ nlohmann::json plan_to_json(const planner::Plan& plan, bool include_swarms) {
   return j;
 }
 
-}  // namespace swarmdrive::cli
+}  // namespace swarmdrive::planner

@@ -4,7 +4,7 @@
 
 #include "swarmdrive/planner/plan.hpp"
 
-namespace swarmdrive::cli {
+namespace swarmdrive::planner {
 
 /// The plan as a JSON object: status, solver statistics, per-term costs ({name: value}) and the
 /// trajectory (poses [x, y, yaw] in m, m, rad; controls [l, κ] in m, 1/m; per-step kinematics).
@@ -12,4 +12,4 @@ namespace swarmdrive::cli {
 /// Non-finite numbers (e.g. the cost of a fallback) are written as null.
 nlohmann::json plan_to_json(const planner::Plan& plan, bool include_swarms = false);
 
-}  // namespace swarmdrive::cli
+}  // namespace swarmdrive::planner
