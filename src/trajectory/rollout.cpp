@@ -133,6 +133,43 @@ Pose2 pose_at(const Pose2& start, std::span<const Control> controls, double dt_s
   return cursor.at(std::clamp(t_s / dt_s, 0.0, n));
 }
 
+MotionSample sample_motion(const Pose2& start, std::span<const Control> controls, double dt_s,
+                           const Prefix& prefix, double t_s) {
+  MotionSample out;
+  out.pose = start;
+  if (controls.empty() || !(dt_s > 0.0)) {
+    return out;
+  }
+  const auto n = controls.size();
+  const double x_all = std::clamp(t_s / dt_s, 0.0, static_cast<double>(n));
+  auto i = static_cast<std::size_t>(std::floor(x_all));
+  i = std::min(i, n - 1);
+  const double x = x_all - static_cast<double>(i);
+  auto speed = [&](std::ptrdiff_t k) {  // v_k, prefix before 0, held after the last step
+    if (k < 0) {
+      return arc_length(prefix.last) / dt_s;
+    }
+    return arc_length(controls[std::min(static_cast<std::size_t>(k), n - 1)]) / dt_s;
+  };
+  const auto k = static_cast<std::ptrdiff_t>(i);
+  const double v = speed(k);
+  const double u0 = 0.5 * (speed(k - 1) + v);
+  const double u1 = i + 1 < n ? 0.5 * (v + speed(k + 1)) : v;
+  const double bump = 6.0 * (v - 0.5 * (u0 + u1));  // mean over the step = v
+  // Distance along the step at fraction x, relative to the whole step (v·Δt).
+  const double covered =
+      u0 * (x - 0.5 * x * x) + 0.5 * u1 * x * x + bump * (0.5 * x * x - x * x * x / 3.0);
+  const double fraction = std::abs(v) > 1e-12 ? covered / v : x;
+  Pose2 p = start;
+  for (std::size_t j = 0; j < i; ++j) {
+    p = apply(p, controls[j]);
+  }
+  out.pose = apply(p, split(controls[i], std::clamp(fraction, 0.0, 1.0)));
+  out.speed_mps = u0 * (1.0 - x) + u1 * x + bump * x * (1.0 - x);
+  out.accel_mps2 = (u1 - u0 + bump * (1.0 - 2.0 * x)) / dt_s;
+  return out;
+}
+
 /// The resampled poses p_k are the old poses at t0 + k·Δt (on the old arcs, extended with the
 /// last control). out[k] is the arc from the new trajectory's own pose q_k (q_0 = p_0,
 /// q_{k+1} = apply(q_k, out[k])) to p_{k+1}, so rollout(shift(...), out) hits every p_k's
@@ -167,6 +204,7 @@ Trajectory make_trajectory(const Pose2& start, std::span<const Control> controls
   Trajectory t;
   t.dt_s = dt_s;
   t.start = start;
+  t.prefix = prefix;
   t.controls.assign(controls.begin(), controls.end());
   t.poses.resize(controls.size() + 1);
   t.kinematics.resize(controls.size());

@@ -61,6 +61,21 @@ Pose2 pose_at(const Pose2& start, std::span<const Control> controls, double dt_s
 Pose2 shift(const Pose2& start, std::span<const Control> controls, double dt_s, double t0_s,
             std::span<Control> out);
 
+/// The motion between the poses as a vehicle drives it: positions on the step arcs, but with a
+/// continuous speed. Within step i the speed is the quadratic through u_i at its start and
+/// u_{i+1} at its end, u_i = (v_{i−1} + v_i)/2, whose mean is v_i, so the poses at the grid times
+/// are exactly the rollout's. (Stepping the piecewise-constant speeds instead would make a
+/// follower, e.g. SUMO, see accelerations Δv / SUMO step at every step boundary.)
+struct MotionSample {
+  Pose2 pose;
+  double speed_mps = 0.0;
+  double accel_mps2 = 0.0;
+};
+/// The sample at time t (s) after `start`, t clamped to [0, n·Δt]. v_{−1} comes from the prefix;
+/// after the last step the speed is held.
+MotionSample sample_motion(const Pose2& start, std::span<const Control> controls, double dt_s,
+                           const Prefix& prefix, double t_s);
+
 /// A trajectory as the planner outputs it: start pose, controls, poses and kinematics.
 struct Trajectory {
   double dt_s = 0.3;
@@ -68,6 +83,7 @@ struct Trajectory {
   std::vector<Control> controls;
   std::vector<Pose2> poses;                ///< controls.size() + 1
   std::vector<StepKinematics> kinematics;  ///< controls.size()
+  Prefix prefix;                           ///< the two steps before the start
 };
 
 /// Builds a full Trajectory (rollout + kinematics). Allocates: not for hot loops.
