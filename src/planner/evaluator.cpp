@@ -72,6 +72,59 @@ double polygon_signed_distance(const std::vector<Vec2>& vertices, std::uint32_t 
   return inside ? -d : d;
 }
 
+/// Signed distance (m, negative inside) from p to the rectangle with centre c, unit axis a and
+/// half extents h: exact, in the rectangle's own frame.
+double box_signed_distance(const Vec2& c, const Vec2& a, const Vec2& h, const Vec2& p) {
+  const Vec2 d = p - c;
+  const double dx = std::abs(d.x() * a.x() + d.y() * a.y()) - h.x();
+  const double dy = std::abs(d.y() * a.x() - d.x() * a.y()) - h.y();
+  if (dx <= 0.0 && dy <= 0.0) {
+    return std::max(dx, dy);
+  }
+  const double ox = std::max(dx, 0.0);
+  const double oy = std::max(dy, 0.0);
+  return std::sqrt(ox * ox + oy * oy);
+}
+
+/// Gap (m) from the ego's front bumper to obstacle o when it lies ahead in the ego's path (its
+/// extent across the ego's heading overlaps the ego's width plus 0.3 m), else kFarClearance.
+/// c, s: cos and sin of the ego's heading.
+double leader_gap(const StepObstacles& obs, std::size_t o, const geometry::Pose2& pose, double c,
+                  double s, double front_m, double half_width) {
+  const Vec2 origin(pose.x, pose.y);
+  double near_along = 0.0;  // the obstacle's extent in the ego frame: along [near, ...]
+  double lo_across = 0.0;   // and across [lo, hi]
+  double hi_across = 0.0;
+  if (obs.half[o].x() >= 0.0) {  // rectangle: centre ± its exact extents
+    const Vec2 rel = obs.centre[o] - origin;
+    const Vec2& a = obs.axis[o];
+    const double ca = std::abs(a.x() * c + a.y() * s);
+    const double sa = std::abs(-a.x() * s + a.y() * c);
+    const double along = rel.x() * c + rel.y() * s;
+    const double across = -rel.x() * s + rel.y() * c;
+    const double ext_across = sa * obs.half[o].x() + ca * obs.half[o].y();
+    near_along = along - (ca * obs.half[o].x() + sa * obs.half[o].y());
+    lo_across = across - ext_across;
+    hi_across = across + ext_across;
+  } else {  // general polygon: project its vertices
+    near_along = std::numeric_limits<double>::infinity();
+    lo_across = std::numeric_limits<double>::infinity();
+    hi_across = -std::numeric_limits<double>::infinity();
+    for (std::uint32_t k = obs.begin[o]; k < obs.begin[o + 1]; ++k) {
+      const Vec2 rel = obs.vertices[k] - origin;
+      near_along = std::min(near_along, rel.x() * c + rel.y() * s);
+      const double across = -rel.x() * s + rel.y() * c;
+      lo_across = std::min(lo_across, across);
+      hi_across = std::max(hi_across, across);
+    }
+  }
+  const double corridor = half_width + 0.3;
+  if (near_along <= front_m - 0.5 || hi_across < -corridor || lo_across > corridor) {
+    return kFarClearance;  // behind the front bumper, or beside the ego's path
+  }
+  return near_along - front_m;
+}
+
 double squared(double x) {
   return x * x;
 }
@@ -118,9 +171,7 @@ Evaluation TrajectoryEvaluator::evaluate(std::span<const Control> controls, Work
   const double tol = 1.0 + kLimitSlack;
   for (int i = first_free; i < n && (!early_exit || ev.violation == Violation::kNone); ++i) {
     const StepKinematics& k = kin[static_cast<std::size_t>(i)];
-    const double t_end = (i + 1) * dt;
-    const double envelope =
-        std::max(sc.speed_limit_mps, sc.start_speed_mps - lim.max_decel_mps2 * t_end);
+    const double envelope = sc.speed_envelope_mps[static_cast<std::size_t>(i)];
     if (!lim.allow_reverse && k.speed_mps < -1e-9) {
       violate(Violation::kReverse, i);
     } else if (std::abs(k.speed_mps) > envelope * (1.0 + opt.speed_tolerance) + 1e-6) {
@@ -149,10 +200,16 @@ Evaluation TrajectoryEvaluator::evaluate(std::span<const Control> controls, Work
   const double r = cc.radius_m;
   const double front_m = sc.shape.length_m - sc.shape.rear_overhang_m;
   const double centre_m = sc.shape.centre_offset_m();
+  const double half_width = 0.5 * sc.shape.width_m;
   const double ego_radius = std::hypot(0.5 * sc.shape.length_m, 0.5 * sc.shape.width_m);
+  // Farthest reach of the circle cover from the ego centre: |offset − centre| + r.
+  double cover_reach = 0.0;
+  for (int j = 0; j < cc.count; ++j) {
+    cover_reach =
+        std::max(cover_reach, std::abs(cc.offsets_m[static_cast<std::size_t>(j)] - centre_m) + r);
+  }
   const CostShape& shp = opt.shape;
-  const double v_scale_max = std::max(sc.speed_limit_mps, sc.start_speed_mps) * 1.1;
-  const double clearance_range = shp.clearance_base_m + shp.clearance_time_gap_s * v_scale_max;
+  const double clearance_range = sc.interaction_range_m;
   const bool has_area = !sc.area.empty();
   const bool has_ref = sc.reference.points.size() >= 2;
   int hint = -1;
@@ -194,13 +251,33 @@ Evaluation TrajectoryEvaluator::evaluate(std::span<const Control> controls, Work
     const StepObstacles& obs = sc.steps[static_cast<std::size_t>(p)];
     const Vec2 ego_centre(pose.x + c * centre_m, pose.y + s * centre_m);
     double step_gap = kFarClearance;
-    for (int o = 0; o < obs.size(); ++o) {
-      const double reach = ego_radius + obs.radius[static_cast<std::size_t>(o)] + clearance_range;
-      if ((obs.centre[static_cast<std::size_t>(o)] - ego_centre).squaredNorm() > reach * reach) {
+    double follow_gap = kFarClearance;
+    for (const std::uint32_t o : obs.near(ego_centre)) {
+      const auto oi = static_cast<std::size_t>(o);
+      const double reach = ego_radius + obs.radius[oi] + clearance_range;
+      if ((obs.centre[oi] - ego_centre).squaredNorm() > reach * reach) {
         continue;
       }
-      const std::uint32_t b = obs.begin[static_cast<std::size_t>(o)];
-      const std::uint32_t e = obs.begin[static_cast<std::size_t>(o) + 1];
+      follow_gap = std::min(follow_gap, leader_gap(obs, oi, pose, c, s, front_m, half_width));
+      if (obs.half[oi].x() >= 0.0) {
+        // Rectangle: only the smallest gap matters, so skip it when even the most favourable
+        // circle (distance from the ego centre minus the cover's reach) cannot beat the best.
+        const double lower =
+            box_signed_distance(obs.centre[oi], obs.axis[oi], obs.half[oi], ego_centre) -
+            cover_reach;
+        if (lower >= step_gap) {
+          continue;
+        }
+        for (int j = 0; j < cc.count; ++j) {
+          step_gap =
+              std::min(step_gap, box_signed_distance(obs.centre[oi], obs.axis[oi], obs.half[oi],
+                                                     centres[static_cast<std::size_t>(j)]) -
+                                     r);
+        }
+        continue;
+      }
+      const std::uint32_t b = obs.begin[oi];
+      const std::uint32_t e = obs.begin[oi + 1];
       for (int j = 0; j < cc.count; ++j) {
         step_gap = std::min(
             step_gap,
@@ -211,11 +288,14 @@ Evaluation TrajectoryEvaluator::evaluate(std::span<const Control> controls, Work
       violate(Violation::kCollision, p);
     }
     min_gap = std::min(min_gap, step_gap);
+    // Clearance (safe distance grows with speed) and, for a road user ahead in the ego's path,
+    // the following distance (time headway); the larger penalty counts.
     const double safe = shp.clearance_base_m + shp.clearance_time_gap_s * v;
-    obstacle_cost += squared(std::max(0.0, 1.0 - (step_gap - opt.safety_margin_m) / safe));
+    const double follow = shp.following_base_m + shp.following_time_gap_s * v;
+    obstacle_cost += std::max(squared(std::max(0.0, 1.0 - (step_gap - opt.safety_margin_m) / safe)),
+                              squared(std::max(0.0, 1.0 - follow_gap / follow)));
 
     // Reference line: orientation, lateral bias, halting.
-    const Control& ctl = controls[static_cast<std::size_t>(p) - 1];
     double v_target = sc.desired_speed_mps;
     if (has_ref) {
       const ReferencePath::Projection pr =
@@ -233,8 +313,7 @@ Evaluation TrajectoryEvaluator::evaluate(std::span<const Control> controls, Work
         v_target = std::min(v_target, v_stop);
       }
     }
-    velocity_cost +=
-        squared((std::abs(trajectory::arc_length(ctl)) / dt - v_target) / shp.speed_scale_mps);
+    velocity_cost += squared((v - v_target) / shp.speed_scale_mps);
   }
   ev.min_clearance_m = min_gap;
   if (early_exit && ev.violation != Violation::kNone) {

@@ -90,6 +90,8 @@ void Options::validate() const {
   require_positive("shape.area_comfort", shape.area_comfort_m);
   require_non_negative("shape.clearance_base", shape.clearance_base_m);
   require_non_negative("shape.clearance_time_gap", shape.clearance_time_gap_s);
+  require_positive("shape.following_base", shape.following_base_m);
+  require_non_negative("shape.following_time_gap", shape.following_time_gap_s);
   if (shape.clearance_base_m + shape.clearance_time_gap_s <= 0.0) {
     fail("shape.clearance_base", "clearance base and time gap must not both be 0",
          shape.clearance_base_m);

@@ -131,7 +131,6 @@ void Sampler::generate(const SampleSpec& spec, Rng& rng, std::span<Control> out)
   const double front_m = sc.shape.length_m - sc.shape.rear_overhang_m;
   int hint = -1;
   for (std::size_t i = nf; i < out.size(); ++i) {
-    const double t_end = static_cast<double>(i + 1) * dt;
     // Longitudinal: first-order speed tracking, limited in acceleration and jerk.
     double v_goal = std::min(spec.target_speed_mps, sc.speed_limit_mps);
     ReferencePath::Projection pr;
@@ -146,14 +145,14 @@ void Sampler::generate(const SampleSpec& spec, Rng& rng, std::span<Control> out)
     }
     double a_des =
         (v_goal - v) / spec.time_constant_s + spec.accel_noise_mps2 * uniform(rng, -1.0, 1.0);
+    if (v > sc.speed_limit_mps) {
+      a_des = -lim.max_decel_mps2;  // above a (lowered) limit: brake as the envelope demands
+    }
     a_des = std::clamp(a_des, -kUse * lim.max_decel_mps2, kUse * lim.max_accel_mps2);
     const double da = kUse * lim.max_jerk_mps3 * dt;
     double a_new = std::clamp(a_des, a - da, a + da);
     a_new = std::clamp(a_new, -kUse * lim.max_decel_mps2, kUse * lim.max_accel_mps2);
     double v_new = v + a_new * dt;
-    const double envelope =
-        std::max(sc.speed_limit_mps, sc.start_speed_mps - lim.max_decel_mps2 * t_end);
-    v_new = std::min(v_new, envelope);
     if (!lim.allow_reverse) {
       v_new = std::max(v_new, 0.0);
     }

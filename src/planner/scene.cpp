@@ -23,15 +23,55 @@ ReferencePath make_reference(const world::ReferenceLine& line) {
   return ref;
 }
 
-/// Farthest any ego circle can get from the start within the horizon, plus the clearance range:
-/// obstacles beyond it can neither collide nor cost anything and are left out of the scene.
+/// See Scene::speed_envelope_mps.
+std::vector<double> speed_envelope(const Scene& scene) {
+  const double dt = scene.dt_s;
+  const world::VehicleLimits& lim = scene.limits;
+  const auto n = static_cast<std::size_t>(scene.controls);
+  // State after the frozen controls (or the prefix): speed and acceleration of the last step.
+  double v = trajectory::arc_length(scene.prefix.last) / dt;
+  double a = (v - trajectory::arc_length(scene.prefix.before_last) / dt) / dt;
+  std::vector<double> env(n, 0.0);
+  std::vector<trajectory::StepKinematics> kin(scene.frozen.size());
+  if (!scene.frozen.empty()) {
+    trajectory::derive_kinematics(scene.prefix, scene.frozen, dt, scene.shape.wheelbase_m, kin);
+    v = kin.back().speed_mps;
+    a = kin.back().accel_mps2;
+  }
+  const double decel = 0.9 * lim.max_decel_mps2;
+  const double da = 0.9 * lim.max_jerk_mps3 * dt;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i < scene.frozen.size()) {
+      env[i] = std::max(scene.speed_limit_mps, std::abs(kin[i].speed_mps));
+      continue;
+    }
+    a = std::max(-decel, a - da);  // from the current acceleration down, at the jerk limit
+    v = std::max(0.0, v + a * dt);
+    env[i] = std::max(scene.speed_limit_mps, v);
+  }
+  return env;
+}
+
+/// Speed (m/s) that bounds every trajectory's speed in this scene, with headroom.
+double max_speed(const Scene& scene) {
+  return std::max(scene.speed_limit_mps, scene.start_speed_mps) * 1.1;
+}
+
+/// Farthest an obstacle can be from the ego's centre and still matter (m): the safe distance of
+/// the clearance term, or the following distance to a road user ahead, at the highest speed.
+double interaction_range(const Scene& scene, const Options& options) {
+  const double v = max_speed(scene);
+  const CostShape& sh = options.shape;
+  return std::max(sh.clearance_base_m + sh.clearance_time_gap_s * v,
+                  sh.following_base_m + sh.following_time_gap_s * v + 0.5 * scene.shape.length_m);
+}
+
+/// Farthest any ego circle can get from the start within the horizon, plus the interaction
+/// range: obstacles beyond it can neither collide nor cost anything and are left out.
 double reach_m(const Scene& scene, const Options& options) {
-  const double v_max =
-      std::max(scene.speed_limit_mps, scene.start_speed_mps) * (1.0 + options.speed_tolerance);
   const double horizon_s = scene.controls * scene.dt_s;
-  const double clearance =
-      options.shape.clearance_base_m + options.shape.clearance_time_gap_s * v_max;
-  return v_max * horizon_s + scene.shape.length_m + clearance + options.safety_margin_m + 1.0;
+  return max_speed(scene) * horizon_s + scene.shape.length_m + scene.interaction_range_m +
+         options.safety_margin_m + 1.0;
 }
 
 void add_polygon(StepObstacles& step, const geometry::Polygon& world_poly, int obstacle) {
@@ -49,6 +89,64 @@ void add_polygon(StepObstacles& step, const geometry::Polygon& world_poly, int o
   step.centre.push_back(centre);
   step.radius.push_back(radius);
   step.obstacle.push_back(obstacle);
+  // A rectangle: 4 vertices, diagonals bisect each other, adjacent edges perpendicular.
+  const auto& v = world_poly.vertices;
+  Vec2 axis(1.0, 0.0);
+  Vec2 half(-1.0, -1.0);
+  if (v.size() == 4) {
+    const Vec2 e0 = v[1] - v[0];
+    const Vec2 e1 = v[2] - v[1];
+    const double l0 = e0.norm();
+    const double l1 = e1.norm();
+    const double scale = std::max(l0, l1);
+    if (l0 > 1e-9 && l1 > 1e-9 && ((v[0] + v[2]) - (v[1] + v[3])).norm() <= 1e-9 * scale &&
+        std::abs(e0.dot(e1)) <= 1e-9 * l0 * l1) {
+      axis = e0 / l0;
+      half = Vec2(0.5 * l0, 0.5 * l1);
+      step.centre.back() = 0.5 * (v[0] + v[2]);
+    }
+  }
+  step.axis.push_back(axis);
+  step.half.push_back(half);
+}
+
+/// Fills the step's culling grid over the square origin ± reach.
+void build_grid(StepObstacles& step, const Vec2& origin, double reach, double cull) {
+  step.grid_origin = origin - Vec2(reach, reach);
+  step.grid_nx = std::max(1, static_cast<int>(std::ceil(2.0 * reach / step.grid_cell_m)));
+  step.grid_ny = step.grid_nx;
+  const auto cells =
+      static_cast<std::size_t>(step.grid_nx) * static_cast<std::size_t>(step.grid_ny);
+  std::vector<std::uint32_t> count(cells + 1, 0);
+  // Two passes (count, then fill) over the cells each inflated circle's box touches.
+  auto for_cells = [&](int o, auto&& fn) {
+    const double r = step.radius[static_cast<std::size_t>(o)] + cull;
+    const Vec2 c = step.centre[static_cast<std::size_t>(o)] - step.grid_origin;
+    const int x0 = std::max(0, static_cast<int>(std::floor((c.x() - r) / step.grid_cell_m)));
+    const int y0 = std::max(0, static_cast<int>(std::floor((c.y() - r) / step.grid_cell_m)));
+    const int x1 =
+        std::min(step.grid_nx - 1, static_cast<int>(std::floor((c.x() + r) / step.grid_cell_m)));
+    const int y1 =
+        std::min(step.grid_ny - 1, static_cast<int>(std::floor((c.y() + r) / step.grid_cell_m)));
+    for (int y = y0; y <= y1; ++y) {
+      for (int x = x0; x <= x1; ++x) {
+        fn(static_cast<std::size_t>(y) * static_cast<std::size_t>(step.grid_nx) +
+           static_cast<std::size_t>(x));
+      }
+    }
+  };
+  for (int o = 0; o < step.size(); ++o) {
+    for_cells(o, [&](std::size_t c) { ++count[c + 1]; });
+  }
+  for (std::size_t c = 0; c < cells; ++c) {
+    count[c + 1] += count[c];
+  }
+  step.cell_start = count;
+  step.cell_items.assign(count[cells], 0);
+  for (int o = 0; o < step.size(); ++o) {
+    for_cells(o,
+              [&](std::size_t c) { step.cell_items[count[c]++] = static_cast<std::uint32_t>(o); });
+  }
 }
 
 }  // namespace
@@ -73,6 +171,7 @@ Scene build_scene(const world::Snapshot& snapshot, const Options& options,
   scene.start_speed_mps = std::abs(snapshot.ego.speed_mps);
   scene.lateral_bias_m = snapshot.mode.lateral_bias_m;
   scene.reference = make_reference(snapshot.area.reference);
+  scene.speed_envelope_mps = speed_envelope(scene);
 
   if (snapshot.mode.stop_line) {
     scene.stop_s_m = snapshot.mode.stop_line->s_m;
@@ -97,6 +196,7 @@ Scene build_scene(const world::Snapshot& snapshot, const Options& options,
   }
 
   // Obstacles in world coordinates at every pose time, those out of reach left out.
+  scene.interaction_range_m = interaction_range(scene, options);
   const double reach = reach_m(scene, options);
   const Vec2 origin = start.position();
   scene.steps.assign(static_cast<std::size_t>(scene.controls) + 1, StepObstacles{});
@@ -118,8 +218,11 @@ Scene build_scene(const world::Snapshot& snapshot, const Options& options,
       add_polygon(scene.steps[k], at_step[k], static_cast<int>(o));
     }
   }
+  scene.cull_radius_m = std::hypot(0.5 * scene.shape.length_m, 0.5 * scene.shape.width_m) +
+                        scene.interaction_range_m + options.safety_margin_m;
   for (StepObstacles& step : scene.steps) {
     step.begin.push_back(static_cast<std::uint32_t>(step.vertices.size()));
+    build_grid(step, origin, reach, scene.cull_radius_m);
   }
   return scene;
 }

@@ -211,6 +211,55 @@ TEST(PlannerBehaviour, WarmStartCarriesParticlesAndCountsThem) {
   EXPECT_LE(warm.total_cost, cold.total_cost * 1.5 + 1e-3);
 }
 
+TEST(PlannerBehaviour, SlowsDownToALowerSpeedLimitWithinTheLimits) {
+  // The ego enters a 22.2 m/s road at 27.8 m/s: the limit must be reached by braking, not at
+  // once; every cycle finds a valid plan and the speed converges to the limit.
+  world::Snapshot s = straight_road(-20.0, 800.0, -1.75, 1.75, 27.8, 22.22);
+  s.mode.speed_limit_mps = 22.22;
+  ClosedLoop loop(s, Options{}, 0.1);
+  for (int c = 0; c < 60; ++c) {
+    const auto& plan = loop.step();
+    ASSERT_EQ(plan.status, PlanStatus::kOptimised) << "cycle " << c;
+  }
+  EXPECT_LE(loop.snapshot().ego.speed_mps, 22.22 * 1.02 + 1e-6);
+  EXPECT_GE(loop.snapshot().ego.speed_mps, 20.0);
+}
+
+TEST(PlannerBehaviour, FollowsASlowerLeaderAtATimeHeadway) {
+  // Single lane, a leader 30 m ahead at 8 m/s, the ego wants 14 m/s: it must close in and then
+  // follow at about the following distance 2 m + 1.2 s · v, never tailgating.
+  world::Snapshot s = straight_road(-20.0, 1000.0, -1.75, 1.75, 10.0, 14.0);
+  const double leader_v = 8.0;
+  auto leader_at = [&](double t) {
+    world::Obstacle o;
+    o.id = "leader";
+    o.shape = geometry::oriented_box({0.0, 0.0, 0.0}, 4.5, 1.8);
+    o.speed_mps = leader_v;
+    for (int k = 0; k <= 26; ++k) {
+      o.predicted.push_back({35.0 + leader_v * (t + 0.3 * k), 0.0, 0.0});
+    }
+    return o;
+  };
+  s.obstacles = {leader_at(0.0)};
+  ClosedLoop loop(s, Options{}, 0.1);
+  const double front = s.ego.shape.length_m - s.ego.shape.rear_overhang_m;
+  double min_headway = 1e9;
+  for (int c = 0; c < 300; ++c) {
+    const auto& plan = loop.step();
+    ASSERT_EQ(plan.status, PlanStatus::kOptimised) << "cycle " << c;
+    const double t = loop.snapshot().time_s;
+    loop.snapshot().obstacles = {leader_at(t)};
+    const double gap = 35.0 + leader_v * t - 2.25 - (loop.snapshot().ego.pose.x + front);
+    ASSERT_GT(gap, 1.0) << "cycle " << c;
+    if (c > 150) {
+      min_headway = std::min(min_headway, gap / std::max(loop.snapshot().ego.speed_mps, 0.1));
+    }
+  }
+  EXPECT_NEAR(loop.snapshot().ego.speed_mps, leader_v, 0.5) << "settled behind the leader";
+  EXPECT_GT(min_headway, 0.8) << "s";
+  EXPECT_LT(min_headway, 2.5) << "s: it closes in rather than hanging back";
+}
+
 TEST(PlannerBehaviour, MostParticlesStayValidOnAFreeRoad) {
   // Paper §Evaluation: in straight driving most particles are valid after the optimisation.
   const world::Snapshot s = straight_road(-20.0, 300.0, -1.75, 1.75, 8.0, 10.0);

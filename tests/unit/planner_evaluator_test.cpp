@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "planner_test_scenes.hpp"
 #include "swarmdrive/planner/evaluator.hpp"
@@ -185,6 +186,39 @@ TEST(Sampler, SamplesRespectInternalLimits) {
     valid += e.violation == Violation::kNone ? 1 : 0;
   }
   EXPECT_GT(valid, 120) << "most samples on an empty road are valid";
+}
+
+}  // namespace
+}  // namespace swarmdrive::test
+
+namespace swarmdrive::test {
+namespace {
+
+TEST(Evaluator, RectangleFastPathMatchesGeneralPolygon) {
+  // The same rotated car, once as a rectangle (closed-form distance) and once with an extra
+  // vertex on one edge (general polygon loop): identical clearances and costs.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> y(2.4, 4.0);
+  std::uniform_real_distribution<double> yaw(-0.6, 0.6);
+  for (int k = 0; k < 20; ++k) {
+    world::Snapshot s = straight_road(-20, 400, -8, 8, 8, 8);
+    world::Obstacle box = parked_car("car", 35.0, y(rng), yaw(rng));
+    world::Obstacle poly = box;
+    const Vec2 a = poly.shape.vertices[0];
+    const Vec2 b = poly.shape.vertices[1];
+    poly.shape.vertices.insert(poly.shape.vertices.begin() + 1, 0.5 * (a + b));
+    s.obstacles = {box};
+    Fixture f(s, 8.0);
+    ASSERT_GE(f.scene.steps[1].half[0].x(), 0.0) << "detected as a rectangle";
+    s.obstacles = {poly};
+    Fixture g(s, 8.0);
+    ASSERT_LT(g.scene.steps[1].half[0].x(), 0.0) << "general polygon";
+    const auto e1 = f.eval(constant(8.0), false);
+    const auto e2 = g.eval(constant(8.0), false);
+    EXPECT_EQ(e1.violation, e2.violation);
+    EXPECT_NEAR(e1.min_clearance_m, e2.min_clearance_m, 1e-9);
+    EXPECT_NEAR(cost(e1, CostTerm::kObstacle), cost(e2, CostTerm::kObstacle), 1e-9);
+  }
 }
 
 }  // namespace

@@ -14,8 +14,12 @@ struct CostShape {
   double area_comfort_m = 0.8;        ///< driving-area term grows inside this distance to the edge
   double clearance_base_m = 1.0;      ///< obstacle term: safe distance d_safe = base + gap·v
   double clearance_time_gap_s = 0.4;  ///< (the paper: safe distance grows with speed)
-  double lateral_scale_m = 1.0;       ///< lateral-bias term: ((d − bias) / this)²
-  double halting_decel_mps2 = 2.0;    ///< comfortable deceleration of the halting profile
+  /// Following: a road user ahead in the ego's path must stay this far from the front bumper
+  /// plus following_time_gap_s · v (m, s), the usual time headway of car following.
+  double following_base_m = 2.0;
+  double following_time_gap_s = 1.2;
+  double lateral_scale_m = 1.0;          ///< lateral-bias term: ((d − bias) / this)²
+  double halting_decel_mps2 = 2.0;       ///< comfortable deceleration of the halting profile
   double halting_speed_scale_mps = 2.0;  ///< halting term: (max(0, v − v_stop(s)) / this)²
 };
 

@@ -3,6 +3,7 @@
 /// read concurrently by every worker): obstacle polygons in world coordinates for every pose time,
 /// the driving area as a DistanceGrid, the reference line with arc lengths, the start, prefix and
 /// frozen controls.
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -23,7 +24,32 @@ struct StepObstacles {
   std::vector<Vec2> centre;          ///< bounding-circle centre per polygon
   std::vector<double> radius;        ///< bounding-circle radius per polygon (m)
   std::vector<int> obstacle;         ///< index into Snapshot::obstacles
+  /// Rectangles (the usual vehicle footprint) get an exact closed-form distance: unit axis
+  /// (cos, sin) of their length direction and half extents (m); half.x() < 0 marks a general
+  /// polygon that uses the vertex loop.
+  std::vector<Vec2> axis;
+  std::vector<Vec2> half;
   int size() const { return static_cast<int>(centre.size()); }
+
+  /// Culling grid: cell c lists the obstacles whose bounding circle, inflated by the scene's
+  /// cull radius, overlaps the cell, so a pose looks only at obstacles that can matter to it.
+  Vec2 grid_origin{0.0, 0.0};
+  double grid_cell_m = 8.0;
+  int grid_nx = 0;
+  int grid_ny = 0;
+  std::vector<std::uint32_t> cell_start;  ///< CSR offsets, size nx·ny + 1
+  std::vector<std::uint32_t> cell_items;  ///< obstacle (polygon) indices
+  /// Obstacles near p (empty outside the grid).
+  std::span<const std::uint32_t> near(const Vec2& p) const {
+    const int cx = static_cast<int>(std::floor((p.x() - grid_origin.x()) / grid_cell_m));
+    const int cy = static_cast<int>(std::floor((p.y() - grid_origin.y()) / grid_cell_m));
+    if (cx < 0 || cy < 0 || cx >= grid_nx || cy >= grid_ny) {
+      return {};
+    }
+    const auto c = static_cast<std::size_t>(cy) * static_cast<std::size_t>(grid_nx) +
+                   static_cast<std::size_t>(cx);
+    return {cell_items.data() + cell_start[c], cell_items.data() + cell_start[c + 1]};
+  }
 };
 
 /// Reference line with arc lengths, for projections (s along, d lateral, lane yaw).
@@ -56,6 +82,10 @@ struct Scene {
   double speed_limit_mps = 13.9;
   double desired_speed_mps = 13.9;
   double start_speed_mps = 0.0;
+  /// Upper speed bound per control (m/s): the speed limit, or while above it the speed of braking
+  /// from the state after the frozen part at 90 % of the deceleration and jerk limits — a lowered
+  /// limit must be reached at least that fast, not instantly.
+  std::vector<double> speed_envelope_mps;
   double lateral_bias_m = 0.0;
   std::optional<double> stop_s_m;   ///< active stop line (arc length on the reference path)
   bool stop_line_enforced = false;  ///< the ego can still stop before it: hard constraint
@@ -63,6 +93,11 @@ struct Scene {
   /// relative to the snapshot, and obstacles are predicted for that time.
   double time_offset_s = 0.0;
   std::vector<StepObstacles> steps;  ///< controls + 1 entries: obstacles at pose i's time
+  /// Obstacles farther than this from the ego's centre (beyond their bounding radius) can neither
+  /// collide nor cost anything: ego bounding radius + the largest safe distance d_safe (m).
+  double cull_radius_m = 0.0;
+  /// Largest safe or following distance at the scene's highest speed (m).
+  double interaction_range_m = 0.0;
   geometry::DistanceGrid area;
   ReferencePath reference;
   const Options* options = nullptr;
