@@ -73,6 +73,14 @@ target_include_directories(swarmdrive_sumo PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(swarmdrive_sumo PUBLIC swarmdrive_core swarmdrive_lane_union SUMO::libsumocpp
                       PRIVATE swarmdrive_warnings)
 set_target_properties(swarmdrive_sumo PROPERTIES LINKER_LANGUAGE CXX)
+# Drop-in replacement for swarmdrive_sumo (same sources, same symbols: link one or the other) whose
+# Bridge talks TraCI to a SUMO process via libtraci, so Bridge::Options::gui can start sumo-gui.
+add_library(swarmdrive_sumo_traci STATIC ${_sumo_srcs})
+target_include_directories(swarmdrive_sumo_traci PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_compile_definitions(swarmdrive_sumo_traci PRIVATE SWARMDRIVE_USE_LIBTRACI)
+target_link_libraries(swarmdrive_sumo_traci PUBLIC swarmdrive_core swarmdrive_lane_union
+                      SUMO::libtracicpp PRIVATE swarmdrive_warnings)
+set_target_properties(swarmdrive_sumo_traci PROPERTIES LINKER_LANGUAGE CXX)
 
 swarmdrive_module(sim DEPS swarmdrive_sumo nlohmann_json::nlohmann_json Boost::program_options)
 

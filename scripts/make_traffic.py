@@ -27,10 +27,11 @@ SCEN_DIR = os.path.join(ROOT, "scenarios")
 # --------------------------------------------------------------------------------------------------------
 # Vehicle types
 # --------------------------------------------------------------------------------------------------------
-# ego_type: speedFactor 3 so that SUMO's lane speed limit never caps the speed the planner commands;
-# maxSpeed (= ego.desired_speed) is then the only cap when SUMO drives the ego itself (plain-SUMO runs).
+# ego_type: speedFactor 1, so that in plain-SUMO runs the ego keeps the speed limits like any car (and
+# departs at the lane's speed); swarmdrive's takeover raises the factor itself (sumo::Bridge::take_over)
+# so that SUMO never caps the speed the planner commands. maxSpeed = ego.desired_speed.
 EGO_VTYPE = ('<vType id="ego_type" vClass="passenger" length="4.50" width="1.80" minGap="2.00" '
-             'accel="2.6" decel="4.5" emergencyDecel="9.0" sigma="0" tau="1.0" speedFactor="3" speedDev="0" '
+             'accel="2.6" decel="4.5" emergencyDecel="9.0" sigma="0" tau="1.0" speedFactor="1" speedDev="0" '
              'maxSpeed="{vmax}" carFollowModel="Krauss" latAlignment="center" color="1,0,0" guiShape="passenger"/>')
 # Parked cars: vClass custom1 (the only class allowed on the suburban_main parking lanes); they never move.
 # latAlignment="arbitrary" keeps the lateral offset they were inserted with.

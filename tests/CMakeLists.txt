@@ -13,6 +13,7 @@ function(swarmdrive_unit_tests module)
   target_link_libraries(test_${module} PRIVATE ${T_DEPS} GTest::gtest GTest::gtest_main swarmdrive_warnings)
   target_compile_definitions(test_${module} PRIVATE
     SWARMDRIVE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    SWARMDRIVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SWARMDRIVE_BINARY="$<TARGET_FILE:swarmdrive>")
   gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endfunction()
@@ -24,6 +25,8 @@ swarmdrive_unit_tests(trajectory DEPS swarmdrive_trajectory)
 swarmdrive_unit_tests(world DEPS swarmdrive_world)
 swarmdrive_unit_tests(planner DEPS swarmdrive_planner)
 swarmdrive_unit_tests(cli DEPS swarmdrive_core)
+swarmdrive_unit_tests(sumo DEPS swarmdrive_sumo)
+swarmdrive_unit_tests(sim DEPS swarmdrive_sim)
 if(TARGET test_cli)
   add_dependencies(test_cli swarmdrive)
 endif()

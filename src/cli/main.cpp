@@ -14,13 +14,21 @@
 #include <string>
 #include <vector>
 
-#include "options_binding.hpp"
+#include "run_command.hpp"
 #include "swarmdrive/common/error.hpp"
 #include "swarmdrive/planner/plan_json.hpp"
 #include "swarmdrive/planner/planner.hpp"
+#include "swarmdrive/sim/options_binding.hpp"
 #include "swarmdrive/world/snapshot_json.hpp"
 
 namespace swarmdrive::cli {
+
+using sim::add_planner_options;
+using sim::load_planner_config;
+using sim::parse_option_value;
+using sim::to_input_error;
+using sim::validate_options;
+
 namespace {
 
 namespace po = boost::program_options;
@@ -32,10 +40,13 @@ constexpr int kExitInternal = 3;  ///< internal error or simulation failure
 constexpr const char* kUsage =
     "usage: swarmdrive --help | --version\n"
     "       swarmdrive plan SNAPSHOT.json [--planner.<key> VALUE ...] [--threads N] [--seed N]\n"
-    "                       [--repeat N] [--out PLAN.json] [--swarms] [--config FILE.ini]\n";
+    "                       [--repeat N] [--out PLAN.json] [--swarms] [--config FILE.ini]\n"
+    "       swarmdrive run SCENARIO.ini|FILE.sumocfg [options]   (swarmdrive run --help)\n";
 
 constexpr const char* kCommands =
     "commands:\n"
+    "  run     co-simulate a scenario with SUMO; writes cycles.csv and summary.json to the run\n"
+    "          folder (docs/outputs.md); exit 0 completed, 1 safety violation, 3 failure\n"
     "  plan    plan one cycle for a snapshot (docs/snapshot.md); prints\n"
     "          {\"plan\", \"timing_ms\", \"threads\", \"seed\"} as one JSON line on stdout\n"
     "\n"
@@ -213,8 +224,9 @@ int run(const std::vector<std::string>& args) {
     return kExitOk;
   }
   if (command == "plan") return run_plan({args.begin() + 1, args.end()});
+  if (command == "run") return run_scenario_command({args.begin() + 1, args.end()});
   if (command.rfind('-', 0) == 0) throw InputError(command + ": unknown option");
-  throw InputError(command + ": unknown command (expected plan)");
+  throw InputError(command + ": unknown command (expected run or plan)");
 }
 
 void print_error(const std::string& message) {

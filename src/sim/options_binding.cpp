@@ -1,10 +1,7 @@
-// planner::Options <-> "planner.<name>" program options (src/cli/options_binding.hpp).
-//
-// Compiled as part of swarmdrive_sim (src/sim/scenario.cpp includes this file with the macro
-// below defined), so that the scenario loader and the executable share one binding; in the
-// executable's own build of this file the body is empty (no duplicate symbols).
-#ifdef SWARMDRIVE_OPTIONS_BINDING_IMPL
-#include "options_binding.hpp"
+// planner::Options <-> "planner.<name>" program options
+// (include/swarmdrive/sim/options_binding.hpp). Part of swarmdrive_sim: the scenario loader and the
+// executable share this one binding.
+#include "swarmdrive/sim/options_binding.hpp"
 
 #include <array>
 #include <cerrno>
@@ -18,7 +15,7 @@
 #include <system_error>
 #include <type_traits>
 
-namespace swarmdrive::cli {
+namespace swarmdrive::sim {
 namespace po = boost::program_options;
 
 namespace {
@@ -91,6 +88,10 @@ void for_each_field(planner::Options& o, F&& f) {
     "obstacle term: safe distance = clearance_base + clearance_time_gap * v (m)");
   f("shape.clearance_time_gap", o.shape.clearance_time_gap_s,
     "obstacle term: growth of the safe distance with speed (s)");
+  f("shape.following_base", o.shape.following_base_m,
+    "obstacle term: gap kept to a road user ahead in the ego's path at standstill (m)");
+  f("shape.following_time_gap", o.shape.following_time_gap_s,
+    "obstacle term: time headway to a road user ahead, added to the standstill gap (s)");
   f("shape.lateral_scale", o.shape.lateral_scale_m, "lateral-bias term: ((d - bias) / this)^2 (m)");
   f("shape.halting_decel", o.shape.halting_decel_mps2,
     "comfortable deceleration of the halting profile (m/s^2)");
@@ -271,6 +272,4 @@ planner::Options load_planner_config(const std::string& path, const planner::Opt
   return parse_planner_config(in, path, base, other_sections_allowed);
 }
 
-}  // namespace swarmdrive::cli
-
-#endif  // SWARMDRIVE_OPTIONS_BINDING_IMPL
+}  // namespace swarmdrive::sim

@@ -10,7 +10,7 @@
 #include "swarmdrive/common/error.hpp"
 #include "swarmdrive/planner/options.hpp"
 
-namespace swarmdrive::cli {
+namespace swarmdrive::sim {
 
 /// One planner key: its name ("planner.particles"), default as text and one-line description.
 struct OptionInfo {
@@ -56,4 +56,4 @@ planner::Options load_planner_config(const std::string& path, const planner::Opt
 /// (source may be empty, e.g. for the command line).
 InputError to_input_error(const boost::program_options::error& e, const std::string& source);
 
-}  // namespace swarmdrive::cli
+}  // namespace swarmdrive::sim

@@ -1,0 +1,72 @@
+#pragma once
+/// sim::Recorder: cycles.csv (one row per cycle, flushed as it goes) and summary.json in the run
+/// folder. Columns: docs/outputs.md.
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "swarmdrive/planner/plan.hpp"
+
+namespace swarmdrive::sim {
+
+/// One row of cycles.csv.
+struct CycleRecord {
+  double time_s = 0.0;
+  double x = 0.0, y = 0.0, yaw_rad = 0.0;  ///< ego rear axle
+  double speed_mps = 0.0, accel_mps2 = 0.0, jerk_mps3 = 0.0, yaw_rate_radps = 0.0;
+  const planner::Plan* plan = nullptr;  ///< costs, valid particles, iterations, timing
+  double min_clearance_m = 0.0;         ///< exact footprint distance to the nearest road user
+  std::string stop_line;                ///< "" or the active stop line's reason
+  int obstacles = 0;
+};
+
+struct Summary {
+  std::string scenario;
+  long seed = 0;
+  std::string outcome;  ///< completed, collision, left_driving_area, ego_lost, ...
+  bool goal_reached = false;
+  double sim_time_s = 0.0;
+  double distance_m = 0.0;
+  double mean_speed_mps = 0.0;
+  int collisions = 0;
+  double min_clearance_m = 0.0;
+  double max_abs_accel_mps2 = 0.0;
+  double rms_jerk_mps3 = 0.0;
+  std::vector<double> plan_ms;  ///< per cycle, for mean/p50/p95/p99/max
+  int cycles = 0;
+  int fallback_cycles = 0;
+  double wall_s = 0.0;  ///< for the real-time factor
+  std::string swarmdrive_version;
+  std::string sumo_version;
+  std::string message;  ///< why the run ended (for failures)
+};
+
+class Recorder {
+ public:
+  /// Creates `dir` (with parents) if needed, opens <dir>/cycles.csv (truncating it) and writes the
+  /// header. Throws InputError naming the path if it cannot be created or written.
+  explicit Recorder(const std::string& dir);
+  /// Appends and flushes one row. Plan columns are empty when row.plan is null. Throws
+  /// SimulationError if the write fails (e.g. disk full).
+  void record(const CycleRecord& row);
+  /// Writes <dir>/summary.json (atomically: <dir>/summary.json.tmp + rename). Throws
+  /// SimulationError if it cannot be written.
+  void write_summary(const Summary& summary) const;
+  const std::string& dir() const { return dir_; }
+  const std::string& csv_path() const { return csv_path_; }  ///< <dir>/cycles.csv
+
+ private:
+  std::string dir_;
+  std::string csv_path_;
+  std::ofstream csv_;
+};
+
+/// The header of cycles.csv, in column order (docs/outputs.md).
+std::vector<std::string> cycle_columns();
+
+/// p-th percentile (0..100) of values (linear interpolation between the closest ranks, i.e.
+/// rank p/100·(n − 1) of the sorted values); 0 for an empty list. NaN values are ignored; p
+/// outside [0, 100] or NaN throws std::invalid_argument.
+double percentile(std::vector<double> values, double p);
+
+}  // namespace swarmdrive::sim

@@ -1,0 +1,104 @@
+#pragma once
+/// sumo::Bridge: the one place that talks to SUMO (libsumo in process, or libtraci to a
+/// sumo-gui process when built as swarmdrive_sumo_traci). Converts SUMO's conventions (position
+/// = front bumper, angle in degrees from north, clockwise) to ours and every TraCIException into
+/// swarmdrive::SimulationError with context. One Bridge per process (libsumo allows one
+/// simulation).
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "swarmdrive/sumo/types.hpp"
+
+namespace swarmdrive::sumo {
+
+/// SUMO angle (deg, 0 = north, clockwise) → yaw (rad, 0 = east, counter-clockwise).
+double yaw_from_sumo_angle(double angle_deg);
+/// yaw (rad) → SUMO angle (deg) in [0, 360).
+double sumo_angle_from_yaw(double yaw_rad);
+
+class Bridge {
+ public:
+  struct Options {
+    /// Full SUMO command line after the binary, e.g. {"-c", "x.sumocfg"} or {"-n", net, "-r",
+    /// routes, ...}. The bridge adds nothing on its own.
+    std::vector<std::string> args;
+    bool gui = false;  ///< start sumo-gui (libtraci build only; libsumo build: error)
+  };
+
+  /// Starts SUMO. Throws swarmdrive::SimulationError (SUMO's message + the command line) if it
+  /// fails, or swarmdrive::InputError for files that do not exist.
+  explicit Bridge(const Options& options);
+  ~Bridge();  ///< closes SUMO
+  Bridge(const Bridge&) = delete;
+  Bridge& operator=(const Bridge&) = delete;
+
+  static std::string sumo_version();
+
+  // --- Time
+  double time_s() const;
+  double step_length_s() const;
+  void step();                        ///< one SUMO step
+  int min_expected_vehicles() const;  ///< Simulation::getMinExpectedNumber
+
+  // --- Vehicles
+  /// Listed by SUMO (Vehicle::getIDList). An ego moved off every lane stays listed, with
+  /// vehicle(id).lane_id == "" (docs/sumo_bridge.md).
+  bool has_vehicle(const std::string& id) const;
+  /// Vehicle::getIDList: vehicles in the network (not: not yet departed, teleporting, arrived).
+  std::vector<std::string> vehicle_ids() const;
+  std::vector<std::string> arrived_ids() const;   ///< arrived during the last step
+  std::vector<std::string> teleport_ids() const;  ///< started teleporting in the last step
+  VehicleInfo vehicle(const std::string& id) const;
+  /// Subscribes to vehicles and persons within radius_m of `ego` (one context subscription per
+  /// domain, on the ego; replaces a previous one). Call once the ego has departed.
+  void subscribe_neighbours(const std::string& ego, double radius_m);
+  /// Results of that subscription for the current step (the ego itself excluded).
+  std::vector<VehicleInfo> neighbours(const std::string& ego) const;
+  std::vector<CollisionInfo> collisions() const;  ///< SUMO's own collision list of the step
+
+  // --- Network (lane geometry is static: cached after the first query)
+  const LaneInfo& lane(const std::string& lane_id) const;
+  std::vector<std::string> edge_lanes(const std::string& edge_id) const;  ///< rightmost first
+  /// Links leaving a lane with their current signal states.
+  std::vector<LinkInfo> links(const std::string& lane_id) const;
+  /// Vehicles approaching a junction-internal lane's foes: ids and distances of vehicles on the
+  /// lanes that conflict with `internal_lane` within `range_m` (Lane::getFoes + positions).
+  /// Foes = Lane::getInternalFoes(internal_lane) (every geometric conflict, with or without
+  /// priority) minus links from the same incoming lane. Per foe: vehicles on the foe internal
+  /// lane(s) (distance 0, in the junction) and on its incoming lane (distance = lane length −
+  /// front-bumper lane position, i.e. to the stop line). Only the one incoming lane is searched.
+  /// Sorted by distance (m); every vehicle, the ego included if it is there.
+  std::vector<std::pair<std::string, double>> foes_approaching(const std::string& internal_lane,
+                                                               double range_m) const;
+  /// Polygons whose type is in `types` (none when `types` is empty).
+  std::vector<ShapeInfo> shapes(const std::vector<std::string>& types) const;
+  /// The value of a SUMO option of the running simulation, e.g. option("lateral-resolution").
+  std::string option(const std::string& name) const;
+
+  // --- The ego
+  static constexpr double kTakeOverSpeedFactor = 3.0;    ///< take_over: speed factor (-)
+  static constexpr double kTakeOverMaxSpeedMps = 100.0;  ///< take_over: vehicle max speed (m/s)
+  /// Takes the vehicle over: SUMO's speed and lane-change control off (speed mode 0, lane change
+  /// mode 0), its speed factor raised so SUMO does not clip the speed derived from the moves.
+  void take_over(const std::string& ego);
+  /// Places the ego exactly (Vehicle::moveToXY) with its front-bumper pose; keep_route as in
+  /// SUMO (3: keep the route, 2: may leave it). Also sets its speed for SUMO's followers.
+  /// The pose is applied by the next step(); SUMO then reports the speed |Δp|/Δt (take_over
+  /// lifts its caps). speed_mps (m/s) is the speed at `front`: the next move_ego hands it to
+  /// SUMO (Vehicle::setPreviousSpeed) while followers still see this pose, exactly as for a SUMO
+  /// car (docs/sumo_bridge.md).
+  void move_ego(const std::string& ego, const Pose2& front, double speed_mps, int keep_route,
+                const std::string& edge_hint = "", int lane_hint = -1);
+  /// Re-inserts the ego onto `lane_id` at `pos_m` (Vehicle::moveTo), e.g. when its footprint
+  /// starts to overlap a neighbour lane so SUMO's sublane model sees it there.
+  void move_ego_to_lane(const std::string& ego, const std::string& lane_id, double pos_m);
+  void set_route(const std::string& ego, const std::vector<std::string>& edges);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace swarmdrive::sumo

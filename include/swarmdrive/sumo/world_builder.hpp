@@ -1,0 +1,80 @@
+#pragma once
+/// sumo::WorldBuilder: SUMO state → world::Snapshot (obstacles with predictions, driving area as
+/// the CGAL union of the route's lane polygons, reference line, driving mode from the maneuver
+/// layer). Holds per-run state (e.g. stop-sign phases).
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "swarmdrive/sumo/bridge.hpp"
+#include "swarmdrive/world/snapshot.hpp"
+
+namespace swarmdrive::sumo {
+
+struct WorldOptions {
+  double neighbour_radius_m = 120.0;  ///< context subscription radius around the ego
+  double area_behind_m = 15.0;        ///< driving area reaches this far behind the ego
+  double area_ahead_min_m = 60.0;     ///< ... and at least this far ahead (more at speed)
+  int prediction_steps = 25;          ///< predicted poses per obstacle (the planner's poses)
+  double prediction_dt_s = 0.3;       ///< their spacing (the planner's Δt)
+  double desired_speed_mps = 13.9;    ///< scenario's wish, capped by the lane's limit
+  bool allow_passing = true;          ///< a blocked ego lane may open the adjacent lane
+  bool allow_opposite_lane = true;    ///< ... including the opposite-direction lane
+  double stop_gap_s = 4.0;            ///< stop sign / yield: go when no foe is nearer in time
+  std::vector<std::string> static_shape_types;  ///< SUMO polygon types that are obstacles
+};
+
+/// What the co-simulation tracks of the ego between cycles.
+struct EgoTrack {
+  std::string id;
+  Pose2 rear_axle;  ///< current rear-axle pose
+  double speed_mps = 0.0;
+  double accel_mps2 = 0.0;
+  double yaw_rate_radps = 0.0;
+  std::vector<Pose2> past_poses;  ///< at −k·past_dt_s, oldest first
+  double past_dt_s = 0.3;
+  geometry::VehicleShape shape;
+  world::VehicleLimits limits;
+};
+
+class WorldBuilder {
+ public:
+  WorldBuilder(Bridge& bridge, const WorldOptions& options);
+  ~WorldBuilder();
+  WorldBuilder(const WorldBuilder&) = delete;
+  WorldBuilder& operator=(const WorldBuilder&) = delete;
+
+  /// The snapshot of the current SUMO step. On the first call it subscribes to the ego's
+  /// neighbours (neighbour_radius_m) and takes the ego's route from SUMO; afterwards it keeps
+  /// that route (SUMO may replace it when moveToXY maps the ego onto the opposite lane) unless
+  /// SUMO reports a new route to the same goal. Throws swarmdrive::SimulationError if the ego is
+  /// not in the network.
+  world::Snapshot build(const EgoTrack& ego);
+  /// The ego's route edges from its current position on (what the area follows).
+  std::vector<std::string> route_ahead(const std::string& ego) const;
+
+  /// The opposite-direction lane next to `lane_id` (the innermost lane of the reverse edge), ""
+  /// if none: the net file's <neigh> pairing (--opposites.guess), else an edge named as the
+  /// reverse ("eb1"/"wb1", "east"/"west", "A_B"/"B_A", "x_in"/"x_out") whose innermost lane runs
+  /// alongside in the other direction. libsumo 1.15 has no Lane/Edge getOpposite. Cached.
+  std::string opposite_lane(const std::string& lane_id) const;
+
+  /// What the last build() did and how long it took (wall clock).
+  struct Stats {
+    double total_ms = 0.0;
+    double obstacles_ms = 0.0;  ///< neighbours + predictions
+    double area_ms = 0.0;       ///< lane strips + union (≈ 0 when cached)
+    bool area_cached = false;   ///< the union of the previous cycle was reused
+    int area_lanes = 0;         ///< lane pieces in the area
+    bool passing = false;       ///< a passing lane was added
+    std::string ego_lane;       ///< the ego's target lane
+  };
+  const Stats& last_stats() const { return stats_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;  ///< route tracking, caches, maneuver layer (stop signs)
+  Stats stats_;
+};
+
+}  // namespace swarmdrive::sumo

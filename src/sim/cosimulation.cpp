@@ -1,0 +1,265 @@
+#include "swarmdrive/sim/cosimulation.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "swarmdrive/common/error.hpp"
+#include "swarmdrive/geometry/footprint.hpp"
+#include "swarmdrive/planner/plan_json.hpp"
+#include "swarmdrive/planner/planner.hpp"
+#include "swarmdrive/sim/ego_motion.hpp"
+#include "swarmdrive/sim/safety_monitor.hpp"
+#include "swarmdrive/sumo/bridge.hpp"
+#include "swarmdrive/sumo/world_builder.hpp"
+#include "swarmdrive/world/snapshot_json.hpp"
+
+#ifndef SWARMDRIVE_VERSION
+#define SWARMDRIVE_VERSION "0.1.0"
+#endif
+
+namespace swarmdrive::sim {
+namespace {
+
+namespace fs = std::filesystem;
+using geometry::Pose2;
+using Clock = std::chrono::steady_clock;
+
+std::atomic<int> g_signal{0};
+extern "C" void on_signal(int sig) {
+  g_signal.store(sig);
+}
+
+/// Installs SIGINT/SIGTERM handlers for the run and restores the old ones afterwards, so an
+/// interrupted run still flushes and closes its outputs (outcome "interrupted").
+class SignalGuard {
+ public:
+  SignalGuard() {
+    g_signal.store(0);
+    old_int_ = std::signal(SIGINT, on_signal);
+    old_term_ = std::signal(SIGTERM, on_signal);
+  }
+  ~SignalGuard() {
+    std::signal(SIGINT, old_int_);
+    std::signal(SIGTERM, old_term_);
+  }
+  SignalGuard(const SignalGuard&) = delete;
+  SignalGuard& operator=(const SignalGuard&) = delete;
+
+ private:
+  void (*old_int_)(int) = SIG_DFL;
+  void (*old_term_)(int) = SIG_DFL;
+};
+
+void prepare_out_dir(const RunOptions& options) {
+  const fs::path dir(options.out_dir);
+  std::error_code ec;
+  if (fs::exists(dir / "summary.json", ec) || fs::exists(dir / "cycles.csv", ec)) {
+    if (!options.overwrite) {
+      throw InputError(options.out_dir + ": run folder exists (use --overwrite to replace it)");
+    }
+    for (const char* f :
+         {"summary.json", "cycles.csv", "tripinfo.xml", "collisions.xml", "sumo.log", "fcd.xml"}) {
+      fs::remove(dir / f, ec);
+    }
+    fs::remove_all(dir / "snapshots", ec);
+  }
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) {
+    throw InputError(options.out_dir + ": cannot create the run folder (" + ec.message() + ")");
+  }
+}
+
+/// The ego's executed motion and the statistics of the summary.
+struct Stats {
+  double distance_m = 0.0;
+  double max_abs_accel = 0.0;
+  double sum_jerk2 = 0.0;
+  int samples = 0;
+  double driven_s = 0.0;
+};
+
+/// Writes <out>/snapshots/cycle_NNNNNN.json: the snapshot and the plan with both swarms, for
+/// replaying (`swarmdrive plan`) and the scene plots.
+void write_cycle_dump(const std::string& out_dir, int cycle, const world::Snapshot& snapshot,
+                      const planner::Plan& plan) {
+  const fs::path dir = fs::path(out_dir) / "snapshots";
+  fs::create_directories(dir);
+  char name[32];
+  std::snprintf(name, sizeof name, "cycle_%06d.json", cycle);
+  nlohmann::json j = {{"cycle", cycle},
+                      {"snapshot", world::to_json(snapshot)},
+                      {"plan", planner::plan_to_json(plan, true)}};
+  std::ofstream out(dir / name);
+  out << j.dump() << '\n';
+  if (!out) {
+    throw InputError((dir / name).string() + ": cannot write the cycle dump");
+  }
+}
+
+/// The ego's front bumper is on the goal edge and at least 20 m into it (or past its middle on
+/// a short edge).
+bool goal_reached(const sumo::Bridge& bridge, const sumo::VehicleInfo& ego,
+                  const std::string& goal_edge) {
+  if (ego.lane_id.empty()) {
+    return false;
+  }
+  const sumo::LaneInfo& lane = bridge.lane(ego.lane_id);
+  return lane.edge_id == goal_edge && ego.lane_pos_m >= std::min(20.0, 0.5 * lane.length_m);
+}
+
+}  // namespace
+
+Summary run_cosimulation(const Scenario& scenario, const RunOptions& options) {
+  const Clock::time_point wall0 = Clock::now();
+  prepare_out_dir(options);
+  Recorder recorder(options.out_dir);
+  Summary summary;
+  summary.scenario = scenario.name;
+  summary.seed = scenario.seed;
+  summary.swarmdrive_version = SWARMDRIVE_VERSION;
+  summary.sumo_version = sumo::Bridge::sumo_version();
+  summary.outcome = "completed";
+  SignalGuard signals;
+  Stats stats;
+  SafetyMonitor monitor;
+
+  auto finish = [&](const std::string& outcome, const std::string& message) {
+    summary.outcome = outcome;
+    summary.message = message;
+    summary.collisions = monitor.collisions();
+    summary.min_clearance_m =
+        monitor.min_clearance_m() >= kNoClearance_m ? -1.0 : monitor.min_clearance_m();
+    summary.distance_m = stats.distance_m;
+    summary.mean_speed_mps = stats.driven_s > 0.0 ? stats.distance_m / stats.driven_s : 0.0;
+    summary.max_abs_accel_mps2 = stats.max_abs_accel;
+    summary.rms_jerk_mps3 = stats.samples > 0 ? std::sqrt(stats.sum_jerk2 / stats.samples) : 0.0;
+    summary.wall_s = std::chrono::duration<double>(Clock::now() - wall0).count();
+    recorder.write_summary(summary);
+    return summary;
+  };
+
+  std::vector<std::string> args = scenario.sumo_args(options.out_dir);
+  if (options.fcd) {
+    args.insert(args.end(), {"--fcd-output", (fs::path(options.out_dir) / "fcd.xml").string()});
+  }
+  sumo::Bridge::Options bridge_options;
+  bridge_options.args = args;
+  bridge_options.gui = options.gui;
+  sumo::Bridge bridge(bridge_options);
+
+  planner::Planner planner(scenario.planner);
+  const planner::Options& popt = planner.options();
+  sumo::WorldOptions world_options;
+  world_options.prediction_steps = popt.controls();
+  world_options.prediction_dt_s = popt.dt_s;
+  world_options.desired_speed_mps = scenario.desired_speed_mps;
+  sumo::WorldBuilder world(bridge, world_options);
+
+  // --- Wait for the ego to depart.
+  const std::string& ego_id = scenario.ego_id;
+  while (!bridge.has_vehicle(ego_id)) {
+    if (bridge.time_s() >= scenario.duration_s) {
+      throw InputError(scenario.file + ": ego.id '" + ego_id + "' did not depart within the " +
+                       std::to_string(scenario.duration_s) + " s of the run");
+    }
+    if (bridge.min_expected_vehicles() == 0 && bridge.time_s() > 0.0) {
+      throw InputError(scenario.file + ": ego.id '" + ego_id +
+                       "' is not in the route files (no such vehicle will depart)");
+    }
+    bridge.step();
+  }
+  const sumo::VehicleInfo first = bridge.vehicle(ego_id);
+  EgoMotion ego(first, popt.dt_s, bridge.step_length_s(), bridge.time_s());
+  bridge.take_over(ego_id);
+  bridge.subscribe_neighbours(ego_id, world_options.neighbour_radius_m);
+  summary.goal_reached = false;
+
+  // --- The loop: snapshot → plan → move → step → check → record.
+  int cycle = 0;
+  const double step = bridge.step_length_s();
+  world::Snapshot snapshot;
+  while (bridge.time_s() < scenario.duration_s - 1e-9) {
+    if (g_signal.load() != 0) {
+      return finish("interrupted", "signal " + std::to_string(g_signal.load()));
+    }
+    if (!bridge.has_vehicle(ego_id)) {
+      return finish("ego_lost",
+                    "the ego left the simulation at t = " + std::to_string(bridge.time_s()) + " s");
+    }
+    snapshot = world.build(ego.track());
+    const planner::Plan plan =
+        planner.plan(snapshot, options.snapshot_every > 0 && cycle % options.snapshot_every == 0);
+    if (options.snapshot_every > 0 && cycle % options.snapshot_every == 0) {
+      write_cycle_dump(options.out_dir, cycle, snapshot, plan);
+    }
+    summary.plan_ms.push_back(plan.wall_ms);
+    summary.fallback_cycles += plan.status == planner::PlanStatus::kFallback ? 1 : 0;
+
+    // Follow the plan to the next step and hand the pose to SUMO.
+    const EgoMotion::Step moved = ego.advance(plan, bridge.time_s() + step);
+    bridge.move_ego(ego_id, moved.front, moved.speed_mps, 3);
+    bridge.step();
+    ++cycle;
+
+    stats.distance_m += moved.distance_m;
+    stats.driven_s += step;
+    stats.max_abs_accel = std::max(stats.max_abs_accel, std::abs(moved.accel_mps2));
+    stats.sum_jerk2 += moved.jerk_mps3 * moved.jerk_mps3;
+    ++stats.samples;
+
+    // Independent safety check at the new time: exact footprints against every neighbour.
+    std::vector<std::pair<std::string, world::Polygon>> others;
+    for (const sumo::VehicleInfo& v : bridge.neighbours(ego_id)) {
+      others.emplace_back(v.id, footprint_of(v));
+    }
+    const world::Polygon ego_poly = ego.footprint();
+    const auto events = monitor.check(bridge.time_s(), ego_poly, others, snapshot.area.rings);
+    const double clearance = monitor.step_min_clearance_m();
+
+    CycleRecord row;
+    row.time_s = bridge.time_s();
+    row.x = ego.pose().x;
+    row.y = ego.pose().y;
+    row.yaw_rad = ego.pose().yaw_rad;
+    row.speed_mps = moved.speed_mps;
+    row.accel_mps2 = moved.accel_mps2;
+    row.jerk_mps3 = moved.jerk_mps3;
+    row.yaw_rate_radps = moved.yaw_rate_radps;
+    row.plan = &plan;
+    row.min_clearance_m = clearance >= kNoClearance_m ? -1.0 : clearance;
+    row.stop_line = snapshot.mode.stop_line ? snapshot.mode.stop_line->reason : std::string();
+    row.obstacles = static_cast<int>(snapshot.obstacles.size());
+    recorder.record(row);
+    summary.cycles = cycle;
+    summary.sim_time_s = bridge.time_s();
+
+    if (!events.empty() && options.stop_on_violation) {
+      return finish(events.front().kind,
+                    "stopped on violation at t = " + std::to_string(events.front().time_s) + " s");
+    }
+    if (!scenario.goal_edge.empty() && bridge.has_vehicle(ego_id)) {
+      const sumo::VehicleInfo v = bridge.vehicle(ego_id);
+      if (goal_reached(bridge, v, scenario.goal_edge)) {
+        summary.goal_reached = true;
+        break;
+      }
+    }
+  }
+  std::string outcome = "completed";
+  for (const SafetyEvent& e : monitor.events()) {
+    outcome = e.kind;  // collision or left_driving_area
+    if (e.kind == "collision") {
+      break;
+    }
+  }
+  return finish(outcome, summary.goal_reached ? "goal reached" : "duration reached");
+}
+
+}  // namespace swarmdrive::sim

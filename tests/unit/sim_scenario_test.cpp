@@ -1,0 +1,490 @@
+// sim::load_scenario and Scenario::sumo_args: the shipped scenarios, every error rule of
+// docs/scenarios.md ("Loading a scenario") and a real `sumo` started with the arguments.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "swarmdrive/common/error.hpp"
+#include "swarmdrive/sim/scenario.hpp"
+
+namespace {
+
+using swarmdrive::InputError;
+using swarmdrive::sim::load_scenario;
+using swarmdrive::sim::Scenario;
+namespace fs = std::filesystem;
+using Overrides = std::vector<std::pair<std::string, std::string>>;
+
+const fs::path kSource = SWARMDRIVE_SOURCE_DIR;
+const fs::path kScenarios = kSource / "scenarios";
+const std::vector<std::string> kShipped = {"suburban_main", "side_street_junction", "multilane",
+                                           "urban_grid"};
+
+/// A scratch directory removed at the end of the test.
+class TempDir {
+ public:
+  TempDir()
+      : path_(fs::temp_directory_path() /
+              ("swarmdrive_sim_" + std::to_string(std::random_device{}()))) {
+    fs::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  std::string file(const std::string& name, const std::string& content) const {
+    const fs::path p = path_ / name;
+    fs::create_directories(p.parent_path());
+    std::ofstream(p, std::ios::binary) << content;
+    return p.string();
+  }
+  std::string path(const std::string& name = "") const {
+    return name.empty() ? path_.string() : (path_ / name).string();
+  }
+
+ private:
+  fs::path path_;
+};
+
+std::string read_file(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+/// suburban_main.ini with absolute paths, so that a copy works from any directory.
+std::string suburban_ini() {
+  std::string ini = read_file(kScenarios / "suburban_main.ini");
+  const std::string dir = kScenarios.string() + "/";
+  ini = std::regex_replace(ini, std::regex(R"(net = \.\./)"), "net = " + dir + "../");
+  ini = std::regex_replace(ini, std::regex(R"(routes = )"), "routes = " + dir);
+  return ini;
+}
+
+/// `ini` with the first line "key = ..." replaced by `line` ("" deletes it).
+std::string with_line(const std::string& ini, const std::string& key, const std::string& line) {
+  return std::regex_replace(ini, std::regex("(^|\n)" + key + " = [^\n]*"), "$1" + line,
+                            std::regex_constants::format_first_only);
+}
+
+/// The InputError message of load_scenario (fails the test if it does not throw one).
+std::string error_of(const std::string& path, const Overrides& overrides = {}) {
+  try {
+    load_scenario(path, overrides);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no InputError for " << path;
+  return {};
+}
+
+std::string error_of_ini(const TempDir& dir, const std::string& ini,
+                         const Overrides& overrides = {}) {
+  return error_of(dir.file("bad.ini", ini), overrides);
+}
+
+#define EXPECT_CONTAINS(text, part) EXPECT_NE((text).find(part), std::string::npos) << (text)
+
+/// Runs `sumo args...` and returns its exit code; stdout + stderr go to `output_file`.
+int run_sumo(const std::vector<std::string>& args, const std::string& output_file) {
+  setenv("SUMO_HOME", "/usr/share/sumo", /*overwrite=*/0);  // schema validation needs it
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::FILE* out = std::freopen(output_file.c_str(), "w", stdout);
+    if (out == nullptr || dup2(fileno(stdout), STDERR_FILENO) < 0) _exit(126);
+    std::vector<char*> argv;
+    argv.push_back(const_cast<char*>("sumo"));
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execvp("sumo", argv.data());
+    _exit(127);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+/// The value after `option` in args ("" if absent).
+std::string arg_value(const std::vector<std::string>& args, const std::string& option) {
+  const auto it = std::find(args.begin(), args.end(), option);
+  return it != args.end() && it + 1 != args.end() ? *(it + 1) : std::string();
+}
+
+/// args with the value of --end replaced (SUMO rejects an option given twice).
+std::vector<std::string> with_end(std::vector<std::string> args, const std::string& end) {
+  const auto it = std::find(args.begin(), args.end(), "--end");
+  EXPECT_TRUE(it != args.end() && it + 1 != args.end());
+  if (it != args.end() && it + 1 != args.end()) *(it + 1) = end;
+  return args;
+}
+
+// --- The shipped scenarios ---------------------------------------------------------------
+
+TEST(Scenario, LoadsEveryShippedScenario) {
+  for (const std::string& name : kShipped) {
+    SCOPED_TRACE(name);
+    const Scenario s = load_scenario((kScenarios / (name + ".ini")).string());
+    EXPECT_EQ(s.name, name);
+    EXPECT_TRUE(s.sumocfg.empty());
+    EXPECT_TRUE(fs::path(s.net).is_absolute());
+    EXPECT_TRUE(fs::is_regular_file(s.net)) << s.net;
+    EXPECT_EQ(fs::path(s.net).filename(), name + ".net.xml");
+    ASSERT_EQ(s.routes.size(), 2u);
+    EXPECT_EQ(fs::path(s.routes[0]), (kScenarios / (name + ".rou.xml")).lexically_normal());
+    EXPECT_TRUE(s.additional.empty());
+    EXPECT_EQ(s.step_length_s, 0.05);
+    EXPECT_EQ(s.seed, 1);
+    EXPECT_EQ(s.ego_id, "ego");
+    EXPECT_FALSE(s.goal_edge.empty());
+    EXPECT_GT(s.desired_speed_mps, 0.0);
+    EXPECT_GT(s.density, 0.0);
+    EXPECT_NE(s.traffic_routes.find("{density}"), std::string::npos);
+    // The density is formatted like the file names: 600, not 600.000000.
+    std::ostringstream file;
+    file << name << '.' << s.density << ".rou.xml";
+    EXPECT_EQ(fs::path(s.routes[1]).filename(), file.str());
+    EXPECT_EQ(s.lateral_resolution_m, name == "side_street_junction" ? 0.0 : 0.8);
+    EXPECT_EQ(s.planner.particles, swarmdrive::planner::Options{}.particles);
+  }
+  const Scenario s = load_scenario((kScenarios / "suburban_main.ini").string());
+  EXPECT_EQ(s.duration_s, 70.0);
+  EXPECT_EQ(s.goal_edge, "eb3");
+  EXPECT_EQ(s.desired_speed_mps, 13.9);
+  EXPECT_EQ(s.density, 600.0);
+}
+
+TEST(Scenario, SumoArgsOfEveryShippedScenarioStartSumo) {
+  for (const std::string& name : kShipped) {
+    SCOPED_TRACE(name);
+    TempDir out;
+    const Scenario s = load_scenario((kScenarios / (name + ".ini")).string());
+    const std::vector<std::string> args = s.sumo_args(out.path());
+    const std::string console = out.path("console.txt");
+    ASSERT_EQ(run_sumo(with_end(args, "1"), console), 0) << read_file(console);
+    EXPECT_TRUE(fs::exists(out.path("collisions.xml")));
+    EXPECT_TRUE(fs::exists(out.path("tripinfo.xml")));
+    const std::string log = read_file(out.path("sumo.log"));
+    EXPECT_CONTAINS(log, "Simulation ended at time: 1");
+    EXPECT_EQ(log.find("Error"), std::string::npos) << log;
+  }
+}
+
+TEST(Scenario, SumoArgsOfTheShippedSumocfgStartSumo) {
+  TempDir out;
+  const Scenario s = load_scenario((kScenarios / "multilane.sumocfg").string());
+  const std::string console = out.path("console.txt");
+  ASSERT_EQ(run_sumo(with_end(s.sumo_args(out.path()), "1"), console), 0) << read_file(console);
+  EXPECT_CONTAINS(read_file(out.path("sumo.log")), "Simulation ended at time: 1");
+}
+
+TEST(Scenario, SumoArgsContent) {
+  const Scenario s = load_scenario((kScenarios / "suburban_main.ini").string());
+  const std::vector<std::string> a = s.sumo_args("/tmp/run");
+  EXPECT_EQ(arg_value(a, "-n"), s.net);
+  EXPECT_EQ(arg_value(a, "-r"), s.routes[0] + "," + s.routes[1]);
+  EXPECT_EQ(std::find(a.begin(), a.end(), "-a"), a.end());
+  EXPECT_EQ(std::find(a.begin(), a.end(), "-c"), a.end());
+  EXPECT_EQ(arg_value(a, "--step-length"), "0.05");
+  EXPECT_EQ(arg_value(a, "--seed"), "1");
+  EXPECT_EQ(arg_value(a, "--begin"), "0");
+  EXPECT_EQ(arg_value(a, "--end"), "70");
+  EXPECT_EQ(arg_value(a, "--lateral-resolution"), "0.8");
+  EXPECT_EQ(arg_value(a, "--collision.check-junctions"), "true");
+  EXPECT_EQ(arg_value(a, "--collision.action"), "warn");
+  EXPECT_EQ(arg_value(a, "--collision-output"), "/tmp/run/collisions.xml");
+  EXPECT_EQ(arg_value(a, "--tripinfo-output"), "/tmp/run/tripinfo.xml");
+  EXPECT_EQ(arg_value(a, "--time-to-teleport"), "-1");
+  EXPECT_EQ(arg_value(a, "--no-step-log"), "true");
+  EXPECT_EQ(arg_value(a, "--duration-log.disable"), "true");
+  EXPECT_EQ(arg_value(a, "--log"), "/tmp/run/sumo.log");
+  EXPECT_EQ(std::find(a.begin(), a.end(), "--no-warnings"), a.end());
+
+  // No sublanes: the option is left out.
+  const Scenario j = load_scenario((kScenarios / "side_street_junction.ini").string());
+  const std::vector<std::string> b = j.sumo_args("/tmp/run");
+  EXPECT_EQ(std::find(b.begin(), b.end(), "--lateral-resolution"), b.end());
+  EXPECT_EQ(arg_value(b, "--end"), "60");
+}
+
+TEST(Scenario, AdditionalFilesArePassed) {
+  TempDir dir;
+  dir.file("extra.add.xml", "<additional/>");
+  dir.file("two.add.xml", "<additional/>");
+  const std::string ini = with_line(suburban_ini(), "routes",
+                                    "routes = " + (kScenarios / "suburban_main.rou.xml").string() +
+                                        "\nadditional = extra.add.xml, two.add.xml");
+  const Scenario s = load_scenario(dir.file("a.ini", ini));
+  ASSERT_EQ(s.additional.size(), 2u);
+  EXPECT_EQ(s.additional[0], dir.path("extra.add.xml"));
+  const std::vector<std::string> a = s.sumo_args("/tmp/run");
+  EXPECT_EQ(arg_value(a, "-a"), dir.path("extra.add.xml") + "," + dir.path("two.add.xml"));
+}
+
+// --- Overrides ----------------------------------------------------------------------------
+
+TEST(Scenario, DensityOverrideSelectsTheTrafficFile) {
+  const std::string ini = (kScenarios / "suburban_main.ini").string();
+  const Scenario s = load_scenario(ini, {{"traffic.density", "300"}});
+  EXPECT_EQ(s.density, 300.0);
+  EXPECT_EQ(fs::path(s.routes.back()).filename(), "suburban_main.300.rou.xml");
+  EXPECT_EQ(fs::path(load_scenario(ini, {{"traffic.density", "0"}}).routes.back()).filename(),
+            "suburban_main.0.rou.xml");
+  // 900.0 is formatted as 900.
+  EXPECT_EQ(fs::path(load_scenario(ini, {{"traffic.density", "900.0"}}).routes.back()).filename(),
+            "suburban_main.900.rou.xml");
+  // A density without a generated file: names the key, the resolved path and the density.
+  const std::string e = error_of(ini, {{"traffic.density", "650"}});
+  EXPECT_CONTAINS(e, "traffic.routes");
+  EXPECT_CONTAINS(e, (kScenarios / "traffic" / "suburban_main.650.rou.xml").string());
+  EXPECT_CONTAINS(e, "traffic.density = 650");
+}
+
+TEST(Scenario, OverridesTakePrecedenceAndAreChecked) {
+  TempDir dir;
+  const std::string ini = dir.file("a.ini", suburban_ini() + "particles = 30\niterations = 20\n");
+  const Scenario base = load_scenario(ini);
+  EXPECT_EQ(base.planner.particles, 30);
+  EXPECT_EQ(base.planner.pso.max_iterations, 20);
+
+  const Scenario s = load_scenario(ini, {{"planner.particles", "80"},
+                                         {"sim.duration", "12.5"},
+                                         {"sim.seed", "7"},
+                                         {"ego.desired_speed", "10"},
+                                         {"planner.weight.obstacle", "3"}});
+  EXPECT_EQ(s.planner.particles, 80);
+  EXPECT_EQ(s.planner.pso.max_iterations, 20);  // from the file
+  EXPECT_EQ(s.duration_s, 12.5);
+  EXPECT_EQ(s.seed, 7);
+  EXPECT_EQ(s.desired_speed_mps, 10.0);
+  EXPECT_EQ(s.planner.weights[static_cast<std::size_t>(swarmdrive::planner::CostTerm::kObstacle)],
+            3.0);
+
+  std::string e = error_of(ini, {{"planner.particles", "many"}});
+  EXPECT_EQ(e, "command line: planner.particles: expected an integer, got 'many'");
+  e = error_of(ini, {{"sim.nett", "x"}});
+  EXPECT_EQ(e, "command line: unknown key 'sim.nett'");
+  e = error_of(ini, {{"sim.duration", "-1"}});
+  EXPECT_EQ(e, "command line: sim.duration: must be > 0 s, got -1");
+  e = error_of(ini, {{"planner.particles", "1"}});
+  EXPECT_EQ(e, "command line: planner.particles: must be in [2, 100000], got 1");
+  e = error_of(ini, {{"sim.seed", "1"}, {"sim.seed", "2"}});
+  EXPECT_CONTAINS(e, "sim.seed");
+  EXPECT_CONTAINS(e, "more than once");
+}
+
+TEST(Scenario, OverriddenPathsAreRelativeToTheWorkingDirectory) {
+  TempDir dir;
+  const std::string ini = dir.file("sub/a.ini", suburban_ini());
+  const fs::path cwd = fs::current_path();
+  fs::current_path(kScenarios);
+  const Scenario s = load_scenario(ini, {{"sim.routes", "suburban_main.rou.xml"}});
+  fs::current_path(cwd);
+  EXPECT_EQ(s.routes.front(), (kScenarios / "suburban_main.rou.xml").string());
+}
+
+// --- Paths -------------------------------------------------------------------------------
+
+TEST(Scenario, PathsAreRelativeToTheIniFile) {
+  TempDir dir;
+  dir.file("nets/x.net.xml", "<net/>");
+  dir.file("s/x.rou.xml", "<routes/>");
+  dir.file("s/traffic/x.25.rou.xml", "<routes/>");
+  const std::string ini =
+      dir.file("s/x.ini",
+               "[sim]\nnet = ../nets/x.net.xml\nroutes = x.rou.xml\n"
+               "step_length = 0.1\nduration = 10\nseed = 3\n"
+               "[ego]\nid = me\ngoal_edge = e\ndesired_speed = 5\n"
+               "[traffic]\ndensity = 25\nroutes = traffic/x.{density}.rou.xml\n");
+  const fs::path cwd = fs::current_path();
+  fs::current_path(fs::temp_directory_path());
+  const Scenario s = load_scenario(fs::relative(ini).string());
+  fs::current_path(cwd);
+  EXPECT_EQ(s.name, "x");
+  EXPECT_EQ(s.file, ini);
+  EXPECT_EQ(s.net, dir.path("nets/x.net.xml"));
+  ASSERT_EQ(s.routes.size(), 2u);
+  EXPECT_EQ(s.routes[0], dir.path("s/x.rou.xml"));
+  EXPECT_EQ(s.routes[1], dir.path("s/traffic/x.25.rou.xml"));
+  EXPECT_EQ(s.traffic_routes, dir.path("s/traffic/x.{density}.rou.xml"));
+  EXPECT_EQ(s.lateral_resolution_m, 0.0);  // optional, default 0
+  EXPECT_EQ(s.ego_id, "me");
+  EXPECT_EQ(s.step_length_s, 0.1);
+}
+
+TEST(Scenario, MissingFilesNameTheKeyAndTheResolvedPath) {
+  TempDir dir;
+  std::string e = error_of_ini(dir, with_line(suburban_ini(), "net", "net = nope/x.net.xml"));
+  EXPECT_EQ(e, dir.path("bad.ini") + ": sim.net: file not found: " + dir.path("nope/x.net.xml"));
+  e = error_of_ini(dir, with_line(suburban_ini(), "routes",
+                                  "routes = " + (kScenarios / "suburban_main.rou.xml").string() +
+                                      ",missing.rou.xml"));
+  EXPECT_EQ(e,
+            dir.path("bad.ini") + ": sim.routes: file not found: " + dir.path("missing.rou.xml"));
+  e = error_of_ini(dir, suburban_ini() + "[sim]\nadditional = gone.add.xml\n");
+  EXPECT_CONTAINS(e, "sim.additional: file not found: " + dir.path("gone.add.xml"));
+  e = error_of((kScenarios / "nope.ini").string());
+  EXPECT_CONTAINS(e, "nope.ini: cannot open file");
+}
+
+// --- File errors ---------------------------------------------------------------------------
+
+TEST(Scenario, UnknownKeysAndSections) {
+  TempDir dir;
+  const std::string bad = dir.path("bad.ini");
+  EXPECT_EQ(error_of_ini(dir, with_line(suburban_ini(), "net", "nett = x")),
+            bad + ": unknown key 'sim.nett'");
+  EXPECT_EQ(error_of_ini(dir, suburban_ini() + "particls = 3\n"),
+            bad + ": unknown key 'planner.particls'");
+  EXPECT_EQ(error_of_ini(dir, suburban_ini() + "[extra]\nfoo = 1\n"),
+            bad + ": unknown section '[extra]'");
+  EXPECT_EQ(error_of_ini(dir, suburban_ini() + "[simm]\n"), bad + ": unknown section '[simm]'");
+  EXPECT_EQ(error_of_ini(dir, "top = 1\n" + suburban_ini()), bad + ": unknown key 'top'");
+  // Sub-sections of the planner keys are fine.
+  const Scenario s = load_scenario(
+      dir.file("ok.ini", suburban_ini() + "[planner.shape]\nclearance_time_gap = 0.5\n"));
+  EXPECT_EQ(s.planner.shape.clearance_time_gap_s, 0.5);
+}
+
+TEST(Scenario, DuplicateAndMissingKeys) {
+  TempDir dir;
+  const std::string bad = dir.path("bad.ini");
+  EXPECT_EQ(error_of_ini(dir, suburban_ini() + "[sim]\nseed = 2\n"),
+            bad + ": key 'sim.seed' given more than once");
+  EXPECT_EQ(error_of_ini(dir, suburban_ini() + "particles = 3\nparticles = 4\n"),
+            bad + ": key 'planner.particles' given more than once");
+  // Also when the key is overridden (the file itself is wrong).
+  EXPECT_EQ(error_of_ini(dir, suburban_ini() + "[sim]\nseed = 2\n", {{"sim.seed", "5"}}),
+            bad + ": key 'sim.seed' given more than once");
+  for (const std::string key :
+       {"net", "step_length", "duration", "seed", "id", "goal_edge", "desired_speed", "density"}) {
+    SCOPED_TRACE(key);
+    EXPECT_CONTAINS(error_of_ini(dir, with_line(suburban_ini(), key, "")),
+                    ": missing required key '");
+  }
+  EXPECT_EQ(error_of_ini(dir, with_line(suburban_ini(), "seed", "")),
+            bad + ": missing required key 'sim.seed'");
+  // A required key may come from the command line instead.
+  EXPECT_EQ(
+      load_scenario(dir.file("a.ini", with_line(suburban_ini(), "seed", "")), {{"sim.seed", "4"}})
+          .seed,
+      4);
+  // Optional keys: lateral_resolution (0) and additional (none).
+  const Scenario s =
+      load_scenario(dir.file("b.ini", with_line(suburban_ini(), "lateral_resolution", "")));
+  EXPECT_EQ(s.lateral_resolution_m, 0.0);
+}
+
+TEST(Scenario, WrongTypesNameFileKeyAndValue) {
+  TempDir dir;
+  const std::string bad = dir.path("bad.ini");
+  EXPECT_EQ(error_of_ini(dir, suburban_ini() + "particles = many\n"),
+            bad + ": planner.particles: expected an integer, got 'many'");
+  EXPECT_EQ(error_of_ini(dir, with_line(suburban_ini(), "step_length", "step_length = fast")),
+            bad + ": sim.step_length: expected a number, got 'fast'");
+  EXPECT_EQ(error_of_ini(dir, with_line(suburban_ini(), "seed", "seed = 1.5")),
+            bad + ": sim.seed: expected an integer, got '1.5'");
+  EXPECT_EQ(error_of_ini(dir, with_line(suburban_ini(), "density", "density = lots")),
+            bad + ": traffic.density: expected a number, got 'lots'");
+  EXPECT_EQ(error_of_ini(dir, with_line(suburban_ini(), "duration", "duration = nan")),
+            bad + ": sim.duration: expected a number, got 'nan'");
+  EXPECT_EQ(error_of_ini(dir, with_line(suburban_ini(), "duration", "duration = inf")),
+            bad + ": sim.duration: expected a finite number, got 'inf'");
+  EXPECT_CONTAINS(error_of_ini(dir, suburban_ini() + "this is not a key\n"), bad + ": ");
+}
+
+TEST(Scenario, OutOfRangeValues) {
+  TempDir dir;
+  const std::string bad = dir.path("bad.ini");
+  const auto e = [&](const std::string& key, const std::string& line) {
+    return error_of_ini(dir, with_line(suburban_ini(), key, line));
+  };
+  EXPECT_EQ(e("step_length", "step_length = 0"),
+            bad + ": sim.step_length: must be in (0, 1] s, got 0");
+  EXPECT_EQ(e("step_length", "step_length = 1.5"),
+            bad + ": sim.step_length: must be in (0, 1] s, got 1.5");
+  EXPECT_NO_THROW(load_scenario(
+      dir.file("ok.ini", with_line(suburban_ini(), "step_length", "step_length = 1"))));
+  EXPECT_EQ(e("duration", "duration = 0"), bad + ": sim.duration: must be > 0 s, got 0");
+  EXPECT_EQ(e("density", "density = -1"),
+            bad + ": traffic.density: must be >= 0 veh/h/lane, got -1");
+  EXPECT_EQ(e("seed", "seed = -3"), bad + ": sim.seed: must be >= 0, got -3");
+  EXPECT_CONTAINS(e("lateral_resolution", "lateral_resolution = -0.8"),
+                  bad + ": sim.lateral_resolution: must be >= 0 m");
+  EXPECT_EQ(e("desired_speed", "desired_speed = 0"),
+            bad + ": ego.desired_speed: must be > 0 m/s, got 0");
+  EXPECT_EQ(e("id", "id = "), bad + ": ego.id: must not be empty");
+  // Planner options are validated: planner::Options::validate().
+  EXPECT_EQ(error_of_ini(dir, suburban_ini() + "particles = 1\n"),
+            bad + ": planner.particles: must be in [2, 100000], got 1");
+  EXPECT_CONTAINS(error_of_ini(dir, suburban_ini() + "iterations = -1\n"),
+                  bad + ": planner.iterations:");
+}
+
+// --- .sumocfg ----------------------------------------------------------------------------
+
+TEST(Scenario, Sumocfg) {
+  const std::string cfg = (kScenarios / "suburban_main.sumocfg").string();
+  const Scenario s = load_scenario(cfg);
+  EXPECT_EQ(s.name, "suburban_main");
+  EXPECT_EQ(s.sumocfg, cfg);
+  EXPECT_TRUE(s.net.empty());
+  EXPECT_TRUE(s.routes.empty());
+  EXPECT_EQ(s.ego_id, "ego");
+  EXPECT_EQ(s.duration_s, 70.0);  // <time><end value="70"/>
+  EXPECT_EQ(s.step_length_s, 0.05);
+  EXPECT_EQ(s.lateral_resolution_m, 0.8);
+  const std::vector<std::string> a = s.sumo_args("/tmp/run");
+  ASSERT_GE(a.size(), 2u);
+  EXPECT_EQ(a[0], "-c");
+  EXPECT_EQ(a[1], cfg);
+  EXPECT_EQ(std::find(a.begin(), a.end(), "-n"), a.end());
+  EXPECT_EQ(arg_value(a, "--end"), "70");
+
+  const Scenario o = load_scenario(cfg, {{"ego.id", "car"},
+                                         {"sim.duration", "5"},
+                                         {"ego.goal_edge", "eb3"},
+                                         {"planner.particles", "20"}});
+  EXPECT_EQ(o.ego_id, "car");
+  EXPECT_EQ(o.duration_s, 5.0);
+  EXPECT_EQ(o.goal_edge, "eb3");
+  EXPECT_EQ(o.planner.particles, 20);
+  EXPECT_CONTAINS(error_of(cfg, {{"traffic.density", "300"}}),
+                  "traffic.density: not applicable to a .sumocfg scenario");
+  EXPECT_CONTAINS(error_of(cfg, {{"sim.net", "x.net.xml"}}), "sim.net: not applicable");
+
+  TempDir dir;
+  const Scenario d = load_scenario(dir.file("plain.sumocfg",
+                                            "<configuration><input>"
+                                            "<net-file value=\"x.net.xml\"/>"
+                                            "</input></configuration>"));
+  EXPECT_EQ(d.duration_s, 3600.0);  // no <end>
+  EXPECT_EQ(d.name, "plain");
+  EXPECT_CONTAINS(error_of(dir.file("bad.sumocfg",
+                                    "<configuration><time><end value=\"soon\"/>"
+                                    "</time></configuration>")),
+                  "bad.sumocfg: <end value>: expected a number, got 'soon'");
+  EXPECT_CONTAINS(error_of(dir.path("missing.sumocfg")), "missing.sumocfg: cannot open file");
+}
+
+TEST(Scenario, KeyTableMatchesTheDocs) {
+  const std::string doc = read_file(kSource / "docs" / "scenarios.md");
+  ASSERT_EQ(swarmdrive::sim::scenario_keys().size(), 12u);
+  for (const auto& k : swarmdrive::sim::scenario_keys()) {
+    EXPECT_CONTAINS(doc, "| `" + k.key + "` |");
+  }
+}
+
+}  // namespace
