@@ -112,6 +112,7 @@ SampleSpec Sampler::draw(Rng& rng) const {
   spec.lookahead_gain_s = uniform(rng, 0.8, 2.5);
   spec.accel_noise_mps2 = uniform(rng, 0.0, 0.4);
   spec.steer_noise_rad = uniform(rng, 0.0, 0.02);
+  spec.stop_margin_m = uniform(rng, 0.3, 3.0);
   return spec;
 }
 
@@ -137,14 +138,21 @@ void Sampler::generate(const SampleSpec& spec, Rng& rng, std::span<Control> out)
     if (has_ref) {
       pr = sc.reference.project(pose.position(), hint);
       hint = pr.segment;
-      if (sc.stop_s_m && sc.stop_line_enforced) {
-        // Aim to stop a little before the line, braking at the comfortable deceleration.
-        const double gap = *sc.stop_s_m - (pr.s_m + front_m) - 0.5 - v * dt;
-        v_goal = std::min(v_goal, std::sqrt(2.0 * 0.8 * lim.max_decel_mps2 * std::max(0.0, gap)));
-      }
     }
     double a_des =
         (v_goal - v) / spec.time_constant_s + spec.accel_noise_mps2 * uniform(rng, -1.0, 1.0);
+    if (has_ref && sc.stop_s_m && sc.stop_line_enforced) {
+      // Stop before the line: brake at least as hard as a constant deceleration that stops the
+      // front bumper `stop_margin_m` before it (with 15 % in hand for the jerk-limited ramp), and
+      // start early enough that the comfortable deceleration does (the halting profile).
+      const double gap = *sc.stop_s_m - (pr.s_m + front_m) - spec.stop_margin_m;
+      const double a_needed = gap > 0.05 ? -v * v / (2.0 * gap) : -lim.max_decel_mps2;
+      const double v_profile = std::sqrt(2.0 * 0.6 * lim.max_decel_mps2 * std::max(0.0, gap));
+      a_des = std::min(a_des, (v_profile - v) / std::max(dt, 0.5 * spec.time_constant_s));
+      if (a_needed < -0.05) {
+        a_des = std::min(a_des, 1.15 * a_needed);
+      }
+    }
     if (v > sc.speed_limit_mps) {
       a_des = -lim.max_decel_mps2;  // above a (lowered) limit: brake as the envelope demands
     }

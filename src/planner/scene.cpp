@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace swarmdrive::planner {
 namespace {
@@ -21,6 +22,24 @@ ReferencePath make_reference(const world::ReferenceLine& line) {
     ref.yaw.push_back(std::atan2(d.y(), d.x()));
   }
   return ref;
+}
+
+/// A road user behind the ego in its own path, heading the same way: it has to keep its distance
+/// (SUMO's car following does), and its constant-speed prediction would drive it through an ego
+/// that brakes, so it must not constrain the ego. Behind = its front is behind the ego's rear
+/// bumper; in the path = its centre within the ego's half width + 1 m laterally; same way =
+/// heading within 45°. Vehicles behind in a neighbouring lane still count.
+bool is_follower(const world::EgoState& ego, const world::Obstacle& o) {
+  if (o.is_static || o.predicted.empty()) {
+    return false;
+  }
+  const geometry::Pose2 rel = geometry::between(ego.pose, o.predicted.front());
+  double front_x = -1e9;
+  for (const Vec2& v : o.shape.vertices) {
+    front_x = std::max(front_x, geometry::to_world(rel, v).x());
+  }
+  return front_x < -ego.shape.rear_overhang_m && std::abs(rel.y) < 0.5 * ego.shape.width_m + 1.0 &&
+         std::abs(rel.yaw_rad) < std::numbers::pi / 4.0;
 }
 
 /// See Scene::speed_envelope_mps.
@@ -211,7 +230,10 @@ Scene build_scene(const world::Snapshot& snapshot, const Options& options,
         relevant = relevant || (v - origin).norm() <= reach;
       }
     }
-    if (!relevant) {
+    if (!relevant || (options.ignore_followers && is_follower(snapshot.ego, obstacle))) {
+      if (relevant) {
+        scene.followers.push_back(static_cast<int>(o));
+      }
       continue;
     }
     for (std::size_t k = 0; k < scene.steps.size(); ++k) {

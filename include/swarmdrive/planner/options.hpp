@@ -53,6 +53,10 @@ struct Options {
   double safety_margin_m = 0.15;  ///< hard constraint: circle-to-obstacle distance >= this
   double area_margin_m = 0.0;     ///< hard constraint: circles stay this far inside the area
   double speed_tolerance = 0.02;  ///< speed limit may be exceeded by this fraction (numerics)
+  /// Road users behind the ego in its own path, heading the same way, do not constrain it: they
+  /// keep their distance themselves, and predicting them at constant speed would drive them
+  /// through an ego that brakes (every stop would look like a rear-end collision).
+  bool ignore_followers = true;
 
   // --- Costs (paper §Costs: weighted sum of nine terms) ---
   CostVector weights = {1.0, 0.3, 0.2, 1.0, 0.5, 0.2, 2.0, 2.0, 0.3};

@@ -18,6 +18,7 @@ struct SampleSpec {
   double lookahead_gain_s = 1.5;  ///< pure-pursuit look-ahead distance = max(4 m, gain · v)
   double accel_noise_mps2 = 0.0;  ///< std-dev-like amplitude of random acceleration jitter
   double steer_noise_rad = 0.0;   ///< amplitude of random steering jitter
+  double stop_margin_m = 1.0;  ///< at an enforced stop line: front bumper stops this far before it
 };
 
 class Sampler {

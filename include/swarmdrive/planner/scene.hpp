@@ -96,6 +96,9 @@ struct Scene {
   /// Obstacles farther than this from the ego's centre (beyond their bounding radius) can neither
   /// collide nor cost anything: ego bounding radius + the largest safe distance d_safe (m).
   double cull_radius_m = 0.0;
+  /// Obstacles left out as followers (indices into Snapshot::obstacles), see
+  /// Options::ignore_followers.
+  std::vector<int> followers;
   /// Largest safe or following distance at the scene's highest speed (m).
   double interaction_range_m = 0.0;
   geometry::DistanceGrid area;
