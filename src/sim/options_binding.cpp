@@ -71,6 +71,8 @@ void for_each_field(planner::Options& o, F&& f) {
   f("max_sampling_rounds", o.max_sampling_rounds,
     "resampling rounds before giving up (then the fallback trajectory)");
   f("ego_circles", o.ego_circles, "circles covering the ego footprint (1..8)");
+  f("ignore_followers", o.ignore_followers,
+    "road users behind the ego in its own path do not constrain it (true/false)");
   f("safety_margin", o.safety_margin_m, "hard constraint: circle-to-obstacle distance >= this (m)");
   f("area_margin", o.area_margin_m,
     "hard constraint: circles stay this far inside the driving area (m)");

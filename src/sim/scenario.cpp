@@ -423,7 +423,8 @@ std::vector<std::string> Scenario::sumo_args(const std::string& out_dir) const {
   }
   args.insert(args.end(),
               {"--collision.check-junctions", "true", "--collision.action", "warn",
-               "--collision-output", (out / "collisions.xml").string(), "--tripinfo-output",
+               "--collision.mingap-factor", "0", "--collision-output",
+               (out / "collisions.xml").string(), "--tripinfo-output",
                (out / "tripinfo.xml").string(), "--time-to-teleport", "-1", "--no-step-log", "true",
                "--duration-log.disable", "true", "--log", (out / "sumo.log").string()});
   return args;

@@ -8,6 +8,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <numbers>
@@ -330,6 +331,11 @@ static const std::vector<int> kPersonVars = {tc::VAR_POSITION, tc::VAR_ANGLE,
                                              tc::VAR_LANE_ID,  tc::VAR_LANEPOSITION};
 
 Bridge::Bridge(const Options& options) : impl_(std::make_unique<Impl>()) {
+  // Without SUMO_HOME, SUMO validates XML against schemas it tries to download (no network
+  // here: "invalid document structure"); Debian installs them under /usr/share/sumo.
+  if (std::getenv("SUMO_HOME") == nullptr && std::filesystem::exists("/usr/share/sumo/data/xsd")) {
+    ::setenv("SUMO_HOME", "/usr/share/sumo", 0);
+  }
   std::vector<std::string> cmd;
   cmd.reserve(options.args.size() + 1);
   cmd.emplace_back(options.gui ? "sumo-gui" : "sumo");
