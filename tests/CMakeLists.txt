@@ -30,3 +30,14 @@ swarmdrive_unit_tests(sim DEPS swarmdrive_sim)
 if(TARGET test_cli)
   add_dependencies(test_cli swarmdrive)
 endif()
+
+# Integration: the real executable on every shipped scenario (headless SUMO, each in its own
+# process and folder).
+add_executable(test_integration integration/scenario_run_test.cpp)
+target_link_libraries(test_integration PRIVATE nlohmann_json::nlohmann_json GTest::gtest
+                      GTest::gtest_main)
+target_compile_definitions(test_integration PRIVATE SWARMDRIVE_BINARY="$<TARGET_FILE:swarmdrive>"
+                           SWARMDRIVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_integration swarmdrive)
+gtest_discover_tests(test_integration DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS integration TIMEOUT 900)

@@ -29,14 +29,16 @@ bool is_scenario_key(const std::string& key) {
   return false;
 }
 
-/// Turns the unregistered "--key value" / "--key=value" tokens into override pairs.
-std::vector<std::pair<std::string, std::string>> overrides_from(
-    const std::vector<std::string>& tokens) {
+/// Takes the scenario-key overrides ("--planner.particles 80", "--sim.duration=20") out of the
+/// arguments; what is left goes to the run options.
+std::vector<std::pair<std::string, std::string>> take_overrides(std::vector<std::string>& args) {
   std::vector<std::pair<std::string, std::string>> out;
-  for (std::size_t i = 0; i < tokens.size(); ++i) {
-    const std::string& t = tokens[i];
-    if (t.rfind("--", 0) != 0) {
-      throw InputError(t + ": unexpected argument (run takes one SCENARIO file)");
+  std::vector<std::string> rest;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& t = args[i];
+    if (t.rfind("--", 0) != 0 || !is_scenario_key(t.substr(2))) {
+      rest.push_back(t);
+      continue;
     }
     std::string key = t.substr(2);
     std::string value;
@@ -44,16 +46,14 @@ std::vector<std::pair<std::string, std::string>> overrides_from(
       value = key.substr(eq + 1);
       key = key.substr(0, eq);
     } else {
-      if (i + 1 >= tokens.size()) {
+      if (i + 1 >= args.size()) {
         throw InputError("--" + key + ": expected a value");
       }
-      value = tokens[++i];
-    }
-    if (!is_scenario_key(key)) {
-      throw InputError("--" + key + ": unknown option");
+      value = args[++i];
     }
     out.emplace_back(key, value);
   }
+  args = rest;
   return out;
 }
 
@@ -73,7 +73,9 @@ const char* run_usage() {
          "[--planner.<key> V]\n";
 }
 
-int run_scenario_command(const std::vector<std::string>& args) {
+int run_scenario_command(const std::vector<std::string>& all_args) {
+  std::vector<std::string> args = all_args;
+  auto overrides = take_overrides(args);
   std::vector<std::string> positional;
   std::string sumocfg;
   std::string out;
@@ -106,12 +108,8 @@ int run_scenario_command(const std::vector<std::string>& args) {
   all.add(d).add(hidden);
   po::positional_options_description pos;
   pos.add("scenario", -1);
-  const po::parsed_options parsed = po::command_line_parser(args)
-                                        .options(all)
-                                        .positional(pos)
-                                        .style(kStyle)
-                                        .allow_unregistered()
-                                        .run();
+  const po::parsed_options parsed =
+      po::command_line_parser(args).options(all).positional(pos).style(kStyle).run();
   po::variables_map vm;
   po::store(parsed, vm);
   po::notify(vm);
@@ -119,7 +117,6 @@ int run_scenario_command(const std::vector<std::string>& args) {
     std::cout << "usage:\n" << run_usage() << '\n' << d;
     return 0;
   }
-  auto overrides = overrides_from(po::collect_unrecognized(parsed.options, po::exclude_positional));
   if (!ego.empty()) overrides.emplace_back("ego.id", ego);
   if (!duration.empty()) overrides.emplace_back("sim.duration", duration);
   if (!seed.empty()) {
