@@ -15,6 +15,7 @@
 #include "swarmdrive/planner/plan_json.hpp"
 #include "swarmdrive/planner/planner.hpp"
 #include "swarmdrive/sim/ego_motion.hpp"
+#include "swarmdrive/sim/ego_placement.hpp"
 #include "swarmdrive/sim/safety_monitor.hpp"
 #include "swarmdrive/sumo/bridge.hpp"
 #include "swarmdrive/sumo/world_builder.hpp"
@@ -180,6 +181,7 @@ Summary run_cosimulation(const Scenario& scenario, const RunOptions& options) {
   bridge.take_over(ego_id);
   bridge.subscribe_neighbours(ego_id, world_options.neighbour_radius_m);
   summary.goal_reached = false;
+  NeighbourLaneVisibility neighbour_lanes(scenario.lateral_resolution_m > 0.0);
 
   // --- The loop: snapshot → plan → move → step → check → record.
   int cycle = 0;
@@ -204,8 +206,13 @@ Summary run_cosimulation(const Scenario& scenario, const RunOptions& options) {
 
     // Follow the plan to the next step and hand the pose to SUMO.
     const EgoMotion::Step moved = ego.advance(plan, bridge.time_s() + step);
+    // keepRoute 3: the ego stays mapped onto its route's lanes, inside junctions too (2 would
+    // re-map it onto crossing lanes and rewrite its route, docs/sumo_bridge.md).
     bridge.move_ego(ego_id, moved.front, moved.speed_mps, 3);
     bridge.step();
+    if (bridge.has_vehicle(ego_id)) {
+      neighbour_lanes.update(bridge, bridge.vehicle(ego_id), ego.shape().width_m);
+    }
     ++cycle;
 
     stats.distance_m += moved.distance_m;
