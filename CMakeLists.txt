@@ -78,7 +78,8 @@ target_link_libraries(swarmdrive_sumo PUBLIC swarmdrive_core swarmdrive_lane_uni
 set_target_properties(swarmdrive_sumo PROPERTIES LINKER_LANGUAGE CXX)
 # Drop-in replacement for swarmdrive_sumo (same sources, same symbols: link one or the other) whose
 # Bridge talks TraCI to a SUMO process via libtraci, so Bridge::Options::gui can start sumo-gui.
-add_library(swarmdrive_sumo_traci STATIC ${_sumo_srcs})
+# Not built by default until the sumo-gui mode (issue 4) links it: it compiles the sumo module again.
+add_library(swarmdrive_sumo_traci STATIC EXCLUDE_FROM_ALL ${_sumo_srcs})
 target_include_directories(swarmdrive_sumo_traci PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_compile_definitions(swarmdrive_sumo_traci PRIVATE SWARMDRIVE_USE_LIBTRACI)
 target_link_libraries(swarmdrive_sumo_traci PUBLIC swarmdrive_core swarmdrive_lane_union
