@@ -19,6 +19,7 @@
 #include "swarmdrive/planner/plan_json.hpp"
 #include "swarmdrive/planner/planner.hpp"
 #include "swarmdrive/sim/options_binding.hpp"
+#include "swarmdrive/sim/recorder.hpp"
 #include "swarmdrive/world/snapshot_json.hpp"
 
 namespace swarmdrive::cli {
@@ -108,19 +109,13 @@ void print_help(std::ostream& os, const po::options_description& plan,
   os << kUsage << '\n' << kCommands << '\n' << plan << '\n' << planner_keys;
 }
 
-/// Nearest-rank percentile of sorted values (q in (0, 1]).
-double percentile(const std::vector<double>& sorted, double q) {
-  const auto rank = static_cast<std::size_t>(std::ceil(q * static_cast<double>(sorted.size())));
-  return sorted[std::clamp<std::size_t>(rank, 1, sorted.size()) - 1];
-}
-
 nlohmann::json timing_json(std::vector<double> ms) {
   std::sort(ms.begin(), ms.end());
   double sum = 0.0;
   for (const double v : ms) sum += v;
   return {{"mean", sum / static_cast<double>(ms.size())},
-          {"p50", percentile(ms, 0.5)},
-          {"p99", percentile(ms, 0.99)},
+          {"p50", sim::percentile(ms, 50.0)},
+          {"p99", sim::percentile(ms, 99.0)},
           {"max", ms.back()},
           {"repeats", ms.size()}};
 }

@@ -7,23 +7,6 @@
 namespace swarmdrive::planner {
 namespace {
 
-ReferencePath make_reference(const world::ReferenceLine& line) {
-  ReferencePath ref;
-  for (const Vec2& p : line.points) {
-    // Drop repeated points: zero-length segments have no direction.
-    if (ref.points.empty() || (p - ref.points.back()).norm() > 1e-6) {
-      ref.points.push_back(p);
-    }
-  }
-  ref.s.assign(ref.points.size(), 0.0);
-  for (std::size_t i = 1; i < ref.points.size(); ++i) {
-    const Vec2 d = ref.points[i] - ref.points[i - 1];
-    ref.s[i] = ref.s[i - 1] + d.norm();
-    ref.yaw.push_back(std::atan2(d.y(), d.x()));
-  }
-  return ref;
-}
-
 /// A road user behind the ego in its own path, heading the same way: it has to keep its distance
 /// (SUMO's car following does), and its constant-speed prediction would drive it through an ego
 /// that brakes, so it must not constrain the ego. Behind = its front is behind the ego's rear
@@ -170,6 +153,23 @@ void build_grid(StepObstacles& step, const Vec2& origin, double reach, double cu
 
 }  // namespace
 
+ReferencePath make_reference_path(const std::vector<Vec2>& points) {
+  ReferencePath ref;
+  for (const Vec2& p : points) {
+    // Drop repeated points: zero-length segments have no direction.
+    if (ref.points.empty() || (p - ref.points.back()).norm() > 1e-6) {
+      ref.points.push_back(p);
+    }
+  }
+  ref.s.assign(ref.points.size(), 0.0);
+  for (std::size_t i = 1; i < ref.points.size(); ++i) {
+    const Vec2 d = ref.points[i] - ref.points[i - 1];
+    ref.s[i] = ref.s[i - 1] + d.norm();
+    ref.yaw.push_back(std::atan2(d.y(), d.x()));
+  }
+  return ref;
+}
+
 Scene build_scene(const world::Snapshot& snapshot, const Options& options,
                   const geometry::Pose2& start, const trajectory::Prefix& prefix,
                   std::span<const trajectory::Control> frozen, double time_offset_s) {
@@ -189,7 +189,7 @@ Scene build_scene(const world::Snapshot& snapshot, const Options& options,
   scene.desired_speed_mps = std::min(snapshot.mode.desired_speed_mps, scene.speed_limit_mps);
   scene.start_speed_mps = std::abs(snapshot.ego.speed_mps);
   scene.lateral_bias_m = snapshot.mode.lateral_bias_m;
-  scene.reference = make_reference(snapshot.area.reference);
+  scene.reference = make_reference_path(snapshot.area.reference.points);
   scene.speed_envelope_mps = speed_envelope(scene);
 
   if (snapshot.mode.stop_line) {

@@ -13,21 +13,15 @@ namespace {
 ReferencePath make_path(std::mt19937& rng) {
   std::uniform_real_distribution<double> curvature(
       -0.012, 0.012);  // no loops: the nearest segment is unique
-  ReferencePath ref;
+  std::vector<Vec2> points;
   geometry::Pose2 p{0.0, 0.0, 0.3};
   double k = curvature(rng);
   for (int i = 0; i < 120; ++i) {
-    ref.points.emplace_back(p.x, p.y);
+    points.emplace_back(p.x, p.y);
     if (i % 15 == 0) k = curvature(rng);
     p = geometry::compose(p, {2.0 * std::cos(k), 2.0 * std::sin(k), 2.0 * k});
   }
-  ref.s.assign(ref.points.size(), 0.0);
-  for (std::size_t i = 1; i < ref.points.size(); ++i) {
-    const Vec2 d = ref.points[i] - ref.points[i - 1];
-    ref.s[i] = ref.s[i - 1] + d.norm();
-    ref.yaw.push_back(std::atan2(d.y(), d.x()));
-  }
-  return ref;
+  return make_reference_path(points);
 }
 
 TEST(ReferencePath, HintedSearchMatchesFullSearchAlongThePath) {
@@ -54,10 +48,10 @@ TEST(ReferencePath, HintedSearchMatchesFullSearchAlongThePath) {
 }
 
 TEST(ReferencePath, SignedOffsetAndExtensionBeyondTheEnds) {
-  ReferencePath ref;
-  ref.points = {{0.0, 0.0}, {10.0, 0.0}, {20.0, 0.0}};
-  ref.s = {0.0, 10.0, 20.0};
-  ref.yaw = {0.0, 0.0};
+  const ReferencePath ref =
+      make_reference_path({{0.0, 0.0}, {10.0, 0.0}, {10.0, 0.0}, {20.0, 0.0}});
+  ASSERT_EQ(ref.points.size(), 3U) << "the repeated point is dropped";
+  EXPECT_NEAR(ref.length(), 20.0, 1e-12);
   const auto left = ref.project({5.0, 2.0});
   EXPECT_NEAR(left.s_m, 5.0, 1e-12);
   EXPECT_NEAR(left.d_m, 2.0, 1e-12);

@@ -69,6 +69,9 @@ struct ReferencePath {
   double length() const { return s.empty() ? 0.0 : s.back(); }
 };
 
+/// A reference path through `points` (repeated points dropped), with arc lengths and directions.
+ReferencePath make_reference_path(const std::vector<Vec2>& points);
+
 struct Scene {
   int controls = 24;  ///< controls per trajectory
   double dt_s = 0.3;
