@@ -180,3 +180,46 @@ TEST(SwarmAllocTest, StepsDoNotAllocate) {
 
 }  // namespace
 }  // namespace swarmdrive::planner
+
+// The planner's own problem (constraints + nine cost terms over a scene with obstacles, area and
+// reference line) evaluated inside the engine: the PSO iteration loop allocates nothing.
+#include "planner_test_scenes.hpp"
+#include "swarmdrive/planner/evaluator.hpp"
+#include "swarmdrive/planner/sampler.hpp"
+
+namespace swarmdrive::planner {
+namespace {
+
+TEST(SwarmAllocTest, TrajectoryProblemRunDoesNotAllocate) {
+  world::Snapshot s = test::straight_road(-20.0, 300.0, -1.75, 5.25, 8.0, 10.0);
+  s.obstacles.push_back(test::parked_car("a", 30.0, 0.0));
+  s.obstacles.push_back(test::parked_car("b", 55.0, 3.5));
+  s.mode.stop_line = world::StopLine{120.0, "red"};
+  const Options options;
+  const auto prefix = trajectory::prefix_from_state(8.0, 0.0, 0.0, options.dt_s);
+  const Scene scene = build_scene(s, options, s.ego.pose, prefix, {});
+  for (const int threads : {1, 2}) {
+    const TrajectoryProblem problem(scene, threads);
+    const Sampler sampler(scene);
+    Eigen::MatrixXd x(problem.dimension(), options.particles);
+    Rng rng = make_stream(3, 0);
+    std::vector<trajectory::Control> c(static_cast<std::size_t>(scene.controls));
+    for (int k = 0; k < options.particles; ++k) {
+      sampler.generate(sampler.draw(rng), rng, c);
+      problem.to_decision(c,
+                          std::span<double>(x.col(k).data(), static_cast<std::size_t>(x.rows())));
+    }
+    ThreadPool pool(threads);
+    SwarmEngine engine(problem, options.pso, pool);
+    engine.initialise(x);
+    PsoResult result;
+    const auto [news, mallocs] = allocations([&] { result = engine.run(); });
+    EXPECT_EQ(news, 0) << threads << " threads";
+    EXPECT_EQ(mallocs, 0) << threads << " threads";
+    EXPECT_TRUE(result.found);
+    EXPECT_EQ(result.iterations, options.pso.max_iterations);
+  }
+}
+
+}  // namespace
+}  // namespace swarmdrive::planner
