@@ -90,9 +90,12 @@ EgoMotion::Step EgoMotion::advance(const planner::Plan& plan, double t_next_s) {
   const trajectory::StepKinematics& k = traj.kinematics[idx];
   Step step;
   step.distance_m = (m.pose.position() - pose_.position()).norm();
+  // Speed as driven; acceleration and jerk as planned for the step being driven (finite
+  // differences over the planner's Δt, the quantities its limits and cost terms use). The
+  // interpolation between poses adds a wiggle of its own that is not part of the plan.
   step.speed_mps = m.speed_mps;
-  step.accel_mps2 = m.accel_mps2;
-  step.jerk_mps3 = (m.accel_mps2 - accel_mps2_) / step_s_;
+  step.accel_mps2 = k.accel_mps2;
+  step.jerk_mps3 = k.jerk_mps3;
   step.yaw_rate_radps = k.yaw_rate_radps;
 
   history_.push_back(pose_);

@@ -151,22 +151,36 @@ MotionSample sample_motion(const Pose2& start, std::span<const Control> controls
     }
     return arc_length(controls[std::min(static_cast<std::size_t>(k), n - 1)]) / dt_s;
   };
+  // Step i on x ∈ [0, 1]: V(x) = u0 + g0·x + c2·x² + c3·x³ + c4·x⁴ with V(0) = u0, V(1) = u1,
+  // V'(0) = g0, V'(1) = g1 (speed and acceleration continuous across steps) and mean v (the
+  // step's distance). u_i = (v_{i−1} + v_i)/2 and g_i = v_i − v_{i−1} (the plan's a_i · Δt) at
+  // the boundaries; held after the last step.
   const auto k = static_cast<std::ptrdiff_t>(i);
   const double v = speed(k);
   const double u0 = 0.5 * (speed(k - 1) + v);
-  const double u1 = i + 1 < n ? 0.5 * (v + speed(k + 1)) : v;
-  const double bump = 6.0 * (v - 0.5 * (u0 + u1));  // mean over the step = v
+  const double g0 = v - speed(k - 1);
+  const bool last = i + 1 >= n;
+  const double u1 = last ? v : 0.5 * (v + speed(k + 1));
+  const double g1 = last ? 0.0 : speed(k + 1) - v;
+  const double ca = u1 - u0 - g0;
+  const double cb = g1 - g0;
+  const double cc = v - u0 - 0.5 * g0;
+  const double c2 = -12.0 * ca + 1.5 * cb + 30.0 * cc;
+  const double c3 = 28.0 * ca - 4.0 * cb - 60.0 * cc;
+  const double c4 = -15.0 * ca + 2.5 * cb + 30.0 * cc;
+  const double x2 = x * x;
+  const double x3 = x2 * x;
   // Distance along the step at fraction x, relative to the whole step (v·Δt).
   const double covered =
-      u0 * (x - 0.5 * x * x) + 0.5 * u1 * x * x + bump * (0.5 * x * x - x * x * x / 3.0);
+      u0 * x + 0.5 * g0 * x2 + c2 * x3 / 3.0 + 0.25 * c3 * x2 * x2 + 0.2 * c4 * x3 * x2;
   const double fraction = std::abs(v) > 1e-12 ? covered / v : x;
   Pose2 p = start;
   for (std::size_t j = 0; j < i; ++j) {
     p = apply(p, controls[j]);
   }
   out.pose = apply(p, split(controls[i], std::clamp(fraction, 0.0, 1.0)));
-  out.speed_mps = u0 * (1.0 - x) + u1 * x + bump * x * (1.0 - x);
-  out.accel_mps2 = (u1 - u0 + bump * (1.0 - 2.0 * x)) / dt_s;
+  out.speed_mps = u0 + g0 * x + c2 * x2 + c3 * x3 + c4 * x2 * x2;
+  out.accel_mps2 = (g0 + 2.0 * c2 * x + 3.0 * c3 * x2 + 4.0 * c4 * x3) / dt_s;
   return out;
 }
 

@@ -63,11 +63,11 @@ TEST(SampleMotion, SpeedIsContinuousAndMatchesTheDistanceTravelled) {
       const MotionSample b = sample_motion(c.start, c.controls, 0.3, c.prefix, t + h);
       const double ds = (b.pose.position() - a.pose.position()).norm() / (2.0 * h);
       EXPECT_NEAR(ds, m.speed_mps, 1e-3) << "t " << t;
-      // The acceleration is piecewise linear: it may jump at the step boundaries only.
-      const double to_boundary = std::abs(t / 0.3 - std::round(t / 0.3)) * 0.3;
-      if (to_boundary > 2.0 * h) {
-        EXPECT_NEAR((b.speed_mps - a.speed_mps) / (2.0 * h), m.accel_mps2, 1e-3) << "t " << t;
-      }
+      // The acceleration is the derivative of the speed, and continuous too (no jumps at the
+      // step boundaries: the executed jerk stays bounded).
+      // (1e-2: the central difference straddles the jerk's jumps at the step boundaries)
+      EXPECT_NEAR((b.speed_mps - a.speed_mps) / (2.0 * h), m.accel_mps2, 1e-2) << "t " << t;
+      EXPECT_LT(std::abs(b.accel_mps2 - a.accel_mps2), 2.0 * h * 200.0) << "t " << t;
       prev = m.pose;
     }
   }

@@ -62,10 +62,11 @@ Pose2 shift(const Pose2& start, std::span<const Control> controls, double dt_s, 
             std::span<Control> out);
 
 /// The motion between the poses as a vehicle drives it: positions on the step arcs, but with a
-/// continuous speed. Within step i the speed is the quadratic through u_i at its start and
-/// u_{i+1} at its end, u_i = (v_{i−1} + v_i)/2, whose mean is v_i, so the poses at the grid times
-/// are exactly the rollout's. (Stepping the piecewise-constant speeds instead would make a
-/// follower, e.g. SUMO, see accelerations Δv / SUMO step at every step boundary.)
+/// continuous speed and acceleration. Within step i the speed is the quartic with u_i, u_{i+1}
+/// at its ends (u_i = (v_{i−1} + v_i)/2), the plan's accelerations a_i = (v_i − v_{i−1})/Δt at
+/// its ends, and mean v_i, so the poses at the grid times are exactly the rollout's. (Stepping the
+/// piecewise-constant speeds instead would make a follower, e.g. SUMO, see accelerations Δv / SUMO
+/// step at every step boundary.)
 struct MotionSample {
   Pose2 pose;
   double speed_mps = 0.0;
