@@ -1,0 +1,471 @@
+// `swarmdrive run` with bad input, run as a user would (docs/cli.md "Errors"): the exit code, a
+// stderr line naming the culprit (file, key or value), and no half-written run folder.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+/// Single-quoted for /bin/sh.
+std::string sh(const std::string& s) {
+  std::string q = "'";
+  for (const char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return q + "'";
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+/// A scratch directory removed at the end of the test.
+class Scratch {
+ public:
+  Scratch()
+      : path_(fs::temp_directory_path() / ("swarmdrive_run_" + std::to_string(::getpid()) + "_" +
+                                           std::to_string(std::random_device{}()))) {
+    fs::create_directories(path_);
+  }
+  ~Scratch() {
+    std::error_code ec;
+    fs::permissions(path_, fs::perms::owner_all, fs::perm_options::add, ec);
+    for (const auto& e : fs::recursive_directory_iterator(path_, ec)) {
+      fs::permissions(e.path(), fs::perms::owner_all, fs::perm_options::add, ec);
+    }
+    fs::remove_all(path_, ec);
+  }
+  Scratch(const Scratch&) = delete;
+  Scratch& operator=(const Scratch&) = delete;
+  std::string write(const std::string& name, const std::string& content) const {
+    const std::string p = path(name);
+    std::ofstream(p, std::ios::binary) << content;
+    return p;
+  }
+  std::string path(const std::string& name) const { return (path_ / name).string(); }
+
+ private:
+  fs::path path_;
+};
+
+std::string straight_net() {
+  return std::string(SWARMDRIVE_SOURCE_DIR) + "/sumo_nets/straight_test/straight_test.net.xml";
+}
+
+/// Ego on the straight test net's eastbound edge, departing at `depart`.
+std::string ego_routes(const std::string& depart = "0.00") {
+  return "<routes>\n"
+         "  <vType id=\"ego_type\" vClass=\"passenger\" length=\"4.50\" width=\"1.80\" "
+         "minGap=\"2.00\" accel=\"2.6\" decel=\"4.5\" sigma=\"0\" maxSpeed=\"13.9\"/>\n"
+         "  <route id=\"r\" edges=\"east\"/>\n"
+         "  <vehicle id=\"ego\" type=\"ego_type\" route=\"r\" depart=\"" +
+         depart + "\" departLane=\"1\" departPos=\"10.00\" departSpeed=\"max\"/>\n</routes>\n";
+}
+
+/// A tiny, fast scenario (straight test net, no traffic, 3 s, a small swarm); `extra` is
+/// appended to the [planner] section (or adds sections).
+std::string tiny_ini(const std::string& net, const std::string& extra = "",
+                     const std::string& sim_extra = "") {
+  return "[sim]\nnet = " + net + "\nroutes = ego.rou.xml\nstep_length = 0.05\nduration = 3\n" +
+         "seed = 1\n" + sim_extra +
+         "\n[ego]\nid = ego\ngoal_edge = east\ndesired_speed = 13.9\n\n"
+         "[traffic]\ndensity = 0\nroutes = traffic.rou.xml\n\n"
+         "[planner]\nparticles = 20\niterations = 10\n" +
+         extra;
+}
+
+/// A scratch folder with a good tiny scenario (scenario.ini, ego.rou.xml, traffic.rou.xml).
+struct Tiny {
+  Scratch dir;
+  std::string ini;
+  explicit Tiny(const std::string& extra = "", const std::string& sim_extra = "") {
+    dir.write("ego.rou.xml", ego_routes());
+    dir.write("traffic.rou.xml", "<routes/>\n");
+    ini = dir.write("scenario.ini", tiny_ini(straight_net(), extra, sim_extra));
+  }
+  std::string out() const { return dir.path("out"); }
+};
+
+struct Result {
+  int code = -1;
+  std::string out;
+  std::string err;
+};
+
+/// Runs `swarmdrive run <args>` (args already shell-quoted).
+Result run(const std::string& args) {
+  const Scratch tmp;
+  const std::string err_path = tmp.path("stderr");
+  const std::string command =
+      sh(SWARMDRIVE_BINARY) + " run " + args + " 2>" + sh(err_path) + " </dev/null";
+  Result r;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return r;
+  std::array<char, 4096> buf{};
+  std::size_t n = 0;
+  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
+  const int status = pclose(pipe);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.err = slurp(err_path);
+  return r;
+}
+
+/// Exit code `code` and exactly one stderr line "swarmdrive: error: ..." containing every part.
+void expect_error(const Result& r, int code, std::initializer_list<std::string> parts) {
+  EXPECT_EQ(r.code, code) << r.err;
+  EXPECT_EQ(r.err.rfind("swarmdrive: error: ", 0), 0U) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "not one line: " << r.err;
+  for (const std::string& p : parts)
+    EXPECT_NE(r.err.find(p), std::string::npos) << p << " / " << r.err;
+}
+
+/// An error found while loading the scenario: nothing of the run folder exists.
+void expect_no_run_folder(const std::string& out) {
+  EXPECT_FALSE(fs::exists(out)) << out << " was created for an invalid input";
+}
+
+/// An error found by SUMO or the ego check once SUMO started: no cycles.csv or summary.json
+/// (sumo.log may stay, it explains), so a corrected re-run needs no --overwrite.
+void expect_no_run_outputs(const std::string& out) {
+  for (const char* f :
+       {"cycles.csv", "summary.json", "summary.json.tmp", "tripinfo.xml", "collisions.xml"}) {
+    EXPECT_FALSE(fs::exists(fs::path(out) / f)) << f << " left in " << out;
+  }
+}
+
+std::size_t count_lines(const fs::path& p) {
+  const std::string text = slurp(p);
+  return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
+}
+
+/// Fields of one CSV line (RFC 4180 quotes).
+std::size_t csv_fields(const std::string& line) {
+  std::size_t n = 1;
+  bool quoted = false;
+  for (const char ch : line) {
+    if (ch == '"') quoted = !quoted;
+    if (ch == ',' && !quoted) ++n;
+  }
+  return n;
+}
+
+/// cycles.csv: every line ends with '\n' and has the header's column count; returns the rows.
+std::size_t expect_complete_csv(const std::string& path) {
+  const std::string text = slurp(path);
+  EXPECT_FALSE(text.empty());
+  EXPECT_EQ(text.back(), '\n') << "last row of " << path << " is incomplete";
+  std::istringstream in(text);
+  std::string line;
+  std::getline(in, line);
+  const std::size_t columns = csv_fields(line);
+  EXPECT_GE(columns, 20U) << line;
+  std::size_t rows = 0;
+  while (std::getline(in, line)) {
+    ++rows;
+    EXPECT_EQ(csv_fields(line), columns) << "row " << rows << ": " << line;
+  }
+  return rows;
+}
+
+// --- The scenario file itself.
+
+TEST(CliRunBadInput, MissingScenarioFile) {
+  const Scratch d;
+  const Result r = run(sh(d.path("nope.ini")) + " --out " + sh(d.path("out")));
+  expect_error(r, 2, {"nope.ini", "cannot open file", "No such file"});
+  expect_no_run_folder(d.path("out"));
+}
+
+TEST(CliRunBadInput, UnreadableScenarioFile) {
+  if (::geteuid() == 0) {
+    GTEST_SKIP() << "running as root: chmod 000 does not stop root from reading the file";
+  }
+  Tiny t;
+  ASSERT_EQ(::chmod(t.ini.c_str(), 0), 0);
+  const Result r = run(sh(t.ini) + " --out " + sh(t.out()));
+  expect_error(r, 2, {"scenario.ini", "cannot open file", "Permission denied"});
+  expect_no_run_folder(t.out());
+}
+
+TEST(CliRunBadInput, NetFileDoesNotExist) {
+  Tiny t;
+  t.dir.write("scenario.ini", tiny_ini("missing.net.xml"));
+  const Result r = run(sh(t.ini) + " --out " + sh(t.out()));
+  expect_error(r, 2, {"scenario.ini", "sim.net", "file not found", "missing.net.xml"});
+  expect_no_run_folder(t.out());
+}
+
+// A file that exists but SUMO rejects is invalid input (2), not a simulation failure (3).
+TEST(CliRunBadInput, RoutesFileIsMalformedXml) {
+  Tiny t;
+  t.dir.write("ego.rou.xml", "<routes>\n  <vehicle id=\"ego\" depart=\"0\"\n");
+  const Result r = run(sh(t.ini) + " --out " + sh(t.out()));
+  expect_error(r, 2, {"scenario.ini", "SUMO rejected", "ego.rou.xml", "line/column"});
+  expect_no_run_outputs(t.out());
+}
+
+TEST(CliRunBadInput, NetFileIsNotASumoNetwork) {
+  Tiny t;
+  t.dir.write("scenario.ini", tiny_ini("ego.rou.xml"));  // a routes file given as the net
+  const Result r = run(sh(t.ini) + " --out " + sh(t.out()));
+  expect_error(r, 2, {"scenario.ini", "sim.net", "ego.rou.xml", "not a SUMO network", "<routes>"});
+  expect_no_run_folder(t.out());
+}
+
+TEST(CliRunBadInput, RoutesReferenceUnknownEdge) {
+  Tiny t;
+  std::string routes = ego_routes();
+  routes.replace(routes.find("edges=\"east\""), 12, "edges=\"nowhere\"");
+  t.dir.write("ego.rou.xml", routes);
+  const Result r = run(sh(t.ini) + " --out " + sh(t.out()));
+  expect_error(r, 2, {"scenario.ini", "SUMO rejected", "nowhere"});
+  expect_no_run_outputs(t.out());
+}
+
+// --- Keys and values of the .ini.
+
+struct IniCase {
+  const char* name;
+  std::string planner_extra;
+  std::string sim_extra;
+  std::vector<std::string> parts;
+};
+
+class CliRunBadIni : public ::testing::TestWithParam<IniCase> {};
+
+TEST_P(CliRunBadIni, ExitsTwoNamingTheKey) {
+  const IniCase& c = GetParam();
+  Tiny t(c.planner_extra, c.sim_extra);
+  const Result r = run(sh(t.ini) + " --out " + sh(t.out()));
+  EXPECT_EQ(r.code, 2) << r.err;
+  expect_error(r, 2, {"scenario.ini"});
+  for (const std::string& p : c.parts)
+    EXPECT_NE(r.err.find(p), std::string::npos) << p << " / " << r.err;
+  expect_no_run_folder(t.out());
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, CliRunBadIni,
+    ::testing::Values(
+        IniCase{"UnknownPlannerKey", "particls = 30\n", "", {"planner.particls", "unknown key"}},
+        IniCase{"UnknownSimKey", "", "stepsize = 0.1\n", {"sim.stepsize", "unknown key"}},
+        IniCase{
+            "UnknownSection", "[physics]\ngravity = 9.8\n", "", {"[physics]", "unknown section"}},
+        IniCase{"DuplicateKey", "particles = 30\n", "", {"planner.particles", "more than once"}},
+        IniCase{"DuplicateSimKey", "", "seed = 2\n", {"sim.seed", "more than once"}},
+        IniCase{"NaNWeight", "weight.velocity = nan\n", "", {"planner.weight.velocity", "nan"}},
+        IniCase{"FrozenHorizonTooLong",
+                "frozen_horizon = 100\n",
+                "",
+                {"planner.frozen_horizon", "shorter than the trajectory", "100"}}),
+    [](const auto& p) { return std::string(p.param.name); });
+
+// Values that replace a key of the good scenario (the file must not repeat the key).
+struct ValueCase {
+  const char* name;
+  std::string from;
+  std::string to;
+  std::vector<std::string> parts;
+};
+
+class CliRunBadValue : public ::testing::TestWithParam<ValueCase> {};
+
+TEST_P(CliRunBadValue, ExitsTwoNamingKeyAndValue) {
+  const ValueCase& c = GetParam();
+  Tiny t;
+  std::string ini = tiny_ini(straight_net());
+  ASSERT_NE(ini.find(c.from), std::string::npos) << c.from;
+  ini.replace(ini.find(c.from), c.from.size(), c.to);
+  t.dir.write("scenario.ini", ini);
+  const Result r = run(sh(t.ini) + " --out " + sh(t.out()));
+  expect_error(r, 2, {"scenario.ini"});
+  for (const std::string& p : c.parts)
+    EXPECT_NE(r.err.find(p), std::string::npos) << p << " / " << r.err;
+  expect_no_run_folder(t.out());
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, CliRunBadValue,
+    ::testing::Values(
+        ValueCase{"ParticlesMany",
+                  "particles = 20",
+                  "particles = many",
+                  {"planner.particles", "expected an integer", "'many'"}},
+        ValueCase{"ParticlesZero",
+                  "particles = 20",
+                  "particles = 0",
+                  {"planner.particles", "must be in [2, 100000]", "got 0"}},
+        ValueCase{"NegativeStepLength",
+                  "step_length = 0.05",
+                  "step_length = -0.05",
+                  {"sim.step_length", "must be in (0, 1]", "-0.05"}},
+        ValueCase{"DurationNotANumber",
+                  "duration = 3",
+                  "duration = soon",
+                  {"sim.duration", "expected a number", "'soon'"}},
+        ValueCase{"MissingRequiredKey", "seed = 1\n", "", {"sim.seed", "missing required key"}}),
+    [](const auto& p) { return std::string(p.param.name); });
+
+// --- The command line.
+
+TEST(CliRunBadInput, UnknownOption) {
+  Tiny t;
+  const Result r = run(sh(t.ini) + " --out " + sh(t.out()) + " --bogus");
+  expect_error(r, 2, {"--bogus", "unknown option"});
+  expect_no_run_folder(t.out());
+}
+
+TEST(CliRunBadInput, UnknownPlannerKeyOnCommandLine) {
+  Tiny t;
+  const Result r = run(sh(t.ini) + " --out " + sh(t.out()) + " --planner.bogus 3");
+  expect_error(r, 2, {"command line", "planner.bogus", "unknown key"});
+  expect_no_run_folder(t.out());
+}
+
+TEST(CliRunBadInput, DensityNotANumber) {
+  Tiny t;
+  const Result r = run(sh(t.ini) + " --out " + sh(t.out()) + " --density abc");
+  expect_error(r, 2, {"command line", "traffic.density", "expected a number", "'abc'"});
+  expect_no_run_folder(t.out());
+}
+
+TEST(CliRunBadInput, OverrideWithoutValue) {
+  Tiny t;
+  const Result r = run(sh(t.ini) + " --out " + sh(t.out()) + " --planner.particles");
+  expect_error(r, 2, {"--planner.particles", "expected a value"});
+  expect_no_run_folder(t.out());
+}
+
+// --- The ego.
+
+TEST(CliRunBadInput, EgoIdNotInRoutes) {
+  Tiny t;
+  const Result r = run(sh(t.ini) + " --out " + sh(t.out()) + " --ego nobody");
+  expect_error(r, 2, {"scenario.ini", "'nobody'", "ego.rou.xml", "no <vehicle> or <trip>"});
+  expect_no_run_outputs(t.out());
+}
+
+TEST(CliRunBadInput, EgoDepartsAfterTheEnd) {
+  Tiny t;
+  t.dir.write("ego.rou.xml", ego_routes("10"));
+  const Result r = run(sh(t.ini) + " --out " + sh(t.out()));
+  expect_error(r, 2,
+               {"scenario.ini", "'ego'", "departs at 10 s", "ego.rou.xml", "sim.duration = 3"});
+  expect_no_run_outputs(t.out());
+}
+
+TEST(CliRunBadInput, SumocfgEgoNeverAppears) {
+  const Scratch d;
+  const std::string cfg = std::string(SWARMDRIVE_SOURCE_DIR) + "/scenarios/multilane.sumocfg";
+  const Result r = run(sh(cfg) + " --ego ghost --duration 1 --out " + sh(d.path("out")));
+  expect_error(r, 2, {"multilane.sumocfg", "'ghost'", "did not depart within the 1 s"});
+  expect_no_run_outputs(d.path("out"));
+}
+
+// A corrected re-run into the folder of a failed one needs no --overwrite.
+TEST(CliRunBadInput, FailedStartLeavesNoRunBehind) {
+  Tiny t;
+  ASSERT_EQ(run(sh(t.ini) + " --out " + sh(t.out()) + " --ego nobody").code, 2);
+  const Result r = run(sh(t.ini) + " --out " + sh(t.out()));
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(fs::path(t.out()) / "summary.json"));
+}
+
+// --- The run folder.
+
+TEST(CliRunBadInput, OutputFolderUnderARegularFile) {
+  Tiny t;
+  const std::string file = t.dir.write("a_file", "x");
+  const std::string out = file + "/run";
+  const Result r = run(sh(t.ini) + " --out " + sh(out));
+  expect_error(r, 2, {out, "cannot create the run folder"});
+  EXPECT_TRUE(fs::is_regular_file(file));
+}
+
+TEST(CliRunBadInput, ExistingRunFolderNeedsOverwrite) {
+  Tiny t;
+  const Result first = run(sh(t.ini) + " --out " + sh(t.out()));
+  ASSERT_EQ(first.code, 0) << first.err;
+  const std::string before = slurp(fs::path(t.out()) / "summary.json");
+
+  const Result again = run(sh(t.ini) + " --out " + sh(t.out()));
+  expect_error(again, 2, {t.out(), "run folder exists", "--overwrite"});
+  EXPECT_EQ(slurp(fs::path(t.out()) / "summary.json"), before) << "refused run touched the folder";
+
+  const Result over = run(sh(t.ini) + " --out " + sh(t.out()) + " --overwrite");
+  EXPECT_EQ(over.code, 0) << over.err;
+  EXPECT_TRUE(over.err.empty()) << over.err;
+  EXPECT_TRUE(fs::exists(fs::path(t.out()) / "summary.json"));
+}
+
+// --- Runs that get going.
+
+TEST(CliRun, CompletedRunHasOneCompleteRowPerCycle) {
+  Tiny t;
+  const Result r = run(sh(t.ini) + " --out " + sh(t.out()));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json summary = json::parse(slurp(fs::path(t.out()) / "summary.json"));
+  EXPECT_EQ(summary.at("outcome"), "completed");
+  EXPECT_GT(summary.at("cycles").get<int>(), 0);
+  const std::size_t rows = expect_complete_csv((fs::path(t.out()) / "cycles.csv").string());
+  EXPECT_EQ(rows, summary.at("cycles").get<std::size_t>());
+  EXPECT_FALSE(fs::exists(fs::path(t.out()) / "summary.json.tmp"));
+}
+
+TEST(CliRun, SigintEndsTheRunAsInterrupted) {
+  const Scratch d;
+  const std::string ini = std::string(SWARMDRIVE_SOURCE_DIR) + "/scenarios/suburban_main.ini";
+  const std::string out = d.path("out");
+  const std::string log_out = d.path("stdout");
+  const std::string log_err = d.path("stderr");
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const int o = ::open(log_out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int e = ::open(log_err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (o >= 0) ::dup2(o, 1);
+    if (e >= 0) ::dup2(e, 2);
+    ::execl(SWARMDRIVE_BINARY, SWARMDRIVE_BINARY, "run", ini.c_str(), "--out", out.c_str(),
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // Let it get going: a few rows in cycles.csv (at most 20 s), then ~2 s of running.
+  const fs::path csv = fs::path(out) / "cycles.csv";
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (std::chrono::steady_clock::now() < deadline && count_lines(csv) < 3) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  ASSERT_EQ(::kill(pid, SIGINT), 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by a signal instead of ending the run";
+  EXPECT_EQ(WEXITSTATUS(status), 130) << slurp(log_err);
+
+  const json summary = json::parse(slurp(fs::path(out) / "summary.json"));
+  EXPECT_EQ(summary.at("outcome"), "interrupted");
+  EXPECT_GT(summary.at("cycles").get<int>(), 0);
+  const std::size_t rows = expect_complete_csv(csv.string());
+  EXPECT_EQ(rows, summary.at("cycles").get<std::size_t>());
+  EXPECT_FALSE(fs::exists(fs::path(out) / "summary.json.tmp"));
+}
+
+}  // namespace
