@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <optional>
 #include <set>
 #include <stdexcept>
@@ -35,6 +36,9 @@ constexpr double kBlockingOverlap_m = 0.8;    ///< lateral overlap with the ego 
 constexpr double kFoeSpeedMax_mps = 20.0;     ///< foe query range = stop_gap_s · this
 constexpr double kStaticSpeed_mps = 0.1;      ///< stopped vehicles slower than this are static
 constexpr double kOnLane_m = 3.0;             ///< farther from its lane: constant velocity
+constexpr double kFollowGap_m = 2.0;          ///< followers predicted to stop this far behind
+constexpr double kFollowLateral_m = 0.3;      ///< ... when laterally overlapping the ego + this
+constexpr double kFollowAlignedCos = 0.866;   ///< ... and heading within 30° of the ego
 constexpr int kMaxChainPieces = 60;
 
 using Clock = std::chrono::steady_clock;
@@ -445,16 +449,6 @@ struct WorldBuilder::Impl {
 
   // --- obstacles
 
-  std::vector<Pose2> constant_velocity(const Pose2& centre, double speed) const {
-    std::vector<Pose2> out;
-    for (int k = 0; k <= options.prediction_steps; ++k) {
-      const double d = speed * k * options.prediction_dt_s;
-      out.push_back({centre.x + d * std::cos(centre.yaw_rad),
-                     centre.y + d * std::sin(centre.yaw_rad), centre.yaw_rad});
-    }
-    return out;
-  }
-
   /// The vehicle's lane and the lanes of its route after it, long enough for the prediction.
   Polyline route_path(const VehicleInfo& v, double needed_m) {
     Polyline path(polyline(v.lane_id).points());
@@ -480,7 +474,28 @@ struct WorldBuilder::Impl {
     return path;
   }
 
-  world::Obstacle vehicle_obstacle(const VehicleInfo& v) {
+  /// The ego's body as far as predictions of the vehicles behind it need it.
+  struct EgoBody {
+    Vec2 rear_bumper;
+    double yaw_rad = 0.0;
+    double width_m = 1.8;
+  };
+
+  /// Arc length on `path` beyond which a vehicle there (centre at s_c, lateral offset d_m) would
+  /// run into the ego from behind: the ego's rear bumper minus kFollowGap_m and half the vehicle's
+  /// length; +inf unless the ego is ahead on the path, heading the same way. The vehicle is
+  /// predicted to stop there instead of driving through the ego (SUMO's followers brake for it).
+  double follow_cap(const Polyline& path, double s_c, double d_m, const VehicleInfo& v,
+                    const EgoBody& ego, double reach_m) const {
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    const auto p = path.project(ego.rear_bumper, s_c, s_c + reach_m);
+    if (p.s_m <= s_c || p.s_m > s_c + reach_m) return kInf;
+    if (std::abs(p.d_m - d_m) > 0.5 * (ego.width_m + v.width_m) + kFollowLateral_m) return kInf;
+    if (std::cos(path.segment_yaw(p.segment) - ego.yaw_rad) < kFollowAlignedCos) return kInf;
+    return std::max(s_c, p.s_m - kFollowGap_m - 0.5 * v.length_m);
+  }
+
+  world::Obstacle vehicle_obstacle(const VehicleInfo& v, const EgoBody& ego) {
     world::Obstacle o;
     o.id = v.id;
     o.shape = geometry::oriented_box({0.0, 0.0, 0.0}, v.length_m, v.width_m);
@@ -493,21 +508,33 @@ struct WorldBuilder::Impl {
       o.predicted = {centre};
       return o;
     }
+    // Constant speed along the lane and route; off the lanes (or without a route) straight on.
     const double horizon_m =
         std::abs(v.speed_mps) * options.prediction_steps * options.prediction_dt_s;
+    Polyline path;
+    double s0 = 0.0;
+    double d = 0.0;
     if (!v.is_person && !v.lane_id.empty() && !v.route.empty()) {
-      const Polyline path = route_path(v, v.lane_pos_m + horizon_m + v.length_m);
+      path = route_path(v, v.lane_pos_m + horizon_m + v.length_m);
       if (path.valid()) {
         const auto proj = path.project(c, v.lane_pos_m - v.length_m - 10.0, v.lane_pos_m + 10.0);
         if (proj.distance_m < kOnLane_m) {
-          o.predicted = move_along(path, proj.s_m, proj.d_m, v.speed_mps, options.prediction_steps,
-                                   options.prediction_dt_s);
-          o.predicted.front() = centre;
-          return o;
+          s0 = proj.s_m;
+          d = proj.d_m;
+        } else {
+          path = Polyline();
         }
       }
     }
-    o.predicted = constant_velocity(centre, v.speed_mps);
+    if (!path.valid()) path = Polyline({c, c + (horizon_m + 10.0) * v.front.heading()});
+    const double cap = v.speed_mps > 0.0 ? follow_cap(path, s0, d, v, ego, horizon_m + v.length_m)
+                                         : std::numeric_limits<double>::infinity();
+    o.predicted.reserve(static_cast<std::size_t>(options.prediction_steps) + 1);
+    for (int k = 0; k <= options.prediction_steps; ++k) {
+      const double s = std::min(s0 + v.speed_mps * k * options.prediction_dt_s, cap);
+      o.predicted.push_back(path.pose_at(s, d));
+    }
+    o.predicted.front() = centre;
     return o;
   }
 
@@ -754,11 +781,13 @@ struct WorldBuilder::Impl {
     // Obstacles.
     const auto t_obs = Clock::now();
     const std::vector<VehicleInfo> neighbours = bridge.neighbours(track.id);
+    const EgoBody body{rear - track.shape.rear_overhang_m * track.rear_axle.heading(),
+                       track.rear_axle.yaw_rad, track.shape.width_m};
     std::unordered_map<std::string, double> neighbour_speed;
     snap.obstacles.reserve(neighbours.size() + 8);
     for (const VehicleInfo& v : neighbours) {
       neighbour_speed[v.id] = v.speed_mps;
-      snap.obstacles.push_back(vehicle_obstacle(v));
+      snap.obstacles.push_back(vehicle_obstacle(v, body));
     }
     for (const world::Obstacle& o : shape_obstacles()) snap.obstacles.push_back(o);
     stats.obstacles_ms = ms_since(t_obs);

@@ -144,6 +144,43 @@ TEST(SumoWorldBuilder, PredictionFollowsTheCurvedLane) {
   EXPECT_NEAR(car->predicted.back().x, 130.0, 0.05);
 }
 
+TEST(SumoWorldBuilder, FollowersArePredictedToStopBehindTheEgo) {
+  // The ego stands on east_1; a car closes in from behind at 10 m/s, another one passes in
+  // east_0. Constant speed would run the follower through the ego.
+  SumoRun run("straight_test", R"(
+    <route id="r" edges="east"/>
+    <vehicle id="ego" type="ego_type" route="r" depart="0" departLane="1" departPos="100"
+             departSpeed="0"/>
+    <vehicle id="follower" type="car" route="r" depart="0" departLane="1" departPos="70"
+             departSpeed="10"/>
+    <vehicle id="neighbour" type="car" route="r" depart="0" departLane="0" departPos="70"
+             departSpeed="10"/>)");
+  run.steps(1);
+  Bridge& b = run.bridge();
+  b.take_over("ego");
+  const VehicleInfo start = b.vehicle("ego");
+  b.move_ego("ego", start.front, 0.0, 2);
+  b.step();
+  WorldBuilder wb(b, WorldOptions{});
+  EgoTrack ego = track_of(b);
+  ego.speed_mps = 0.0;
+  const world::Snapshot snap = wb.build(ego);
+  ASSERT_EQ(world::validate(snap), "");
+  const double ego_rear_bumper_x = ego.rear_axle.x - ego.shape.rear_overhang_m;
+  const world::Obstacle* follower = find_obstacle(snap, "follower");
+  const world::Obstacle* neighbour = find_obstacle(snap, "neighbour");
+  ASSERT_NE(follower, nullptr);
+  ASSERT_NE(neighbour, nullptr);
+  const Polygon ego_box = geometry::footprint_polygon(ego.shape, ego.rear_axle);
+  for (const Pose2& p : follower->predicted) {
+    EXPECT_LE(p.x, ego_rear_bumper_x - 2.0 - 2.25 + 1e-9);
+    EXPECT_FALSE(geometry::intersects(geometry::to_world(p, follower->shape), ego_box));
+  }
+  EXPECT_GT(follower->predicted[1].x, follower->predicted[0].x);  // it still moves at first
+  // The car in the other lane keeps its speed past the ego.
+  EXPECT_NEAR(neighbour->predicted.back().x - neighbour->predicted.front().x, 10.0 * 7.5, 0.5);
+}
+
 TEST(SumoWorldBuilder, AreaHoldsTheRouteLanesAndNotTheOppositeLane) {
   SumoRun run("straight_test", R"(
     <route id="r" edges="east"/>
