@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 namespace swarmdrive {
 
@@ -28,7 +29,7 @@ ThreadPool::~ThreadPool() {
 void ThreadPool::shutdown() noexcept {
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    stop_ = true;
+    stop_.store(true);
   }
   start_cv_.notify_all();
   for (auto& t : workers_) {
@@ -37,16 +38,32 @@ void ThreadPool::shutdown() noexcept {
   workers_.clear();
 }
 
-void ThreadPool::run_chunk(int worker) noexcept {
-  const auto workers = static_cast<std::size_t>(size());
-  const std::size_t chunk = (job_n_ + workers - 1) / workers;
-  const std::size_t begin = std::min(job_n_, static_cast<std::size_t>(worker) * chunk);
-  const std::size_t end = std::min(job_n_, begin + chunk);
+namespace {
+
+/// Busy-wait rounds before a thread blocks on its condition variable (~0.1–0.3 ms).
+constexpr int kSpinRounds = 4000;
+
+inline void cpu_relax() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#else
+  std::this_thread::yield();
+#endif
+}
+
+}  // namespace
+
+void ThreadPool::run_indices(int worker) noexcept {
   try {
-    for (std::size_t i = begin; i < end; ++i) {
+    while (!abort_.load(std::memory_order_relaxed)) {
+      const std::size_t i = next_.fetch_add(1, std::memory_order_relaxed);
+      if (i >= job_n_) {
+        break;
+      }
       (*job_)(i, worker);
     }
   } catch (...) {
+    abort_.store(true);
     std::lock_guard<std::mutex> lock(mutex_);
     if (!error_) {
       error_ = std::current_exception();
@@ -57,20 +74,23 @@ void ThreadPool::run_chunk(int worker) noexcept {
 void ThreadPool::worker_loop(int worker) {
   std::size_t seen = 0;
   for (;;) {
+    for (int k = 0; k < kSpinRounds && !stop_.load(std::memory_order_acquire) &&
+                    generation_.load(std::memory_order_acquire) == seen;
+         ++k) {
+      cpu_relax();
+    }
     {
       std::unique_lock<std::mutex> lock(mutex_);
-      start_cv_.wait(lock, [&] { return stop_ || generation_ != seen; });
-      if (stop_) {
+      start_cv_.wait(lock, [&] { return stop_.load() || generation_.load() != seen; });
+      if (stop_.load()) {
         return;
       }
-      seen = generation_;
+      seen = generation_.load();
     }
-    run_chunk(worker);
-    {
+    run_indices(worker);
+    if (pending_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
       std::lock_guard<std::mutex> lock(mutex_);
-      if (--pending_ == 0) {
-        done_cv_.notify_one();
-      }
+      done_cv_.notify_one();
     }
   }
 }
@@ -87,16 +107,21 @@ void ThreadPool::parallel_for(std::size_t n, const std::function<void(std::size_
     std::lock_guard<std::mutex> lock(mutex_);
     job_ = &fn;
     job_n_ = n;
-    pending_ = static_cast<int>(workers_.size());
+    next_.store(0);
+    abort_.store(false);
     error_ = nullptr;
-    ++generation_;
+    pending_.store(static_cast<int>(workers_.size()));
+    generation_.fetch_add(1, std::memory_order_release);
   }
   start_cv_.notify_all();
-  run_chunk(0);
+  run_indices(0);
+  for (int k = 0; k < kSpinRounds && pending_.load(std::memory_order_acquire) != 0; ++k) {
+    cpu_relax();
+  }
   std::exception_ptr error;
   {
     std::unique_lock<std::mutex> lock(mutex_);
-    done_cv_.wait(lock, [&] { return pending_ == 0; });
+    done_cv_.wait(lock, [&] { return pending_.load() == 0; });
     job_ = nullptr;
     std::swap(error, error_);
   }

@@ -45,23 +45,31 @@ TEST(ThreadPoolTest, CoversEveryIndexExactlyOnce) {
   }
 }
 
-TEST(ThreadPoolTest, ChunkingIsStaticAndContiguous) {
-  // Worker w runs [w·c, (w+1)·c) with c = ceil(n / threads), every time.
-  for (const int threads : {1, 2, 3, 4}) {
-    ThreadPool pool(threads);
-    for (const std::size_t n : {2, 7, 100}) {
-      Coverage first(n);
-      first.run(pool);
-      const std::size_t chunk = (n + threads - 1) / threads;
-      for (std::size_t i = 0; i < n; ++i) {
-        EXPECT_EQ(first.worker[i], static_cast<int>(i / chunk)) << threads << " " << n << " " << i;
-      }
-      for (int repeat = 0; repeat < 5; ++repeat) {
-        Coverage again(n);
-        again.run(pool);
-        EXPECT_EQ(again.worker, first.worker);
-      }
+TEST(ThreadPoolTest, UnevenWorkIsShared) {
+  // Indices are handed out dynamically: when the first half of the indices is slow, the other
+  // worker still takes part of it (static halves would leave it idle), and with one thread
+  // everything runs on the caller.
+  ThreadPool pool(2);
+  Coverage c(40);
+  const std::function<void(std::size_t, int)> fn = [&](std::size_t i, int w) {
+    if (i < 20) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
+    c.hits[i].fetch_add(1);
+    c.worker[i] = w;
+  };
+  pool.parallel_for(40, fn);
+  int slow_on_1 = 0;
+  for (std::size_t i = 0; i < 40; ++i) {
+    EXPECT_EQ(c.hits[i].load(), 1);
+    slow_on_1 += i < 20 && c.worker[i] == 1 ? 1 : 0;
+  }
+  EXPECT_GE(slow_on_1, 5) << "worker 1 shared the slow half";
+  ThreadPool single(1);
+  Coverage d(10);
+  d.run(single);
+  for (std::size_t i = 0; i < 10; ++i) {
+    EXPECT_EQ(d.worker[i], 0);
   }
 }
 
@@ -78,14 +86,20 @@ TEST(ThreadPoolTest, RepeatedCallsWork) {
 }
 
 TEST(ThreadPoolTest, UsesOtherThreads) {
+  // Worker 0 is the caller; worker 1 is another thread and gets work when indices take time.
   ThreadPool pool(2);
-  std::vector<std::thread::id> ids(2);
-  const std::function<void(std::size_t, int)> fn = [&](std::size_t i, int) {
-    ids[i] = std::this_thread::get_id();
+  std::vector<std::thread::id> by_worker(2);
+  std::vector<std::atomic<int>> ran(2);
+  const std::function<void(std::size_t, int)> fn = [&](std::size_t, int w) {
+    by_worker[static_cast<std::size_t>(w)] = std::this_thread::get_id();
+    ran[static_cast<std::size_t>(w)].fetch_add(1);
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
   };
-  pool.parallel_for(2, fn);
-  EXPECT_EQ(ids[0], std::this_thread::get_id());
-  EXPECT_NE(ids[1], std::this_thread::get_id());
+  pool.parallel_for(6, fn);
+  ASSERT_GT(ran[0].load(), 0);
+  ASSERT_GT(ran[1].load(), 0);
+  EXPECT_EQ(by_worker[0], std::this_thread::get_id());
+  EXPECT_NE(by_worker[1], std::this_thread::get_id());
 }
 
 TEST(ThreadPoolTest, ConcurrentCallersAreSerialised) {
@@ -111,7 +125,7 @@ TEST(ThreadPoolTest, ConcurrentCallersAreSerialised) {
   EXPECT_FALSE(overlap.load());
 }
 
-TEST(ThreadPoolTest, RethrowsAfterEveryChunkFinished) {
+TEST(ThreadPoolTest, RethrowsOnceEveryWorkerStopped) {
   ThreadPool pool(3);
   std::atomic<int> done{0};
   const std::function<void(std::size_t, int)> fn = [&](std::size_t i, int) {
@@ -121,7 +135,7 @@ TEST(ThreadPoolTest, RethrowsAfterEveryChunkFinished) {
     done.fetch_add(1);
   };
   EXPECT_THROW(pool.parallel_for(9, fn), std::runtime_error);
-  EXPECT_EQ(done.load(), 7);  // 8 follows 7 in the chunk [6, 9): skipped
+  EXPECT_LE(done.load(), 8);  // no index starts after the throw; the others may have run
   Coverage c(9);              // still usable
   c.run(pool);
   for (std::size_t i = 0; i < 9; ++i) {
