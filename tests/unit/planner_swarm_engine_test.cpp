@@ -6,6 +6,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "planner_swarm_test_problems.hpp"
@@ -576,6 +577,8 @@ class WorkerRecorder : public Sphere {
   explicit WorkerRecorder(int threads) : Sphere(2), seen_(static_cast<std::size_t>(threads)) {}
   bool evaluate(std::span<const double> x, int worker, double* f) const override {
     seen_.at(static_cast<std::size_t>(worker)) = 1;  // distinct workers: distinct bytes
+    // Indices are handed out dynamically: a slow evaluation makes sure every worker gets some.
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
     return Sphere::evaluate(x, worker, f);
   }
   mutable std::vector<std::uint8_t> seen_;
