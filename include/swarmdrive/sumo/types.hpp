@@ -15,27 +15,27 @@ using geometry::Vec2;
 struct VehicleInfo {
   std::string id;
   std::string type_id;
-  std::string vclass;          ///< "passenger", "bus", "pedestrian", ...
+  std::string vclass;  ///< "passenger", "bus", "pedestrian", ...
   bool is_person = false;
-  Pose2 front;                 ///< SUMO's position (front-bumper centre) and heading
+  Pose2 front;  ///< SUMO's position (front-bumper centre) and heading
   double speed_mps = 0.0;
   double accel_mps2 = 0.0;
   double length_m = 4.5;
   double width_m = 1.8;
-  std::string lane_id;         ///< "" when off the network (e.g. parking="true")
-  double lane_pos_m = 0.0;     ///< along the lane (front bumper)
+  std::string lane_id;      ///< "" when off the network (e.g. parking="true")
+  double lane_pos_m = 0.0;  ///< along the lane (front bumper)
   double lateral_offset_m = 0.0;
   int route_index = -1;
   std::vector<std::string> route;  ///< edge ids of the vehicle's route (empty for persons)
-  bool stopped = false;        ///< halted at a stop / parked (static obstacle)
+  bool stopped = false;            ///< halted at a stop / parked (static obstacle)
 };
 
 /// A link (connection) leaving a lane, with its current signal state.
 struct LinkInfo {
-  std::string to_lane;         ///< the lane the link leads to (on the next edge)
-  std::string via_lane;        ///< internal junction lane ("" if none)
-  char state = 'G';            ///< SUMO link state: G g r y o O s u w m M = (Lane::getLinks)
-  std::string direction;       ///< "s", "r", "l", "t", "R", "L"
+  std::string to_lane;    ///< the lane the link leads to (on the next edge)
+  std::string via_lane;   ///< internal junction lane ("" if none)
+  char state = 'G';       ///< SUMO link state: G g r y o O s u w m M = (Lane::getLinks)
+  std::string direction;  ///< "s", "r", "l", "t", "R", "L"
   double length_m = 0.0;
 };
 
@@ -43,9 +43,9 @@ struct LinkInfo {
 struct LaneInfo {
   std::string id;
   std::string edge_id;
-  int index = 0;               ///< 0 = rightmost
-  bool internal = false;       ///< junction-internal lane (id starts with ':')
-  std::vector<Vec2> shape;     ///< centre line, in driving direction
+  int index = 0;            ///< 0 = rightmost
+  bool internal = false;    ///< junction-internal lane (id starts with ':')
+  std::vector<Vec2> shape;  ///< centre line, in driving direction
   double width_m = 3.2;
   double length_m = 0.0;
   double max_speed_mps = 13.9;

@@ -18,19 +18,19 @@ using geometry::Vec2;
 
 /// Internal (dynamic) limits of the ego: the planner's hard constraints (paper §Constraints).
 struct VehicleLimits {
-  double max_accel_mps2 = 2.0;         ///< a_i <= this
-  double max_decel_mps2 = 4.0;         ///< a_i >= −this (positive number)
-  double max_jerk_mps3 = 4.0;          ///< |j_i| <= this (comfort)
-  double max_yaw_rate_radps = 0.8;     ///< |ω_i| <= this
-  double max_steer_rad = 0.6;          ///< |δ| <= this; max curvature = tan(δ_max) / wheelbase
-  double max_steer_rate_radps = 0.6;   ///< |δ̇| <= this (actuator limit)
-  bool allow_reverse = false;          ///< v_i < 0 allowed
+  double max_accel_mps2 = 2.0;        ///< a_i <= this
+  double max_decel_mps2 = 4.0;        ///< a_i >= −this (positive number)
+  double max_jerk_mps3 = 4.0;         ///< |j_i| <= this (comfort)
+  double max_yaw_rate_radps = 0.8;    ///< |ω_i| <= this
+  double max_steer_rad = 0.6;         ///< |δ| <= this; max curvature = tan(δ_max) / wheelbase
+  double max_steer_rate_radps = 0.6;  ///< |δ̇| <= this (actuator limit)
+  bool allow_reverse = false;         ///< v_i < 0 allowed
 };
 
 /// The ego as the planner sees it at the snapshot time (t = 0 of the plan).
 struct EgoState {
-  Pose2 pose;                     ///< rear-axle pose
-  double speed_mps = 0.0;         ///< along the heading
+  Pose2 pose;              ///< rear-axle pose
+  double speed_mps = 0.0;  ///< along the heading
   double accel_mps2 = 0.0;
   double yaw_rate_radps = 0.0;
   /// Past rear-axle poses at −k·past_dt_s (oldest first, the last at −past_dt_s); the prefix
@@ -44,8 +44,8 @@ struct EgoState {
 /// A road user or a static object, as a polygon in its own frame plus its predicted poses.
 struct Obstacle {
   std::string id;
-  Polygon shape;          ///< in the obstacle's local frame (x forward), m
-  bool is_static = false; ///< static: `predicted` holds one pose used for all times
+  Polygon shape;           ///< in the obstacle's local frame (x forward), m
+  bool is_static = false;  ///< static: `predicted` holds one pose used for all times
   /// Pose at t = k·prediction_dt_s for k = 0, 1, ... (linearly interpolated in between, held
   /// after the last one). At least one pose.
   std::vector<Pose2> predicted;

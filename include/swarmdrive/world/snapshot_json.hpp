@@ -1,8 +1,7 @@
 #pragma once
 /// JSON (de)serialisation of world::Snapshot with nlohmann-json. Schema: docs/snapshot.md.
-#include <string>
-
 #include <nlohmann/json_fwd.hpp>
+#include <string>
 
 #include "swarmdrive/world/snapshot.hpp"
 
