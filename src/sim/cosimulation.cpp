@@ -388,6 +388,7 @@ Summary run_cosimulation(const Scenario& scenario, const RunOptions& options) {
   bridge.subscribe_neighbours(ego_id, world_options.neighbour_radius_m);
   summary.goal_reached = false;
   NeighbourLaneVisibility neighbour_lanes(scenario.lateral_resolution_m > 0.0);
+  OppositeLanePassing opposite_lane;
 
   // --- The loop: snapshot → plan → move → step → check → record.
   int cycle = 0;
@@ -415,9 +416,16 @@ Summary run_cosimulation(const Scenario& scenario, const RunOptions& options) {
       // Follow the plan to the next step and hand the pose to SUMO.
       const EgoMotion::Step moved = ego.advance(plan, bridge.time_s() + step);
       // keepRoute 3: the ego stays mapped onto its route's lanes, inside junctions too (2 would
-      // re-map it onto crossing lanes and rewrite its route, docs/sumo_bridge.md).
-      bridge.move_ego(ego_id, moved.front, moved.speed_mps, 3);
+      // re-map it onto crossing lanes and rewrite its route, docs/sumo_bridge.md); 2 only while
+      // it passes in the opposite lane, so that oncoming traffic sees it there.
+      const geometry::Vec2 centre =
+          geometry::to_world(ego.pose(), geometry::Vec2(ego.shape().centre_offset_m(), 0.0));
+      const OppositeLanePassing::Placement placement =
+          opposite_lane.place(bridge, world, snapshot, centre, ego.shape().width_m);
+      bridge.move_ego(ego_id, moved.front, moved.speed_mps, placement.keep_route,
+                      placement.edge_hint, placement.lane_hint);
       bridge.step();
+      opposite_lane.after_step(bridge, world, ego_id);
       if (bridge.has_vehicle(ego_id)) {
         neighbour_lanes.update(bridge, bridge.vehicle(ego_id), ego.shape().width_m);
       }
