@@ -10,6 +10,7 @@
 #include <random>
 #include <string>
 
+#include "cli_test_support.hpp"
 #include "swarmdrive/planner/cost_terms.hpp"
 
 namespace {
@@ -17,61 +18,17 @@ namespace {
 using nlohmann::json;
 namespace fs = std::filesystem;
 
-/// Single-quoted for /bin/sh.
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (const char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-  return q + "'";
-}
+using swarmdrive::test::quote;
+using TempDir = swarmdrive::test::ScratchDir;
+using Result = swarmdrive::test::CommandResult;
 
 std::string data(const std::string& name) {
   return quote(std::string(SWARMDRIVE_TEST_DATA) + "/" + name);
 }
 
-/// A scratch directory removed at the end of the test.
-class TempDir {
- public:
-  TempDir()
-      : path_(fs::temp_directory_path() /
-              ("swarmdrive_cli_" + std::to_string(std::random_device{}()))) {
-    fs::create_directories(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  std::string file(const std::string& name, const std::string& content) const {
-    const std::string p = path(name);
-    std::ofstream(p, std::ios::binary) << content;
-    return p;
-  }
-  std::string path(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  fs::path path_;
-};
-
-struct Result {
-  int code = -1;
-  std::string out;
-  std::string err;
-};
-
 /// Runs `swarmdrive <args>` (args already shell-quoted where needed).
 Result run(const std::string& args) {
-  const TempDir dir;
-  const std::string err_path = dir.path("stderr");
-  const std::string command = quote(SWARMDRIVE_BINARY) + " " + args + " 2>" + quote(err_path);
-  Result r;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buf{};
-  std::size_t n = 0;
-  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
-  const int status = pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream err(err_path);
-  r.err.assign(std::istreambuf_iterator<char>(err), std::istreambuf_iterator<char>());
-  return r;
+  return swarmdrive::test::run_swarmdrive(args);
 }
 
 /// Expects exit code 2 and one stderr line "swarmdrive: error: <...>" that contains every `part`.
@@ -156,7 +113,7 @@ TEST(CliSnapshot, MissingFileIsNamed) {
 TEST(CliSnapshot, MalformedJson) {
   const TempDir dir;
   const std::string path =
-      dir.file("bad.json", "{\"schema\": \"swarmdrive.snapshot/1\",\n  \"ego\": [}\n");
+      dir.write("bad.json", "{\"schema\": \"swarmdrive.snapshot/1\",\n  \"ego\": [}\n");
   expect_input_error(run("plan " + quote(path)), {path + ": malformed JSON", "line 2"});
 }
 
@@ -164,13 +121,13 @@ TEST(CliSnapshot, InvalidFieldIsNamed) {
   const TempDir dir;
   json j = json::parse(std::ifstream(std::string(SWARMDRIVE_TEST_DATA) + "/free_road.json"));
   j["ego"]["pose"] = {0.0, 0.0};
-  const std::string path = dir.file("pose.json", j.dump());
+  const std::string path = dir.write("pose.json", j.dump());
   expect_input_error(run("plan " + quote(path)),
                      {path + ": /ego/pose: expected [x, y, yaw] of 3 numbers"});
 
   j = json::parse(std::ifstream(std::string(SWARMDRIVE_TEST_DATA) + "/free_road.json"));
   j["obstacles"][1]["shape"] = {{0.0, 0.0}, {2.0, 2.0}, {2.0, 0.0}, {0.0, 2.0}};
-  const std::string bow = dir.file("bow.json", j.dump());
+  const std::string bow = dir.write("bow.json", j.dump());
   expect_input_error(run("plan " + quote(bow)), {bow + ": obstacles[1].shape: "});
 }
 
@@ -229,13 +186,13 @@ TEST(CliOptions, UnwritableOutIsAnInputError) {
 TEST(CliConfig, ConfigErrorsNameFileAndKey) {
   const TempDir dir;
   const std::string bad_type =
-      dir.file("a.ini", "[sim]\nduration = 3\n[planner]\nparticles = many\n");
+      dir.write("a.ini", "[sim]\nduration = 3\n[planner]\nparticles = many\n");
   expect_input_error(run("plan " + data("free_road.json") + " --config " + quote(bad_type)),
                      {bad_type + ": planner.particles: expected an integer, got 'many'"});
-  const std::string unknown = dir.file("b.ini", "[planner]\nparticls = 30\n");
+  const std::string unknown = dir.write("b.ini", "[planner]\nparticls = 30\n");
   expect_input_error(run("plan " + data("free_road.json") + " --config " + quote(unknown)),
                      {unknown + ": planner.particls: unknown key"});
-  const std::string invalid = dir.file("c.ini", "[planner]\niterations = -2\n");
+  const std::string invalid = dir.write("c.ini", "[planner]\niterations = -2\n");
   expect_input_error(run("plan " + data("free_road.json") + " --config " + quote(invalid)),
                      {invalid + ": planner.iterations: "});
   expect_input_error(run("plan " + data("free_road.json") + " --config /nonexistent.ini"),
@@ -319,9 +276,9 @@ TEST(CliPlan, SwarmsHoldEveryParticle) {
 TEST(CliPlan, KeysFromCommandLineAndConfig) {
   const TempDir dir;
   const std::string ini =
-      dir.file("s.ini",
-               "[sim]\nduration = 5\n[planner]\nparticles = 12\niterations = 4\n"
-               "min_valid_initial = 2\n[planner.weight]\nvelocity = 2.5\n");
+      dir.write("s.ini",
+                "[sim]\nduration = 5\n[planner]\nparticles = 12\niterations = 4\n"
+                "min_valid_initial = 2\n[planner.weight]\nvelocity = 2.5\n");
   const json cfg = parse_output(run("plan " + data("free_road.json") + " --config " + quote(ini)));
   EXPECT_EQ(cfg.at("plan").at("iterations"), 4);
   const json& plan = cfg.at("plan");

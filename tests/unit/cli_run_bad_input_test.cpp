@@ -20,51 +20,19 @@
 #include <thread>
 #include <vector>
 
+#include "cli_test_support.hpp"
+
 namespace {
 
 using nlohmann::json;
 namespace fs = std::filesystem;
 
-/// Single-quoted for /bin/sh.
-std::string sh(const std::string& s) {
-  std::string q = "'";
-  for (const char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-  return q + "'";
+using swarmdrive::test::slurp;
+using Scratch = swarmdrive::test::ScratchDir;
+using Result = swarmdrive::test::CommandResult;
+inline std::string sh(const std::string& s) {
+  return swarmdrive::test::quote(s);
 }
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-/// A scratch directory removed at the end of the test.
-class Scratch {
- public:
-  Scratch()
-      : path_(fs::temp_directory_path() / ("swarmdrive_run_" + std::to_string(::getpid()) + "_" +
-                                           std::to_string(std::random_device{}()))) {
-    fs::create_directories(path_);
-  }
-  ~Scratch() {
-    std::error_code ec;
-    fs::permissions(path_, fs::perms::owner_all, fs::perm_options::add, ec);
-    for (const auto& e : fs::recursive_directory_iterator(path_, ec)) {
-      fs::permissions(e.path(), fs::perms::owner_all, fs::perm_options::add, ec);
-    }
-    fs::remove_all(path_, ec);
-  }
-  Scratch(const Scratch&) = delete;
-  Scratch& operator=(const Scratch&) = delete;
-  std::string write(const std::string& name, const std::string& content) const {
-    const std::string p = path(name);
-    std::ofstream(p, std::ios::binary) << content;
-    return p;
-  }
-  std::string path(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  fs::path path_;
-};
 
 std::string straight_net() {
   return std::string(SWARMDRIVE_SOURCE_DIR) + "/sumo_nets/straight_test/straight_test.net.xml";
@@ -104,28 +72,9 @@ struct Tiny {
   std::string out() const { return dir.path("out"); }
 };
 
-struct Result {
-  int code = -1;
-  std::string out;
-  std::string err;
-};
-
 /// Runs `swarmdrive run <args>` (args already shell-quoted).
 Result run(const std::string& args) {
-  const Scratch tmp;
-  const std::string err_path = tmp.path("stderr");
-  const std::string command =
-      sh(SWARMDRIVE_BINARY) + " run " + args + " 2>" + sh(err_path) + " </dev/null";
-  Result r;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buf{};
-  std::size_t n = 0;
-  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
-  const int status = pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.err = slurp(err_path);
-  return r;
+  return swarmdrive::test::run_swarmdrive("run " + args);
 }
 
 /// Exit code `code` and exactly one stderr line "swarmdrive: error: ..." containing every part.
