@@ -1,0 +1,65 @@
+#pragma once
+// A headless SUMO run of one of the shipped test nets with a routes body written to a temp dir of
+// its own, through sumo::Bridge (each TEST is its own process under ctest).
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "swarmdrive/sumo/bridge.hpp"
+
+namespace swarmdrive::sumo::test {
+
+namespace fs = std::filesystem;
+
+inline const std::string kSource = SWARMDRIVE_SOURCE_DIR;
+
+inline std::string net(const std::string& name) {
+  return kSource + "/sumo_nets/" + name + "/" + name + ".net.xml";
+}
+
+inline const char* kTypes = R"(
+  <vType id="ego_type" vClass="passenger" length="4.50" width="1.80" minGap="2.00" accel="2.6"
+         decel="4.5" sigma="0" tau="1.0" maxSpeed="13.9" latAlignment="center"/>
+  <vType id="car" vClass="passenger" length="4.50" width="1.80" sigma="0" maxSpeed="10"/>
+  <vType id="parked_car" vClass="custom1" length="4.50" width="1.80" sigma="0"
+         latAlignment="arbitrary"/>
+)";
+
+/// A SUMO run of `net_name` with the given <routes> body, in a temp dir of its own.
+class SumoRun {
+ public:
+  SumoRun(const std::string& net_name, const std::string& routes_body,
+          std::vector<std::string> extra = {}) {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("swarmdrive_wb_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+    const fs::path routes = dir_ / "routes.rou.xml";
+    std::ofstream(routes) << "<routes>" << kTypes << routes_body << "</routes>\n";
+    std::vector<std::string> args{
+        "-n",   net(net_name),   "-r",           routes.string(), "--step-length",
+        "0.05", "--no-step-log", "--no-warnings"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    bridge_ = std::make_unique<Bridge>(Bridge::Options{args, false});
+  }
+  ~SumoRun() {
+    bridge_.reset();
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+  Bridge& bridge() { return *bridge_; }
+  void steps(int n) {
+    for (int i = 0; i < n; ++i) bridge_->step();
+  }
+
+ private:
+  fs::path dir_;
+  std::unique_ptr<Bridge> bridge_;
+};
+
+}  // namespace swarmdrive::sumo::test
