@@ -66,9 +66,12 @@ target_link_libraries(swarmdrive_core INTERFACE swarmdrive_planner)
 add_library(swarmdrive_lane_union STATIC ${PROJECT_SOURCE_DIR}/src/sumo/lane_union.cpp)
 target_include_directories(swarmdrive_lane_union PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(swarmdrive_lane_union PUBLIC swarmdrive_geometry PRIVATE CGAL::CGAL swarmdrive_warnings)
-# UBSan's vptr check trips inside CGAL's own arrangement iterators (not our code).
-target_compile_options(swarmdrive_lane_union PRIVATE
-                       $<$<BOOL:${SWARMDRIVE_SANITIZE}>:-fno-sanitize=vptr>)
+# UBSan's vptr check trips inside CGAL's own arrangement iterators (not our code). A source
+# property, so that it comes after the -fsanitize=undefined of swarmdrive_warnings.
+if(SWARMDRIVE_SANITIZE)
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/src/sumo/lane_union.cpp PROPERTIES
+                              COMPILE_OPTIONS -fno-sanitize=vptr)
+endif()
 file(GLOB _sumo_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/sumo/*.cpp)
 list(REMOVE_ITEM _sumo_srcs ${PROJECT_SOURCE_DIR}/src/sumo/lane_union.cpp)
 add_library(swarmdrive_sumo STATIC ${_sumo_srcs})
