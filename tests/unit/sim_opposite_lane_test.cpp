@@ -23,15 +23,7 @@ struct Outcome {
 };
 
 Outcome pass_parked_car(bool use_placement) {
-  sumo::test::SumoRun run("side_street_junction", R"(
-    <route id="r" edges="eb_e1 eb_e2"/>
-    <vehicle id="ego" type="ego_type" route="r" depart="0" departPos="8" departSpeed="0"/>
-    <vehicle id="parked_eb_e1_00" type="parked_car" depart="0" departLane="0" departPos="32.50"
-             departPosLat="-0.60" departSpeed="0">
-      <route edges="eb_e1"/>
-      <stop lane="eb_e1_0" startPos="28.00" endPos="32.50" posLat="-0.60" duration="1000000"
-            parking="false"/>
-    </vehicle>)");
+  sumo::test::SumoRun run("side_street_junction", sumo::test::kSideStreetParkedCar);
   sumo::Bridge& b = run.bridge();
   run.steps(1);
   b.take_over("ego");

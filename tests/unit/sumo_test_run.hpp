@@ -30,6 +30,18 @@ inline const char* kTypes = R"(
          latAlignment="arbitrary"/>
 )";
 
+/// side_street_junction: the ego on eb_e1 → eb_e2 and the scenario's parked car blocking its lane
+/// around the corner (0.6 m towards the kerb), as a routes body for SumoRun.
+inline const char* kSideStreetParkedCar = R"(
+    <route id="r" edges="eb_e1 eb_e2"/>
+    <vehicle id="ego" type="ego_type" route="r" depart="0" departPos="8" departSpeed="0"/>
+    <vehicle id="parked_eb_e1_00" type="parked_car" depart="0" departLane="0" departPos="32.50"
+             departPosLat="-0.60" departSpeed="0">
+      <route edges="eb_e1"/>
+      <stop lane="eb_e1_0" startPos="28.00" endPos="32.50" posLat="-0.60" duration="1000000"
+            parking="false"/>
+    </vehicle>)";
+
 /// A SUMO run of `net_name` with the given <routes> body, in a temp dir of its own.
 class SumoRun {
  public:

@@ -24,6 +24,7 @@ namespace swarmdrive::sumo {
 namespace {
 
 namespace fs = std::filesystem;
+using test::kSideStreetParkedCar;
 using test::kSource;
 using test::kTypes;
 using test::net;
@@ -244,15 +245,7 @@ TEST(SumoWorldBuilder, BlockedSingleLaneOpensTheOppositeLane) {
 
 TEST(SumoWorldBuilder, ParkedCarInSideStreetJunctionOpensTheWestboundLane) {
   // The scenario's parked car (0.6 m towards the kerb, 1.45 m of the lane left) on eb_e1.
-  SumoRun run("side_street_junction", R"(
-    <route id="r" edges="eb_e1 eb_e2"/>
-    <vehicle id="ego" type="ego_type" route="r" depart="0" departPos="8" departSpeed="0"/>
-    <vehicle id="parked_eb_e1_00" type="parked_car" depart="0" departLane="0" departPos="32.50"
-             departPosLat="-0.60" departSpeed="0">
-      <route edges="eb_e1"/>
-      <stop lane="eb_e1_0" startPos="28.00" endPos="32.50" posLat="-0.60" duration="1000000"
-            parking="false"/>
-    </vehicle>)");
+  SumoRun run("side_street_junction", kSideStreetParkedCar);
   run.steps(3);
   WorldBuilder wb(run.bridge(), WorldOptions{});
   const world::Snapshot snap = wb.build(track_of(run.bridge()));
@@ -335,15 +328,7 @@ TEST(SumoWorldBuilder, ConstructionShapeIsAStaticObstacleThatOpensTheOppositeLan
 TEST(SumoWorldBuilder, EgoPassingThroughTheOppositeLaneStaysInsideTheArea) {
   // The ego is moved like the co-simulation does (moveToXY, keepRoute 2) around the parked car of
   // side_street_junction through the westbound lane; SUMO maps it onto wb_e1_0 meanwhile.
-  SumoRun run("side_street_junction", R"(
-    <route id="r" edges="eb_e1 eb_e2"/>
-    <vehicle id="ego" type="ego_type" route="r" depart="0" departPos="8" departSpeed="0"/>
-    <vehicle id="parked_eb_e1_00" type="parked_car" depart="0" departLane="0" departPos="32.50"
-             departPosLat="-0.60" departSpeed="0">
-      <route edges="eb_e1"/>
-      <stop lane="eb_e1_0" startPos="28.00" endPos="32.50" posLat="-0.60" duration="1000000"
-            parking="false"/>
-    </vehicle>)");
+  SumoRun run("side_street_junction", kSideStreetParkedCar);
   Bridge& b = run.bridge();
   run.steps(1);
   b.take_over("ego");
