@@ -10,7 +10,7 @@
 #include <random>
 #include <string>
 
-#include "cli_test_support.hpp"
+#include "test_support.hpp"
 #include "swarmdrive/planner/cost_terms.hpp"
 
 namespace {

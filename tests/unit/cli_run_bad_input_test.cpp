@@ -20,7 +20,7 @@
 #include <thread>
 #include <vector>
 
-#include "cli_test_support.hpp"
+#include "test_support.hpp"
 
 namespace {
 

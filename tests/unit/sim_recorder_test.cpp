@@ -18,6 +18,7 @@
 #include "swarmdrive/common/error.hpp"
 #include "swarmdrive/planner/cost_terms.hpp"
 #include "swarmdrive/sim/recorder.hpp"
+#include "test_support.hpp"
 
 namespace {
 
@@ -30,28 +31,7 @@ using swarmdrive::sim::Summary;
 namespace fs = std::filesystem;
 namespace planner = swarmdrive::planner;
 
-/// A scratch directory removed at the end of the test.
-class TempDir {
- public:
-  TempDir()
-      : path_(fs::temp_directory_path() /
-              ("swarmdrive_sim_" + std::to_string(std::random_device{}()))) {
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::permissions(path_, fs::perms::owner_all, fs::perm_options::add, ec);
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  std::string path(const std::string& name = "") const {
-    return name.empty() ? path_.string() : (path_ / name).string();
-  }
-
- private:
-  fs::path path_;
-};
+using TempDir = swarmdrive::test::ScratchDir;
 
 /// Splits one CSV line (RFC 4180 quotes).
 std::vector<std::string> split_csv(const std::string& line) {

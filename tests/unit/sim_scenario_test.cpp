@@ -16,6 +16,7 @@
 
 #include "swarmdrive/common/error.hpp"
 #include "swarmdrive/sim/scenario.hpp"
+#include "test_support.hpp"
 
 namespace {
 
@@ -30,33 +31,7 @@ const fs::path kScenarios = kSource / "scenarios";
 const std::vector<std::string> kShipped = {"suburban_main", "side_street_junction", "multilane",
                                            "urban_grid"};
 
-/// A scratch directory removed at the end of the test.
-class TempDir {
- public:
-  TempDir()
-      : path_(fs::temp_directory_path() /
-              ("swarmdrive_sim_" + std::to_string(std::random_device{}()))) {
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  std::string file(const std::string& name, const std::string& content) const {
-    const fs::path p = path_ / name;
-    fs::create_directories(p.parent_path());
-    std::ofstream(p, std::ios::binary) << content;
-    return p.string();
-  }
-  std::string path(const std::string& name = "") const {
-    return name.empty() ? path_.string() : (path_ / name).string();
-  }
-
- private:
-  fs::path path_;
-};
+using TempDir = swarmdrive::test::ScratchDir;
 
 std::string read_file(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -93,7 +68,7 @@ std::string error_of(const std::string& path, const Overrides& overrides = {}) {
 
 std::string error_of_ini(const TempDir& dir, const std::string& ini,
                          const Overrides& overrides = {}) {
-  return error_of(dir.file("bad.ini", ini), overrides);
+  return error_of(dir.write("bad.ini", ini), overrides);
 }
 
 #define EXPECT_CONTAINS(text, part) EXPECT_NE((text).find(part), std::string::npos) << (text)
@@ -221,12 +196,12 @@ TEST(Scenario, SumoArgsContent) {
 
 TEST(Scenario, AdditionalFilesArePassed) {
   TempDir dir;
-  dir.file("extra.add.xml", "<additional/>");
-  dir.file("two.add.xml", "<additional/>");
+  dir.write("extra.add.xml", "<additional/>");
+  dir.write("two.add.xml", "<additional/>");
   const std::string ini = with_line(suburban_ini(), "routes",
                                     "routes = " + (kScenarios / "suburban_main.rou.xml").string() +
                                         "\nadditional = extra.add.xml, two.add.xml");
-  const Scenario s = load_scenario(dir.file("a.ini", ini));
+  const Scenario s = load_scenario(dir.write("a.ini", ini));
   ASSERT_EQ(s.additional.size(), 2u);
   EXPECT_EQ(s.additional[0], dir.path("extra.add.xml"));
   const std::vector<std::string> a = s.sumo_args("/tmp/run");
@@ -254,7 +229,7 @@ TEST(Scenario, DensityOverrideSelectsTheTrafficFile) {
 
 TEST(Scenario, OverridesTakePrecedenceAndAreChecked) {
   TempDir dir;
-  const std::string ini = dir.file("a.ini", suburban_ini() + "particles = 30\niterations = 20\n");
+  const std::string ini = dir.write("a.ini", suburban_ini() + "particles = 30\niterations = 20\n");
   const Scenario base = load_scenario(ini);
   EXPECT_EQ(base.planner.particles, 30);
   EXPECT_EQ(base.planner.pso.max_iterations, 20);
@@ -287,7 +262,7 @@ TEST(Scenario, OverridesTakePrecedenceAndAreChecked) {
 
 TEST(Scenario, OverriddenPathsAreRelativeToTheWorkingDirectory) {
   TempDir dir;
-  const std::string ini = dir.file("sub/a.ini", suburban_ini());
+  const std::string ini = dir.write("sub/a.ini", suburban_ini());
   const fs::path cwd = fs::current_path();
   fs::current_path(kScenarios);
   const Scenario s = load_scenario(ini, {{"sim.routes", "suburban_main.rou.xml"}});
@@ -299,15 +274,15 @@ TEST(Scenario, OverriddenPathsAreRelativeToTheWorkingDirectory) {
 
 TEST(Scenario, PathsAreRelativeToTheIniFile) {
   TempDir dir;
-  dir.file("nets/x.net.xml", "<net/>");
-  dir.file("s/x.rou.xml", "<routes/>");
-  dir.file("s/traffic/x.25.rou.xml", "<routes/>");
+  dir.write("nets/x.net.xml", "<net/>");
+  dir.write("s/x.rou.xml", "<routes/>");
+  dir.write("s/traffic/x.25.rou.xml", "<routes/>");
   const std::string ini =
-      dir.file("s/x.ini",
-               "[sim]\nnet = ../nets/x.net.xml\nroutes = x.rou.xml\n"
-               "step_length = 0.1\nduration = 10\nseed = 3\n"
-               "[ego]\nid = me\ngoal_edge = e\ndesired_speed = 5\n"
-               "[traffic]\ndensity = 25\nroutes = traffic/x.{density}.rou.xml\n");
+      dir.write("s/x.ini",
+                "[sim]\nnet = ../nets/x.net.xml\nroutes = x.rou.xml\n"
+                "step_length = 0.1\nduration = 10\nseed = 3\n"
+                "[ego]\nid = me\ngoal_edge = e\ndesired_speed = 5\n"
+                "[traffic]\ndensity = 25\nroutes = traffic/x.{density}.rou.xml\n");
   const fs::path cwd = fs::current_path();
   fs::current_path(fs::temp_directory_path());
   const Scenario s = load_scenario(fs::relative(ini).string());
@@ -354,7 +329,7 @@ TEST(Scenario, UnknownKeysAndSections) {
   EXPECT_EQ(error_of_ini(dir, "top = 1\n" + suburban_ini()), bad + ": unknown key 'top'");
   // Sub-sections of the planner keys are fine.
   const Scenario s = load_scenario(
-      dir.file("ok.ini", suburban_ini() + "[planner.shape]\nclearance_time_gap = 0.5\n"));
+      dir.write("ok.ini", suburban_ini() + "[planner.shape]\nclearance_time_gap = 0.5\n"));
   EXPECT_EQ(s.planner.shape.clearance_time_gap_s, 0.5);
 }
 
@@ -378,12 +353,12 @@ TEST(Scenario, DuplicateAndMissingKeys) {
             bad + ": missing required key 'sim.seed'");
   // A required key may come from the command line instead.
   EXPECT_EQ(
-      load_scenario(dir.file("a.ini", with_line(suburban_ini(), "seed", "")), {{"sim.seed", "4"}})
+      load_scenario(dir.write("a.ini", with_line(suburban_ini(), "seed", "")), {{"sim.seed", "4"}})
           .seed,
       4);
   // Optional keys: lateral_resolution (0) and additional (none).
   const Scenario s =
-      load_scenario(dir.file("b.ini", with_line(suburban_ini(), "lateral_resolution", "")));
+      load_scenario(dir.write("b.ini", with_line(suburban_ini(), "lateral_resolution", "")));
   EXPECT_EQ(s.lateral_resolution_m, 0.0);
 }
 
@@ -416,7 +391,7 @@ TEST(Scenario, OutOfRangeValues) {
   EXPECT_EQ(e("step_length", "step_length = 1.5"),
             bad + ": sim.step_length: must be in (0, 1] s, got 1.5");
   EXPECT_NO_THROW(load_scenario(
-      dir.file("ok.ini", with_line(suburban_ini(), "step_length", "step_length = 1"))));
+      dir.write("ok.ini", with_line(suburban_ini(), "step_length", "step_length = 1"))));
   EXPECT_EQ(e("duration", "duration = 0"), bad + ": sim.duration: must be > 0 s, got 0");
   EXPECT_EQ(e("density", "density = -1"),
             bad + ": traffic.density: must be >= 0 veh/h/lane, got -1");
@@ -466,15 +441,15 @@ TEST(Scenario, Sumocfg) {
   EXPECT_CONTAINS(error_of(cfg, {{"sim.net", "x.net.xml"}}), "sim.net: not applicable");
 
   TempDir dir;
-  const Scenario d = load_scenario(dir.file("plain.sumocfg",
-                                            "<configuration><input>"
-                                            "<net-file value=\"x.net.xml\"/>"
-                                            "</input></configuration>"));
+  const Scenario d = load_scenario(dir.write("plain.sumocfg",
+                                             "<configuration><input>"
+                                             "<net-file value=\"x.net.xml\"/>"
+                                             "</input></configuration>"));
   EXPECT_EQ(d.duration_s, 3600.0);  // no <end>
   EXPECT_EQ(d.name, "plain");
-  EXPECT_CONTAINS(error_of(dir.file("bad.sumocfg",
-                                    "<configuration><time><end value=\"soon\"/>"
-                                    "</time></configuration>")),
+  EXPECT_CONTAINS(error_of(dir.write("bad.sumocfg",
+                                     "<configuration><time><end value=\"soon\"/>"
+                                     "</time></configuration>")),
                   "bad.sumocfg: <end value>: expected a number, got 'soon'");
   EXPECT_CONTAINS(error_of(dir.path("missing.sumocfg")), "missing.sumocfg: cannot open file");
 }

@@ -1,6 +1,6 @@
 #pragma once
-// Running the swarmdrive executable from tests, as a user would: shell quoting, a scratch folder,
-// the exit code and both output streams.
+// Shared test support: a scratch folder, shell quoting, and running the swarmdrive executable as a
+// user would (exit code and both output streams).
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -45,12 +45,17 @@ class ScratchDir {
   }
   ScratchDir(const ScratchDir&) = delete;
   ScratchDir& operator=(const ScratchDir&) = delete;
+  /// Writes `content` to `name` (sub-folders created) and returns the path.
   std::string write(const std::string& name, const std::string& content) const {
-    const std::string p = path(name);
+    const fs::path p = path_ / name;
+    fs::create_directories(p.parent_path());
     std::ofstream(p, std::ios::binary) << content;
-    return p;
+    return p.string();
   }
-  std::string path(const std::string& name) const { return (path_ / name).string(); }
+  /// The path of `name` inside the folder, or the folder itself for "".
+  std::string path(const std::string& name = "") const {
+    return name.empty() ? path_.string() : (path_ / name).string();
+  }
 
  private:
   fs::path path_;
