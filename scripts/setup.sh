@@ -10,7 +10,11 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcgal-dev
   sumo sumo-tools
-  python3
+  python3 python3-matplotlib
+  # pagmo2: only the benchmark comparing our PSO with a generic one (tests/bench) links it.
+  libpagmo-dev
+  # sumo-gui headless (--gui under xvfb-run, screenshot tests).
+  xvfb xauth
 )
 
 missing=()
