@@ -76,18 +76,11 @@ file(GLOB _sumo_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/sumo/*.cpp)
 list(REMOVE_ITEM _sumo_srcs ${PROJECT_SOURCE_DIR}/src/sumo/lane_union.cpp)
 add_library(swarmdrive_sumo STATIC ${_sumo_srcs})
 target_include_directories(swarmdrive_sumo PUBLIC ${PROJECT_SOURCE_DIR}/include)
+# Both SUMO client libraries: libsumo (in process, headless runs) and libtraci (a sumo-gui
+# process for --gui; libsumo's own GUI aborts on close in 1.15). They live in distinct namespaces.
 target_link_libraries(swarmdrive_sumo PUBLIC swarmdrive_core swarmdrive_lane_union SUMO::libsumocpp
-                      PRIVATE swarmdrive_warnings)
-set_target_properties(swarmdrive_sumo PROPERTIES LINKER_LANGUAGE CXX)
-# Drop-in replacement for swarmdrive_sumo (same sources, same symbols: link one or the other) whose
-# Bridge talks TraCI to a SUMO process via libtraci, so Bridge::Options::gui can start sumo-gui.
-# Not built by default until the sumo-gui mode (issue 4) links it: it compiles the sumo module again.
-add_library(swarmdrive_sumo_traci STATIC EXCLUDE_FROM_ALL ${_sumo_srcs})
-target_include_directories(swarmdrive_sumo_traci PUBLIC ${PROJECT_SOURCE_DIR}/include)
-target_compile_definitions(swarmdrive_sumo_traci PRIVATE SWARMDRIVE_USE_LIBTRACI)
-target_link_libraries(swarmdrive_sumo_traci PUBLIC swarmdrive_core swarmdrive_lane_union
                       SUMO::libtracicpp PRIVATE swarmdrive_warnings)
-set_target_properties(swarmdrive_sumo_traci PROPERTIES LINKER_LANGUAGE CXX)
+set_target_properties(swarmdrive_sumo PROPERTIES LINKER_LANGUAGE CXX)
 
 swarmdrive_module(sim DEPS swarmdrive_sumo nlohmann_json::nlohmann_json Boost::program_options)
 

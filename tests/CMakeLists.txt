@@ -15,7 +15,8 @@ function(swarmdrive_unit_tests module)
     SWARMDRIVE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
     SWARMDRIVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SWARMDRIVE_BINARY="$<TARGET_FILE:swarmdrive>")
-  gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+  # TIMEOUT: a test that hangs (e.g. on a SUMO process) fails in 5 min instead of ctest's 25.
+  gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit TIMEOUT 300)
 endfunction()
 
 find_package(CGAL QUIET)

@@ -796,7 +796,18 @@ TEST_F(SumoBridge, MissingFilesAreInputErrorsNamingTheFile) {
   }
   Bridge::Options gui = options("straight_test", "");
   gui.gui = true;
-  EXPECT_THROW(Bridge{gui}, InputError);    // libsumo build
+  const char* display = std::getenv("DISPLAY");
+  const std::string saved_display = display != nullptr ? display : "";
+  ::unsetenv("DISPLAY");
+  try {
+    Bridge b{gui};
+    ADD_FAILURE() << "no exception";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("DISPLAY"), std::string::npos) << e.what();
+  }
+  if (display != nullptr) {
+    ::setenv("DISPLAY", saved_display.c_str(), 1);
+  }
   Bridge ok(options("straight_test", ""));  // none of the above left SUMO or the guard open
   EXPECT_NEAR(ok.step_length_s(), 0.05, 1e-12);
 }

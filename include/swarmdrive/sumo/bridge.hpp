@@ -1,9 +1,9 @@
 #pragma once
-/// sumo::Bridge: the one place that talks to SUMO (libsumo in process, or libtraci to a
-/// sumo-gui process when built as swarmdrive_sumo_traci). Converts SUMO's conventions (position
-/// = front bumper, angle in degrees from north, clockwise) to ours and every TraCIException into
-/// swarmdrive::SimulationError with context. One Bridge per process (libsumo allows one
-/// simulation).
+/// sumo::Bridge: the one place that talks to SUMO: libsumo in process (headless, the default) or
+/// libtraci to a `sumo`/`sumo-gui` process it starts (Options::gui, Options::libtraci). Converts
+/// SUMO's conventions (position = front bumper, angle in degrees from north, clockwise) to ours and
+/// every TraCIException into swarmdrive::SimulationError with context. One Bridge per process
+/// (libsumo allows one simulation).
 #include <memory>
 #include <optional>
 #include <string>
@@ -12,6 +12,10 @@
 #include "swarmdrive/sumo/types.hpp"
 
 namespace swarmdrive::sumo {
+
+namespace detail {
+class Backend;
+}
 
 /// SUMO angle (deg, 0 = north, clockwise) → yaw (rad, 0 = east, counter-clockwise).
 double yaw_from_sumo_angle(double angle_deg);
@@ -24,7 +28,8 @@ class Bridge {
     /// Full SUMO command line after the binary, e.g. {"-c", "x.sumocfg"} or {"-n", net, "-r",
     /// routes, ...}. The bridge adds nothing on its own.
     std::vector<std::string> args;
-    bool gui = false;  ///< start sumo-gui (libtraci build only; libsumo build: error)
+    bool gui = false;       ///< start sumo-gui (through libtraci)
+    bool libtraci = false;  ///< talk TraCI to a `sumo` process even without gui (tests)
   };
 
   /// Starts SUMO. Throws swarmdrive::SimulationError (SUMO's message + the command line) if it
@@ -96,9 +101,23 @@ class Bridge {
   void move_ego_to_lane(const std::string& ego, const std::string& lane_id, double pos_m);
   void set_route(const std::string& ego, const std::vector<std::string>& edges);
 
+  // --- Drawing (sumo-gui; headless SUMO keeps the polygons too, they just are not seen)
+  /// Adds polygon `id` (first call) or replaces its points and colour (Polygon::add/setShape).
+  /// fill = false draws the open polyline `points` with line_width_m (m); layer: SUMO's
+  /// drawing order (higher on top; roads are at 0, vehicles above ~10).
+  void draw_shape(const std::string& id, const std::vector<Vec2>& points, const Rgba& color,
+                  bool fill = false, double line_width_m = 0.1, int layer = 20);
+  void remove_shape(const std::string& id);  ///< no-op for an id never drawn
+  /// sumo-gui only: the view follows the vehicle; zoom_percent > 0 also sets SUMO's zoom (%).
+  void gui_track(const std::string& vehicle_id, double zoom_percent = 0.0);
+  /// sumo-gui only: saves the view to `file` (PNG by its extension) when the next step is drawn
+  /// (GUI::screenshot); width/height −1: the window's size.
+  void gui_screenshot(const std::string& file, int width_px = -1, int height_px = -1);
+  bool gui() const { return gui_; }
+
  private:
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
+  std::unique_ptr<detail::Backend> impl_;
+  bool gui_ = false;
 };
 
 }  // namespace swarmdrive::sumo

@@ -1,6 +1,6 @@
 #pragma once
 /// Plain data read from SUMO, in swarmdrive's conventions (SI units, ENU yaw in rad, CCW from +x).
-/// No libsumo type appears here: only sumo/bridge.cpp includes libsumo.
+/// No libsumo type appears here: only src/sumo/bridge_api.inc includes SUMO headers.
 #include <string>
 #include <vector>
 
@@ -57,6 +57,11 @@ struct ShapeInfo {
   std::string id;
   std::string type;
   std::vector<Vec2> outline;
+};
+
+/// A colour for shapes drawn into sumo-gui (8 bits per channel; a = 255: opaque).
+struct Rgba {
+  int r = 0, g = 0, b = 0, a = 255;
 };
 
 /// A collision SUMO itself detected (Simulation::getCollisions).

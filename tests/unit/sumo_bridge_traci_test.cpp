@@ -1,0 +1,261 @@
+// sumo::Bridge over libtraci (a `sumo` / `sumo-gui` child process) against the libsumo backend,
+// and sumo-gui drawing and screenshots under a private Xvfb display (skipped without Xvfb).
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "swarmdrive/common/error.hpp"
+#include "swarmdrive/sumo/bridge.hpp"
+
+namespace swarmdrive::sumo {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string net_path(const std::string& name) {
+  return std::string(SWARMDRIVE_SOURCE_DIR) + "/sumo_nets/" + name + "/" + name + ".net.xml";
+}
+
+class SumoBridgeTraci : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("swarmdrive_traci_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+  std::string write(const std::string& name, const std::string& text) const {
+    const fs::path p = dir_ / name;
+    std::ofstream(p) << text;
+    return p.string();
+  }
+  /// Three cars with SUMO's stochastic driver (sigma 0.5) and a lane change: enough for any
+  /// difference between the backends to show in the positions.
+  Bridge::Options options() const {
+    const std::string routes =
+        write("t.rou.xml",
+              "<routes>\n<vType id=\"car\" sigma=\"0.5\" speedDev=\"0.1\"/>\n"
+              "<route id=\"e\" edges=\"east\"/>\n"
+              "<vehicle id=\"a\" type=\"car\" route=\"e\" depart=\"0\" departLane=\"0\" "
+              "departPos=\"20\" departSpeed=\"5\"/>\n"
+              "<vehicle id=\"b\" type=\"car\" route=\"e\" depart=\"0\" departLane=\"0\" "
+              "departPos=\"40\" departSpeed=\"0\"/>\n"
+              "<vehicle id=\"c\" type=\"car\" route=\"e\" depart=\"1\" departLane=\"1\" "
+              "departPos=\"5\" departSpeed=\"10\"/>\n</routes>\n");
+    Bridge::Options o;
+    o.args = {"-n",
+              net_path("straight_test"),
+              "-r",
+              routes,
+              "--step-length",
+              "0.05",
+              "--seed",
+              "7",
+              "--no-step-log"};
+    return o;
+  }
+  fs::path dir_;
+};
+
+struct Trace {
+  std::vector<double> xs, ys, speeds;
+};
+
+Trace drive(Bridge& b, int steps) {
+  Trace t;
+  for (int i = 0; i < steps; ++i) {
+    b.step();
+    for (const auto& id : b.vehicle_ids()) {
+      const VehicleInfo v = b.vehicle(id);
+      t.xs.push_back(v.front.x);
+      t.ys.push_back(v.front.y);
+      t.speeds.push_back(v.speed_mps);
+    }
+  }
+  return t;
+}
+
+TEST_F(SumoBridgeTraci, LibtraciRunsTheSameSimulationAsLibsumo) {
+  Trace in_process, over_traci;
+  {
+    Bridge b(options());
+    in_process = drive(b, 200);
+  }
+  {
+    Bridge::Options o = options();
+    o.libtraci = true;
+    Bridge b(o);
+    EXPECT_NEAR(b.step_length_s(), 0.05, 1e-12);
+    over_traci = drive(b, 200);
+    EXPECT_NEAR(b.time_s(), 10.0, 1e-9);
+  }
+  ASSERT_GT(in_process.xs.size(), 400u);
+  ASSERT_EQ(in_process.xs.size(), over_traci.xs.size());
+  for (std::size_t i = 0; i < in_process.xs.size(); ++i) {
+    // TraCI sends doubles as 8 bytes: the same simulation gives the same numbers.
+    ASSERT_EQ(in_process.xs[i], over_traci.xs[i]) << i;
+    ASSERT_EQ(in_process.ys[i], over_traci.ys[i]) << i;
+    ASSERT_EQ(in_process.speeds[i], over_traci.speeds[i]) << i;
+  }
+}
+
+TEST_F(SumoBridgeTraci, FailedStartQuotesSumoAndReturnsAtOnce) {
+  const std::string bad_net = write("bad.net.xml", "<net><garbage");
+  Bridge::Options o;
+  o.args = {"-n", bad_net};
+  o.libtraci = true;
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    Bridge b(o);
+    ADD_FAILURE() << "no exception";
+  } catch (const SimulationError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("SUMO exited"), std::string::npos) << what;
+    EXPECT_NE(what.find(bad_net), std::string::npos) << "SUMO's own message: " << what;
+  }
+  // Not libtraci's connection retries (1 s each): SUMO's exit is noticed.
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(5));
+  Bridge::Options ok = options();
+  ok.libtraci = true;
+  Bridge b(ok);  // the failed start left nothing open
+  b.step();
+  EXPECT_NEAR(b.time_s(), 0.05, 1e-9);
+}
+
+TEST_F(SumoBridgeTraci, DrawShapeNeedsTwoPointsAndGuiCallsNeedTheGui) {
+  Bridge b(options());
+  EXPECT_THROW(b.draw_shape("p", {Vec2(0, 0)}, Rgba{255, 0, 0}), InputError);
+  b.draw_shape("p", {Vec2(0, 0), Vec2(10, 0)}, Rgba{255, 0, 0});
+  b.draw_shape("p", {Vec2(0, 0), Vec2(10, 5), Vec2(20, 5)}, Rgba{0, 255, 0});  // replaced
+  b.remove_shape("p");
+  b.remove_shape("never_drawn");
+  EXPECT_FALSE(b.gui());
+  EXPECT_THROW(b.gui_screenshot((dir_ / "x.png").string()), SimulationError);
+  EXPECT_THROW(b.gui_track("a"), SimulationError);
+}
+
+/// A private Xvfb server for the test's lifetime (DISPLAY set while it lives).
+class Xvfb {
+ public:
+  Xvfb() {
+    if (std::system("command -v Xvfb >/dev/null 2>&1") != 0) {
+      return;
+    }
+    // -displayfd: Xvfb picks a free display number and writes it to the pipe once it is ready.
+    int fds[2];
+    if (::pipe(fds) != 0) {
+      return;
+    }
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      ::close(fds[0]);
+      const std::string fd = std::to_string(fds[1]);
+      ::execlp("Xvfb", "Xvfb", "-displayfd", fd.c_str(), "-screen", "0", "1280x1024x24",
+               "-nolisten", "tcp", static_cast<char*>(nullptr));
+      ::_exit(127);
+    }
+    ::close(fds[1]);
+    char buf[16] = {};
+    const ssize_t n = ::read(fds[0], buf, sizeof buf - 1);  // blocks until ready or exited
+    ::close(fds[0]);
+    if (n <= 0) {
+      stop();
+      return;
+    }
+    display_ = ":" + std::to_string(std::atoi(buf));
+    // Xvfb 21 writes the number before its socket accepts connections: wait for the socket.
+    const std::string socket = "/tmp/.X11-unix/X" + display_.substr(1);
+    for (int i = 0; i < 200 && !fs::exists(socket); ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(25));
+    }
+    if (!fs::exists(socket)) {
+      stop();
+      return;
+    }
+    const char* old = std::getenv("DISPLAY");
+    saved_ = old != nullptr ? old : "";
+    had_ = old != nullptr;
+    ::setenv("DISPLAY", display_.c_str(), 1);
+  }
+  ~Xvfb() {
+    stop();
+    if (had_) {
+      ::setenv("DISPLAY", saved_.c_str(), 1);
+    } else {
+      ::unsetenv("DISPLAY");
+    }
+  }
+  Xvfb(const Xvfb&) = delete;
+  Xvfb& operator=(const Xvfb&) = delete;
+  bool ok() const { return pid_ > 0; }
+
+ private:
+  void stop() {
+    if (pid_ > 0) {
+      ::kill(pid_, SIGTERM);
+      ::waitpid(pid_, nullptr, 0);
+    }
+    pid_ = -1;
+  }
+  std::string display_, saved_;
+  bool had_ = false;
+  pid_t pid_ = -1;
+};
+
+/// Reads the width and height of a PNG file from its IHDR chunk (0 if it is not a PNG).
+std::pair<int, int> png_size(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  unsigned char h[24] = {};
+  in.read(reinterpret_cast<char*>(h), sizeof h);
+  if (!in || h[1] != 'P' || h[2] != 'N' || h[3] != 'G') {
+    return {0, 0};
+  }
+  const auto be32 = [&](int at) {
+    return (h[at] << 24) | (h[at + 1] << 16) | (h[at + 2] << 8) | h[at + 3];
+  };
+  return {be32(16), be32(20)};
+}
+
+TEST_F(SumoBridgeTraci, SumoGuiDrawsTracksAndTakesScreenshots) {
+  Xvfb x;
+  if (!x.ok()) {
+    GTEST_SKIP() << "no Xvfb display (Debian package xvfb)";
+  }
+  Bridge::Options o = options();
+  o.gui = true;
+  o.args.insert(o.args.end(), {"--window-size", "800,600", "--delay", "0"});
+  Bridge b(o);
+  EXPECT_TRUE(b.gui());
+  b.step();
+  b.gui_track("a", 400.0);
+  b.draw_shape("swarm_0", {Vec2(0, -1.6), Vec2(30, -1.6), Vec2(60, 0)}, Rgba{255, 140, 0}, false,
+               0.2, 30);
+  const fs::path shot = dir_ / "view.png";
+  b.gui_screenshot(shot.string());
+  b.step();  // the screenshot is taken when this step is drawn
+  b.step();
+  for (int i = 0; i < 40 && !fs::exists(shot); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  ASSERT_TRUE(fs::exists(shot));
+  const auto [w, h] = png_size(shot);
+  EXPECT_GT(w, 200);
+  EXPECT_GT(h, 200);
+  EXPECT_GT(fs::file_size(shot), 2000u) << "more than a blank image";
+}
+
+}  // namespace
+}  // namespace swarmdrive::sumo
