@@ -42,3 +42,9 @@ target_compile_definitions(test_integration PRIVATE SWARMDRIVE_BINARY="$<TARGET_
 add_dependencies(test_integration swarmdrive)
 gtest_discover_tests(test_integration DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS integration TIMEOUT 900)
+
+# Plot scripts (scripts/plot_*.py, docs/plots.md): Python unittest files, Debian's python3.
+foreach(_t plot_run plot_scene plot_sweep)
+  add_test(NAME scripts_${_t} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_${_t}.py)
+  set_tests_properties(scripts_${_t} PROPERTIES LABELS scripts TIMEOUT 300)
+endforeach()
