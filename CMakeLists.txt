@@ -90,7 +90,8 @@ list(REMOVE_ITEM _cli_srcs ${PROJECT_SOURCE_DIR}/src/cli/main.cpp)
 target_sources(swarmdrive PRIVATE ${_cli_srcs})
 target_link_libraries(swarmdrive PRIVATE swarmdrive_sim swarmdrive_core Boost::program_options
                       swarmdrive_warnings)
-target_compile_definitions(swarmdrive PRIVATE SWARMDRIVE_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(swarmdrive PRIVATE SWARMDRIVE_VERSION="${PROJECT_VERSION}"
+                           SWARMDRIVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # run --plots: scripts/
 
 if(SWARMDRIVE_BUILD_TESTS)
   enable_testing()

@@ -1,6 +1,11 @@
 #include "run_command.hpp"
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <boost/program_options.hpp>
+#include <cerrno>
+#include <cstdlib>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -63,12 +68,85 @@ std::string fixed(double v, int digits) {
   return os.str();
 }
 
+#ifndef SWARMDRIVE_SOURCE_DIR
+#define SWARMDRIVE_SOURCE_DIR ""
+#endif
+
+/// The interpreter of the plot script (Debian's, with python3-matplotlib).
+constexpr const char* kPython = "/usr/bin/python3";
+
+/// scripts/plot_run.py: $SWARMDRIVE_SCRIPTS_DIR if set, else the source tree the executable was
+/// built from (SWARMDRIVE_SOURCE_DIR), else ../scripts or ../../scripts next to the executable.
+/// "" if none of them has it.
+std::string find_plot_script() {
+  std::vector<fs::path> dirs;
+  if (const char* env = std::getenv("SWARMDRIVE_SCRIPTS_DIR"); env != nullptr && *env != '\0') {
+    dirs.emplace_back(env);
+  } else {
+    if (*SWARMDRIVE_SOURCE_DIR != '\0') dirs.push_back(fs::path(SWARMDRIVE_SOURCE_DIR) / "scripts");
+    std::error_code ec;
+    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+    if (!ec) {
+      dirs.push_back(exe.parent_path().parent_path() / "scripts");
+      dirs.push_back(exe.parent_path().parent_path().parent_path() / "scripts");
+    }
+  }
+  for (const fs::path& d : dirs) {
+    std::error_code ec;
+    if (fs::is_regular_file(d / "plot_run.py", ec)) return (d / "plot_run.py").string();
+  }
+  return {};
+}
+
+/// --plots: /usr/bin/python3 plot_run.py OUT_DIR (writes OUT_DIR/plots/*.png). Returns "" on
+/// success, else why it failed (a warning: the run's exit code does not change).
+std::string make_plots(const std::string& out_dir) {
+  const std::string script = find_plot_script();
+  if (script.empty()) {
+    return "scripts/plot_run.py not found (set SWARMDRIVE_SCRIPTS_DIR to the scripts folder)";
+  }
+  std::cout.flush();
+  std::cerr.flush();
+  const pid_t pid = ::fork();
+  if (pid < 0) return "cannot start " + std::string(kPython);
+  if (pid == 0) {
+    ::execl(kPython, kPython, script.c_str(), out_dir.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) return "cannot wait for " + std::string(kPython);
+  }
+  const std::string cmd = std::string(kPython) + " " + script + " " + out_dir;
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return {};
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 127) return cmd + ": cannot run " + kPython;
+  if (WIFEXITED(status)) return cmd + " exited with " + std::to_string(WEXITSTATUS(status));
+  return cmd + " was killed by signal " + std::to_string(WTERMSIG(status));
+}
+
+/// One line: where the wall time went (summary.json "timing_s").
+std::string timing_line(const sim::Summary& s) {
+  std::ostringstream os;
+  os << "  time split (wall " << fixed(s.wall_s, 2) << " s):";
+  for (const sim::Phase p :
+       {sim::Phase::kSumo, sim::Phase::kWorld, sim::Phase::kPlan, sim::Phase::kSafety,
+        sim::Phase::kRecord, sim::Phase::kOther, sim::Phase::kStartup}) {
+    const double t = s.timing_s[static_cast<std::size_t>(p)];
+    os << ' ' << sim::phase_name(p) << ' ' << fixed(t, 2) << " s ("
+       << fixed(s.wall_s > 0.0 ? 100.0 * t / s.wall_s : 0.0, 0) << " %)"
+       << (p == sim::Phase::kStartup ? "" : ",");
+  }
+  return os.str();
+}
+
 }  // namespace
 
 const char* run_usage() {
   return "       swarmdrive run SCENARIO.ini|FILE.sumocfg [--out DIR] [--overwrite] [--ego ID]\n"
          "                      [--duration S] [--seed N] [--density VEH_H_LANE] [--fcd] [--gui]\n"
          "                      [--stop-on-violation] [--snapshot-every N]\n"
+         "                      [--driver swarmdrive|sumo] [--plots]\n"
+         "                      [--screenshots DIR] [--screenshot-every N]  (with --gui)\n"
          "                      [--sim.<key> V] [--ego.<key> V] [--traffic.<key> V] "
          "[--planner.<key> V]\n";
 }
@@ -84,6 +162,9 @@ int run_scenario_command(const std::vector<std::string>& all_args) {
   std::string seed;
   std::string density;
   std::string snapshot_every = "0";
+  std::string screenshot_every = "20";
+  std::string driver = "swarmdrive";
+  bool plots = false;
   sim::RunOptions run;
   bool help = false;
   po::options_description d("run options", 110, 60);
@@ -97,11 +178,22 @@ int run_scenario_command(const std::vector<std::string>& all_args) {
   add("seed", po::value(&seed)->value_name("N"), "shorthand for --sim.seed (SUMO and planner)");
   add("density", po::value(&density)->value_name("X"), "shorthand for --traffic.density");
   add("fcd", po::bool_switch(&run.fcd), "also write SUMO's fcd output (fcd.xml)");
-  add("gui", po::bool_switch(&run.gui), "run sumo-gui instead of sumo (needs a display)");
+  add("gui", po::bool_switch(&run.gui),
+      "run sumo-gui instead of sumo (needs a display; headless: xvfb-run -a) and draw the "
+      "swarms and the chosen trajectory into it");
+  add("screenshots", po::value(&run.screenshots_dir)->value_name("DIR"),
+      "with --gui: save the view as DIR/cycle_NNNNNN.png every --screenshot-every cycles");
+  add("screenshot-every", po::value(&screenshot_every)->value_name("N"),
+      "cycles between screenshots (default 20 = 1 s at 50 ms)");
   add("stop-on-violation", po::bool_switch(&run.stop_on_violation),
       "end the run at the first collision or area exit");
   add("snapshot-every", po::value(&snapshot_every)->value_name("N"),
       "dump snapshot + swarms every N cycles to DIR/snapshots (0: never)");
+  add("driver", po::value(&driver)->value_name("NAME"),
+      "who drives the ego: swarmdrive (the planner, default) or sumo (SUMO's own driver model, "
+      "the baseline)");
+  add("plots", po::bool_switch(&plots),
+      "after the run: /usr/bin/python3 scripts/plot_run.py DIR (figures in DIR/plots)");
   po::options_description hidden;
   hidden.add_options()("scenario", po::value<std::vector<std::string>>(&positional));
   po::options_description all;
@@ -134,24 +226,55 @@ int run_scenario_command(const std::vector<std::string>& all_args) {
     }
     file = positional.front();
   }
+  if (driver == "swarmdrive") {
+    run.driver = sim::Driver::kSwarmdrive;
+  } else if (driver == "sumo") {
+    run.driver = sim::Driver::kSumo;
+  } else {
+    throw InputError("--driver: expected swarmdrive or sumo, got '" + driver + "'");
+  }
   const sim::Scenario scenario = sim::load_scenario(file, overrides);
   run.snapshot_every = sim::parse_option_value<int>("--snapshot-every", snapshot_every);
   if (run.snapshot_every < 0) throw InputError("--snapshot-every: expected an integer >= 0");
+  if (run.snapshot_every > 0 && run.driver == sim::Driver::kSumo) {
+    throw InputError(
+        "--snapshot-every: needs --driver swarmdrive (SUMO's driver makes no plan to dump)");
+  }
+  run.screenshot_every = sim::parse_option_value<int>("--screenshot-every", screenshot_every);
+  if (run.screenshot_every < 1) throw InputError("--screenshot-every: expected an integer >= 1");
+  if (!run.screenshots_dir.empty() && !run.gui) {
+    throw InputError("--screenshots: needs --gui (screenshots are taken by sumo-gui)");
+  }
   run.out_dir = out.empty() ? (fs::path("runs") / scenario.name).string() : out;
 
   const sim::Summary s = sim::run_cosimulation(scenario, run);
   std::vector<double> ms = s.plan_ms;
-  std::cout << scenario.name << ": " << s.outcome << (s.goal_reached ? ", goal reached" : "")
-            << " after " << fixed(s.sim_time_s, 2) << " s; " << s.cycles << " cycles, mean speed "
+  std::cout << scenario.name << " (driver " << s.driver << "): " << s.outcome
+            << (s.goal_reached ? ", goal reached" : "");
+  if (s.travel_time_s) std::cout << " in " << fixed(*s.travel_time_s, 2) << " s";
+  std::cout << " after " << fixed(s.sim_time_s, 2) << " s; " << s.cycles << " cycles, mean speed "
             << fixed(s.mean_speed_mps, 2) << " m/s, min clearance " << fixed(s.min_clearance_m, 2)
-            << " m, collisions " << s.collisions << ", plan ms p50 "
-            << fixed(sim::percentile(ms, 50.0), 2) << " p99 " << fixed(sim::percentile(ms, 99.0), 2)
-            << ", real-time factor " << fixed(s.wall_s > 0 ? s.sim_time_s / s.wall_s : 0.0, 1)
-            << "\n  outputs: " << run.out_dir << '\n';
-  if (s.outcome == "completed") return sim::kExitCompleted;
-  if (s.outcome == "collision" || s.outcome == "left_driving_area") return sim::kExitViolation;
-  if (s.outcome == "interrupted") return 130;
-  return sim::kExitSimulationFailure;
+            << " m, collisions " << s.collisions;
+  if (run.driver == sim::Driver::kSwarmdrive) {
+    std::cout << ", plan ms p50 " << fixed(sim::percentile(ms, 50.0), 2) << " p99 "
+              << fixed(sim::percentile(ms, 99.0), 2);
+  }
+  std::cout << ", real-time factor " << fixed(s.wall_s > 0 ? s.sim_time_s / s.wall_s : 0.0, 1)
+            << '\n'
+            << timing_line(s) << "\n  outputs: " << run.out_dir << '\n';
+  int code = sim::kExitSimulationFailure;
+  if (s.outcome == "completed") code = sim::kExitCompleted;
+  if (s.outcome == "collision" || s.outcome == "left_driving_area") code = sim::kExitViolation;
+  if (s.outcome == "interrupted") return 130;  // no plots after Ctrl-C
+  if (plots) {
+    if (const std::string failed = make_plots(run.out_dir); !failed.empty()) {
+      std::cerr << "swarmdrive: warning: --plots: " << failed << " (the run itself is unaffected)"
+                << std::endl;
+    } else {
+      std::cout << "  plots: " << (fs::path(run.out_dir) / "plots").string() << '\n';
+    }
+  }
+  return code;
 }
 
 }  // namespace swarmdrive::cli

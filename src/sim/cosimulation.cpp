@@ -13,6 +13,7 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <regex>
@@ -24,6 +25,10 @@
 #include "swarmdrive/planner/planner.hpp"
 #include "swarmdrive/sim/ego_motion.hpp"
 #include "swarmdrive/sim/ego_placement.hpp"
+#include "swarmdrive/sim/gui_overlay.hpp"
+#include "swarmdrive/sim/observed_motion.hpp"
+#include "swarmdrive/sim/off_network.hpp"
+#include "swarmdrive/sim/phase_timer.hpp"
 #include "swarmdrive/sim/safety_monitor.hpp"
 #include "swarmdrive/sumo/bridge.hpp"
 #include "swarmdrive/sumo/world_builder.hpp"
@@ -38,7 +43,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using geometry::Pose2;
-using Clock = std::chrono::steady_clock;
 
 std::atomic<int> g_signal{0};
 extern "C" void on_signal(int sig) {
@@ -300,10 +304,58 @@ bool goal_reached(const sumo::Bridge& bridge, const sumo::VehicleInfo& ego,
   return lane.edge_id == goal_edge && ego.lane_pos_m >= std::min(20.0, 0.5 * lane.length_m);
 }
 
+/// Who drives the ego in this run: swarmdrive's planner (the pose follows each plan and is handed
+/// to SUMO) or SUMO's own driver model (the baseline: the pose is read back from SUMO).
+class EgoDriver {
+ public:
+  EgoDriver(Driver driver, const sumo::VehicleInfo& first, double dt_s, double step_s,
+            double time_s)
+      : driver_(driver),
+        planned_(first, dt_s, step_s, time_s),
+        observed_(first, dt_s, step_s, time_s) {}
+  bool planner_drives() const { return driver_ == Driver::kSwarmdrive; }
+  EgoMotion& planned() { return planned_; }
+  /// The ego's state for the world builder.
+  sumo::EgoTrack track() const { return planner_drives() ? planned_.track() : observed_.track(); }
+  const geometry::Pose2& pose() const {
+    return planner_drives() ? planned_.pose() : observed_.pose();
+  }
+  world::Polygon footprint() const {
+    return planner_drives() ? planned_.footprint() : observed_.footprint();
+  }
+  /// Baseline only: takes in SUMO's ego after a step.
+  ObservedMotion::Step observe(const sumo::VehicleInfo& ego, double time_s) {
+    return observed_.observe(ego, time_s);
+  }
+
+ private:
+  Driver driver_;
+  EgoMotion planned_;        ///< used when the planner drives
+  ObservedMotion observed_;  ///< used when SUMO drives
+};
+
+/// What the ego did in one step, whoever drove it.
+struct StepMotion {
+  double speed_mps = 0.0, accel_mps2 = 0.0, jerk_mps3 = 0.0, yaw_rate_radps = 0.0;
+  double distance_m = 0.0;
+};
+template <class S>
+StepMotion motion_of(const S& s) {
+  return {s.speed_mps, s.accel_mps2, s.jerk_mps3, s.yaw_rate_radps, s.distance_m};
+}
+
 }  // namespace
 
+const char* driver_name(Driver driver) {
+  return driver == Driver::kSumo ? "sumo" : "swarmdrive";
+}
+
 Summary run_cosimulation(const Scenario& scenario, const RunOptions& options) {
-  const Clock::time_point wall0 = Clock::now();
+  PhaseTimer timer(Phase::kStartup);
+  if (options.driver == Driver::kSumo && options.snapshot_every > 0) {
+    throw InputError(
+        "--snapshot-every: needs --driver swarmdrive (SUMO's driver makes no plan to dump)");
+  }
   check_net_file(scenario);
   prepare_out_dir(options);
   Recorder recorder(options.out_dir);
@@ -311,14 +363,17 @@ Summary run_cosimulation(const Scenario& scenario, const RunOptions& options) {
   Summary summary;
   summary.scenario = scenario.name;
   summary.seed = scenario.seed;
+  summary.driver = driver_name(options.driver);
   summary.swarmdrive_version = SWARMDRIVE_VERSION;
   summary.sumo_version = sumo::Bridge::sumo_version();
   summary.outcome = "completed";
   SignalGuard signals;
   Stats stats;
   SafetyMonitor monitor;
+  OffNetworkWatch off_network(std::cerr);
 
   auto finish = [&](const std::string& outcome, const std::string& message) {
+    timer.enter(Phase::kRecord);
     summary.outcome = outcome;
     summary.message = message;
     summary.collisions = monitor.collisions();
@@ -328,7 +383,9 @@ Summary run_cosimulation(const Scenario& scenario, const RunOptions& options) {
     summary.mean_speed_mps = stats.driven_s > 0.0 ? stats.distance_m / stats.driven_s : 0.0;
     summary.max_abs_accel_mps2 = stats.max_abs_accel;
     summary.rms_jerk_mps3 = stats.samples > 0 ? std::sqrt(stats.sum_jerk2 / stats.samples) : 0.0;
-    summary.wall_s = std::chrono::duration<double>(Clock::now() - wall0).count();
+    summary.off_network_cycles = off_network.cycles();
+    summary.wall_s = timer.lap();
+    summary.timing_s = timer.seconds();
     recorder.write_summary(summary);
     return summary;
   };
@@ -340,6 +397,9 @@ Summary run_cosimulation(const Scenario& scenario, const RunOptions& options) {
   sumo::Bridge::Options bridge_options;
   bridge_options.args = args;
   bridge_options.gui = options.gui;
+  if (options.gui) {  // a view big enough for the whole horizon (screenshots have this size)
+    bridge_options.args.insert(bridge_options.args.end(), {"--window-size", "1280,800"});
+  }
   // A start that fails is SUMO rejecting the scenario's files (malformed XML, unknown edges,
   // ...): invalid input, named by SUMO's message ("In file ...") and the scenario.
   std::optional<sumo::Bridge> started;
@@ -381,22 +441,32 @@ Summary run_cosimulation(const Scenario& scenario, const RunOptions& options) {
     }
     bridge.step();
   }
-  const sumo::VehicleInfo first = bridge.vehicle(ego_id);
-  EgoMotion ego(first, popt.dt_s, bridge.step_length_s(), bridge.time_s());
-  bridge.take_over(ego_id);
+  const double step = bridge.step_length_s();
+  const double depart_s = bridge.time_s();
+  EgoDriver ego(options.driver, bridge.vehicle(ego_id), popt.dt_s, step, depart_s);
+  // The baseline leaves the ego to SUMO's car-following and lane-changing (its vType).
+  if (ego.planner_drives()) bridge.take_over(ego_id);
   cleanup.disarm();
   bridge.subscribe_neighbours(ego_id, world_options.neighbour_radius_m);
   summary.goal_reached = false;
   NeighbourLaneVisibility neighbour_lanes(scenario.lateral_resolution_m > 0.0);
+  // --gui: the swarms and the chosen trajectory drawn into sumo-gui (charged to the SUMO phase).
+  std::optional<GuiOverlay> overlay;
+  if (options.gui) {
+    GuiOverlayOptions gui_options;
+    gui_options.screenshot_dir = options.screenshots_dir;
+    gui_options.screenshot_every = options.screenshot_every;
+    overlay.emplace(bridge, ego_id, gui_options);
+  }
   OppositeLanePassing opposite_lane;
 
   // --- The loop: snapshot → plan → move → step → check → record.
   int cycle = 0;
-  const double step = bridge.step_length_s();
   world::Snapshot snapshot;
   // A SUMO failure mid-run ends the run with what has been recorded so far (exit code 3).
   try {
     while (bridge.time_s() < scenario.duration_s - 1e-9) {
+      timer.enter(Phase::kSumo);
       if (g_signal.load() != 0) {
         return finish("interrupted", "signal " + std::to_string(g_signal.load()));
       }
@@ -404,33 +474,63 @@ Summary run_cosimulation(const Scenario& scenario, const RunOptions& options) {
         return finish("ego_lost", "the ego left the simulation at t = " +
                                       std::to_string(bridge.time_s()) + " s");
       }
+      timer.enter(Phase::kWorld);
       snapshot = world.build(ego.track());
-      const planner::Plan plan =
-          planner.plan(snapshot, options.snapshot_every > 0 && cycle % options.snapshot_every == 0);
-      if (options.snapshot_every > 0 && cycle % options.snapshot_every == 0) {
-        write_cycle_dump(options.out_dir, cycle, snapshot, plan);
-      }
-      summary.plan_ms.push_back(plan.wall_ms);
-      summary.fallback_cycles += plan.status == planner::PlanStatus::kFallback ? 1 : 0;
 
-      // Follow the plan to the next step and hand the pose to SUMO.
-      const EgoMotion::Step moved = ego.advance(plan, bridge.time_s() + step);
-      // keepRoute 3: the ego stays mapped onto its route's lanes, inside junctions too (2 would
-      // re-map it onto crossing lanes and rewrite its route, docs/sumo_bridge.md); 2 only while
-      // it passes in the opposite lane, so that oncoming traffic sees it there.
-      const geometry::Vec2 centre =
-          geometry::to_world(ego.pose(), geometry::Vec2(ego.shape().centre_offset_m(), 0.0));
-      const OppositeLanePassing::Placement placement =
-          opposite_lane.place(bridge, world, snapshot, centre, ego.shape().width_m);
-      bridge.move_ego(ego_id, moved.front, moved.speed_mps, placement.keep_route,
-                      placement.edge_hint, placement.lane_hint);
+      // The planner drives: plan, follow the plan to the next step and hand the pose to SUMO.
+      std::optional<planner::Plan> plan;
+      StepMotion moved;
+      if (ego.planner_drives()) {
+        timer.enter(Phase::kPlan);
+        const bool dump = options.snapshot_every > 0 && cycle % options.snapshot_every == 0;
+        plan = planner.plan(snapshot, dump || overlay.has_value());
+        if (dump) {
+          timer.enter(Phase::kRecord);
+          write_cycle_dump(options.out_dir, cycle, snapshot, *plan);
+          timer.enter(Phase::kPlan);
+        }
+        summary.plan_ms.push_back(plan->wall_ms);
+        summary.fallback_cycles += plan->status == planner::PlanStatus::kFallback ? 1 : 0;
+        const EgoMotion::Step next = ego.planned().advance(*plan, bridge.time_s() + step);
+        moved = motion_of(next);
+        // keepRoute 3: the ego stays mapped onto its route's lanes, inside junctions too (2 would
+        // re-map it onto crossing lanes and rewrite its route, docs/sumo_bridge.md); 2 only while
+        // it passes in the opposite lane, so that oncoming traffic sees it there.
+        const EgoMotion& planned = ego.planned();
+        const geometry::Vec2 centre = geometry::to_world(
+            planned.pose(), geometry::Vec2(planned.shape().centre_offset_m(), 0.0));
+        timer.enter(Phase::kSumo);
+        const OppositeLanePassing::Placement placement =
+            opposite_lane.place(bridge, world, snapshot, centre, planned.shape().width_m);
+        bridge.move_ego(ego_id, next.front, next.speed_mps, placement.keep_route,
+                        placement.edge_hint, placement.lane_hint);
+        if (overlay) {
+          overlay->draw(snapshot, *plan, cycle);
+        }
+      }
+
+      timer.enter(Phase::kSumo);
       bridge.step();
-      opposite_lane.after_step(bridge, world, ego_id);
-      if (bridge.has_vehicle(ego_id)) {
-        neighbour_lanes.update(bridge, bridge.vehicle(ego_id), ego.shape().width_m);
-      }
       ++cycle;
+      const double now_s = bridge.time_s();
+      if (ego.planner_drives()) opposite_lane.after_step(bridge, world, ego_id);
+      // SUMO's view of the ego after the step ("" lane: off the network).
+      std::optional<sumo::VehicleInfo> sumo_ego;
+      if (bridge.has_vehicle(ego_id)) sumo_ego = bridge.vehicle(ego_id);
+      if (ego.planner_drives()) {
+        if (sumo_ego && neighbour_lanes.update(bridge, *sumo_ego, ego.planned().shape().width_m)) {
+          sumo_ego = bridge.vehicle(ego_id);  // re-inserted onto the neighbour lane
+        }
+      } else {
+        if (!sumo_ego) {  // SUMO's driver ended its trip (arrived) before the goal was seen
+          return finish("ego_lost",
+                        "the ego left the simulation at t = " + std::to_string(now_s) + " s");
+        }
+        moved = motion_of(ego.observe(*sumo_ego, now_s));
+      }
+      if (sumo_ego) off_network.update(ego_id, sumo_ego->lane_id, now_s);
 
+      timer.enter(Phase::kOther);
       stats.distance_m += moved.distance_m;
       stats.driven_s += step;
       stats.max_abs_accel = std::max(stats.max_abs_accel, std::abs(moved.accel_mps2));
@@ -438,16 +538,18 @@ Summary run_cosimulation(const Scenario& scenario, const RunOptions& options) {
       ++stats.samples;
 
       // Independent safety check at the new time: exact footprints against every neighbour.
+      timer.enter(Phase::kSumo);
+      const std::vector<sumo::VehicleInfo> neighbours = bridge.neighbours(ego_id);
+      timer.enter(Phase::kSafety);
       std::vector<std::pair<std::string, world::Polygon>> others;
-      for (const sumo::VehicleInfo& v : bridge.neighbours(ego_id)) {
-        others.emplace_back(v.id, footprint_of(v));
-      }
-      const world::Polygon ego_poly = ego.footprint();
-      const auto events = monitor.check(bridge.time_s(), ego_poly, others, snapshot.area.rings);
+      others.reserve(neighbours.size());
+      for (const sumo::VehicleInfo& v : neighbours) others.emplace_back(v.id, footprint_of(v));
+      const auto events = monitor.check(now_s, ego.footprint(), others, snapshot.area.rings);
       const double clearance = monitor.step_min_clearance_m();
 
+      timer.enter(Phase::kRecord);
       CycleRecord row;
-      row.time_s = bridge.time_s();
+      row.time_s = now_s;
       row.x = ego.pose().x;
       row.y = ego.pose().y;
       row.yaw_rad = ego.pose().yaw_rad;
@@ -455,24 +557,27 @@ Summary run_cosimulation(const Scenario& scenario, const RunOptions& options) {
       row.accel_mps2 = moved.accel_mps2;
       row.jerk_mps3 = moved.jerk_mps3;
       row.yaw_rate_radps = moved.yaw_rate_radps;
-      row.plan = &plan;
+      row.plan = plan ? &*plan : nullptr;
       row.min_clearance_m = clearance >= kNoClearance_m ? -1.0 : clearance;
-      row.stop_line = snapshot.mode.stop_line ? snapshot.mode.stop_line->reason : std::string();
+      // Stop lines are the planner's maneuver layer: the baseline's column stays empty.
+      if (ego.planner_drives() && snapshot.mode.stop_line) {
+        row.stop_line = snapshot.mode.stop_line->reason;
+      }
       row.obstacles = static_cast<int>(snapshot.obstacles.size());
       recorder.record(row);
       summary.cycles = cycle;
-      summary.sim_time_s = bridge.time_s();
+      summary.sim_time_s = now_s;
 
+      timer.enter(Phase::kOther);
       if (!events.empty() && options.stop_on_violation) {
         return finish(events.front().kind, "stopped on violation at t = " +
                                                std::to_string(events.front().time_s) + " s");
       }
-      if (!scenario.goal_edge.empty() && bridge.has_vehicle(ego_id)) {
-        const sumo::VehicleInfo v = bridge.vehicle(ego_id);
-        if (goal_reached(bridge, v, scenario.goal_edge)) {
-          summary.goal_reached = true;
-          break;
-        }
+      if (!scenario.goal_edge.empty() && sumo_ego &&
+          goal_reached(bridge, *sumo_ego, scenario.goal_edge)) {
+        summary.goal_reached = true;
+        summary.travel_time_s = now_s - depart_s;
+        break;
       }
     }
   } catch (const SimulationError& e) {

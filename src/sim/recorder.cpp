@@ -127,8 +127,10 @@ void Recorder::write_summary(const Summary& s) const {
   nlohmann::json j;
   j["scenario"] = s.scenario;
   j["seed"] = s.seed;
+  j["driver"] = s.driver;
   j["outcome"] = s.outcome;
   j["goal_reached"] = s.goal_reached;
+  j["travel_time_s"] = s.travel_time_s ? nlohmann::json(*s.travel_time_s) : nlohmann::json(nullptr);
   j["sim_time_s"] = s.sim_time_s;
   j["distance_m"] = s.distance_m;
   j["mean_speed_mps"] = s.mean_speed_mps;
@@ -147,7 +149,13 @@ void Recorder::write_summary(const Summary& s) const {
                   {"count", ms.size()}};
   j["cycles"] = s.cycles;
   j["fallback_cycles"] = s.fallback_cycles;
+  j["off_network_cycles"] = s.off_network_cycles;
   j["wall_s"] = s.wall_s;
+  nlohmann::json timing = nlohmann::json::object();
+  for (std::size_t p = 0; p < kNumPhases; ++p) {
+    timing[phase_name(static_cast<Phase>(p))] = s.timing_s[p];
+  }
+  j["timing_s"] = timing;
   // nlohmann writes a non-finite number as null, so does an unknown factor (wall_s <= 0).
   j["real_time_factor"] =
       s.wall_s > 0.0 ? nlohmann::json(s.sim_time_s / s.wall_s) : nlohmann::json(nullptr);

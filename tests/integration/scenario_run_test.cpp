@@ -4,10 +4,13 @@
 // stop sign, then the turn and the blocked lane passed; III: motorway speed; IV: red lights).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -19,6 +22,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct RunResult {
+  fs::path out_dir;
   int exit_code = -1;
   nlohmann::json summary;
   std::vector<std::map<std::string, std::string>> rows;
@@ -33,13 +37,18 @@ std::vector<std::string> split(const std::string& line) {
   return out;
 }
 
-RunResult run_scenario(const std::string& name, const std::string& extra = "") {
-  const fs::path out = fs::temp_directory_path() / ("swarmdrive_it_" + name);
+/// Runs scenarios/<name>.ini into /tmp/swarmdrive_it_<tag> (tag: the name by default; tests that
+/// may run at the same time under ctest -j need distinct tags). `env`: prefix assignments.
+RunResult run_scenario(const std::string& name, const std::string& extra = "",
+                       const std::string& tag = "", const std::string& env = "") {
+  const fs::path out = fs::temp_directory_path() / ("swarmdrive_it_" + (tag.empty() ? name : tag));
   fs::remove_all(out);
-  const std::string cmd = std::string("SUMO_HOME=/usr/share/sumo ") + SWARMDRIVE_BINARY + " run " +
-                          SWARMDRIVE_SOURCE_DIR + "/scenarios/" + name + ".ini --out " +
-                          out.string() + " " + extra + " > " + (out.string() + ".log") + " 2>&1";
+  const std::string cmd = std::string("SUMO_HOME=/usr/share/sumo ") + env + " " +
+                          SWARMDRIVE_BINARY + " run " + SWARMDRIVE_SOURCE_DIR + "/scenarios/" +
+                          name + ".ini --out " + out.string() + " " + extra + " > " +
+                          (out.string() + ".log") + " 2> " + (out.string() + ".err");
   RunResult r;
+  r.out_dir = out;
   const int status = std::system(cmd.c_str());
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   std::ifstream js(out / "summary.json");
@@ -61,6 +70,26 @@ double num(const std::map<std::string, std::string>& row, const std::string& key
   return std::stod(row.at(key));
 }
 
+std::string text_of(const fs::path& p) {
+  std::ifstream in(p);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+/// summary.json's timing split: the phases are ≥ 0 and add up to wall_s.
+void expect_timing_split(const nlohmann::json& summary) {
+  const nlohmann::json& t = summary.at("timing_s");
+  double sum = 0.0;
+  for (const char* k : {"startup", "sumo", "world", "plan", "safety", "record", "other"}) {
+    ASSERT_TRUE(t.contains(k)) << k;
+    EXPECT_GE(t.at(k).get<double>(), 0.0) << k;
+    sum += t.at(k).get<double>();
+  }
+  EXPECT_EQ(t.size(), 7u);
+  EXPECT_NEAR(sum, summary.at("wall_s").get<double>(), 1e-6);
+  EXPECT_GT(t.at("sumo").get<double>(), 0.0);
+  EXPECT_GT(t.at("world").get<double>(), 0.0);
+}
+
 void expect_clean_completion(const RunResult& r) {
   ASSERT_EQ(r.exit_code, 0) << r.summary.dump(2);
   EXPECT_EQ(r.summary.at("outcome"), "completed");
@@ -71,6 +100,13 @@ void expect_clean_completion(const RunResult& r) {
   int fallbacks = 0;
   for (const auto& row : r.rows) fallbacks += row.at("fallback") == "1" ? 1 : 0;
   EXPECT_LE(fallbacks, static_cast<int>(r.rows.size()) / 100) << "at most 1 % fallback cycles";
+  EXPECT_EQ(r.summary.at("driver"), "swarmdrive");
+  EXPECT_EQ(r.summary.at("off_network_cycles").get<int>(), 0);
+  const double travel = r.summary.at("travel_time_s").get<double>();
+  EXPECT_GT(travel, 0.0);
+  EXPECT_LE(travel, r.summary.at("sim_time_s").get<double>());
+  expect_timing_split(r.summary);
+  EXPECT_GT(r.summary.at("timing_s").at("plan").get<double>(), 0.0);
 }
 
 TEST(ScenarioRun, SuburbanMainPassesParkedCarsWithClearance) {
@@ -117,14 +153,141 @@ TEST(ScenarioRun, UrbanGridStopsAtRedLights) {
 }
 
 TEST(ScenarioRun, SameSeedSameRun) {
-  const RunResult a = run_scenario("suburban_main", "--duration 6");
-  const RunResult b = run_scenario("suburban_main", "--duration 6 --planner.threads 2");
+  const RunResult a = run_scenario("suburban_main", "--duration 6", "same_seed_a");
+  const RunResult b =
+      run_scenario("suburban_main", "--duration 6 --planner.threads 2", "same_seed_b");
   ASSERT_EQ(a.rows.size(), b.rows.size());
   for (std::size_t i = 0; i < a.rows.size(); ++i) {
     EXPECT_EQ(a.rows[i].at("x_m"), b.rows[i].at("x_m")) << "row " << i;
     EXPECT_EQ(a.rows[i].at("y_m"), b.rows[i].at("y_m")) << "row " << i;
     EXPECT_EQ(a.rows[i].at("total_cost"), b.rows[i].at("total_cost")) << "row " << i;
   }
+}
+
+// The baseline: SUMO's own driver model (the ego's vType: Krauss, no lane-change control taken)
+// drives the ego on the same traffic; the same world builder, monitor and recorder observe it.
+TEST(ScenarioRun, SumoBaselineDrivesSuburbanMainToTheGoal) {
+  const RunResult r = run_scenario("suburban_main", "--driver sumo", "baseline_suburban");
+  ASSERT_FALSE(r.summary.is_null()) << text_of(r.out_dir.string() + ".err");
+  EXPECT_EQ(r.exit_code, 0) << r.summary.dump(2) << text_of(r.out_dir.string() + ".err");
+  EXPECT_EQ(r.summary.at("driver"), "sumo");
+  EXPECT_EQ(r.summary.at("outcome"), "completed");
+  EXPECT_TRUE(r.summary.at("goal_reached").get<bool>());
+  EXPECT_EQ(r.summary.at("collisions").get<int>(), 0);
+  EXPECT_EQ(r.summary.at("off_network_cycles").get<int>(), 0);
+  EXPECT_GT(r.summary.at("distance_m").get<double>(), 350.0);
+  const double travel = r.summary.at("travel_time_s").get<double>();
+  EXPECT_GT(travel, 20.0) << "about 570 m at up to 13.9 m/s";
+  EXPECT_LE(travel, r.summary.at("sim_time_s").get<double>());
+  EXPECT_GT(r.summary.at("mean_speed_mps").get<double>(), 5.0);
+  EXPECT_GT(r.summary.at("min_clearance_m").get<double>(), 0.0);
+  EXPECT_EQ(r.summary.at("plan_ms").at("count").get<int>(), 0) << "no planning";
+  EXPECT_EQ(r.summary.at("fallback_cycles").get<int>(), 0);
+  expect_timing_split(r.summary);
+  EXPECT_EQ(r.summary.at("timing_s").at("plan").get<double>(), 0.0);
+  ASSERT_EQ(r.summary.at("cycles").get<int>(), static_cast<int>(r.rows.size()));
+  ASSERT_GT(r.rows.size(), 400u);
+  double max_speed = 0.0;
+  double prev_x = -1e9;
+  int backwards = 0;
+  for (const auto& row : r.rows) {
+    EXPECT_EQ(row.at("total_cost"), "") << "plan columns empty";
+    EXPECT_EQ(row.at("plan_ms"), "");
+    EXPECT_EQ(row.at("fallback"), "");
+    EXPECT_EQ(row.at("stop_line"), "");
+    max_speed = std::max(max_speed, num(row, "speed_mps"));
+    backwards += num(row, "x_m") < prev_x - 1e-9 ? 1 : 0;
+    prev_x = num(row, "x_m");
+    EXPECT_LT(std::abs(num(row, "accel_mps2")), 9.0) << "within the vType's emergency decel";
+  }
+  EXPECT_LE(max_speed, 13.9 + 1e-6) << "vType maxSpeed 13.9, speedFactor 1";
+  EXPECT_GT(max_speed, 10.0);
+  EXPECT_EQ(backwards, 0) << "west to east along the main street";
+}
+
+// Scenario II with SUMO's driver: it stops at the stop sign, turns, and overtakes the parked car
+// through the opposite lane (SUMO's own opposite-direction overtaking; without the sublane model
+// the lane change is a jump) — inside the driving area, which the world builder opens there.
+TEST(ScenarioRun, SumoBaselineStopsTurnsAndOvertakesInSideStreet) {
+  const RunResult r = run_scenario("side_street_junction", "--driver sumo", "baseline_side");
+  ASSERT_EQ(r.exit_code, 0) << r.summary.dump(2) << text_of(r.out_dir.string() + ".err");
+  EXPECT_EQ(r.summary.at("outcome"), "completed") << "no collision, no exit from the area";
+  EXPECT_TRUE(r.summary.at("goal_reached").get<bool>());
+  EXPECT_EQ(r.summary.at("collisions").get<int>(), 0);
+  EXPECT_LE(r.summary.at("max_abs_accel_mps2").get<double>(), 4.5 + 1e-6) << "vType decel 4.5";
+  double stopped_s = 0.0;
+  bool moved_after_stop = false;
+  bool in_opposite_lane = false;
+  for (const auto& row : r.rows) {
+    const double v = num(row, "speed_mps");
+    if (v < 0.01 && num(row, "y_m") < -5.0) stopped_s += 0.05;  // on side_in, before the junction
+    moved_after_stop = moved_after_stop || (stopped_s > 1.0 && v > 5.0);
+    // eb_e1 runs east at y = −1.75; the westbound lane wb_e1 at y = +1.75. Parked car at x ≈ 30.
+    const double x = num(row, "x_m");
+    in_opposite_lane = in_opposite_lane || (x > 20.0 && x < 45.0 && num(row, "y_m") > 1.0);
+  }
+  EXPECT_GT(stopped_s, 1.0) << "a full stop at the stop sign";
+  EXPECT_TRUE(moved_after_stop);
+  EXPECT_TRUE(in_opposite_lane) << "past the parked car through the opposite lane";
+}
+
+TEST(ScenarioRun, SumoBaselineSameSeedSameRun) {
+  const RunResult a = run_scenario("suburban_main", "--driver sumo --duration 12", "baseline_a");
+  const RunResult b = run_scenario("suburban_main", "--driver sumo --duration 12", "baseline_b");
+  ASSERT_GT(a.rows.size(), 200u);
+  ASSERT_EQ(a.rows.size(), b.rows.size());
+  for (std::size_t i = 0; i < a.rows.size(); ++i) EXPECT_EQ(a.rows[i], b.rows[i]) << "row " << i;
+  for (const char* k : {"distance_m", "mean_speed_mps", "min_clearance_m", "max_abs_accel_mps2",
+                        "rms_jerk_mps3", "cycles", "collisions"}) {
+    EXPECT_EQ(a.summary.at(k), b.summary.at(k)) << k;
+  }
+}
+
+TEST(ScenarioRun, DriverAndSnapshotOptionsAreChecked) {
+  RunResult r = run_scenario("suburban_main", "--driver robot --duration 1", "bad_driver");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(text_of(r.out_dir.string() + ".err"),
+            "swarmdrive: error: --driver: expected swarmdrive or sumo, got 'robot'\n");
+  EXPECT_FALSE(fs::exists(r.out_dir)) << "no run folder for bad input";
+  r = run_scenario("suburban_main", "--driver sumo --snapshot-every 5 --duration 1", "bad_snap");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(
+      text_of(r.out_dir.string() + ".err").find("--snapshot-every: needs --driver swarmdrive"),
+      std::string::npos);
+}
+
+// --plots runs /usr/bin/python3 <scripts>/plot_run.py OUT_DIR; SWARMDRIVE_SCRIPTS_DIR points it
+// at stand-in scripts here (the real one is tested with the scripts).
+TEST(ScenarioRun, PlotsRunTheScriptAndAFailureIsOnlyAWarning) {
+  const fs::path scripts = fs::temp_directory_path() / "swarmdrive_it_plot_scripts";
+  fs::remove_all(scripts);
+  fs::create_directories(scripts / "ok");
+  fs::create_directories(scripts / "bad");
+  std::ofstream(scripts / "ok" / "plot_run.py")
+      << "import os, sys\nd = os.path.join(sys.argv[1], 'plots')\nos.makedirs(d, exist_ok=True)\n"
+         "assert os.path.exists(os.path.join(sys.argv[1], 'summary.json'))\n"
+         "open(os.path.join(d, 'speed.png'), 'wb').write(b'png')\n";
+  std::ofstream(scripts / "bad" / "plot_run.py") << "import sys\nsys.exit(4)\n";
+
+  RunResult ok = run_scenario("suburban_main", "--duration 1 --plots", "plots_ok",
+                              "SWARMDRIVE_SCRIPTS_DIR=" + (scripts / "ok").string());
+  EXPECT_EQ(ok.exit_code, 0) << text_of(ok.out_dir.string() + ".err");
+  EXPECT_TRUE(fs::exists(ok.out_dir / "plots" / "speed.png"));
+  EXPECT_EQ(text_of(ok.out_dir.string() + ".err"), "");
+
+  RunResult bad = run_scenario("suburban_main", "--duration 1 --plots", "plots_bad",
+                               "SWARMDRIVE_SCRIPTS_DIR=" + (scripts / "bad").string());
+  EXPECT_EQ(bad.exit_code, 0) << "a plotting failure does not change the exit code";
+  const std::string err = text_of(bad.out_dir.string() + ".err");
+  EXPECT_NE(err.find("swarmdrive: warning: --plots: /usr/bin/python3 "), std::string::npos) << err;
+  EXPECT_NE(err.find("exited with 4"), std::string::npos) << err;
+
+  RunResult none = run_scenario("suburban_main", "--duration 1 --plots", "plots_none",
+                                "SWARMDRIVE_SCRIPTS_DIR=" + (scripts / "nowhere").string());
+  EXPECT_EQ(none.exit_code, 0);
+  EXPECT_NE(text_of(none.out_dir.string() + ".err").find("plot_run.py not found"),
+            std::string::npos);
+  fs::remove_all(scripts);
 }
 
 TEST(ScenarioRun, PlainSumocfgWithPlannerDefaults) {

@@ -270,6 +270,39 @@ TEST(Recorder, Summary) {
   EXPECT_EQ(k.at("plan_ms").at("count"), 0);
 }
 
+TEST(Recorder, SummaryDriverTravelTimeOffNetworkAndTimingSplit) {
+  TempDir dir;
+  Recorder rec(dir.path());
+  Summary s;
+  EXPECT_EQ(s.driver, "swarmdrive") << "the default driver";
+  s.driver = "sumo";
+  s.travel_time_s = 41.25;
+  s.off_network_cycles = 7;
+  s.wall_s = 2.0;
+  s.timing_s = {0.25, 0.5, 0.125, 0.75, 0.0625, 0.03125, 0.28125};
+  rec.write_summary(s);
+  std::ifstream in(dir.path("summary.json"));
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j.at("driver"), "sumo");
+  EXPECT_EQ(j.at("travel_time_s"), 41.25);
+  EXPECT_EQ(j.at("off_network_cycles"), 7);
+  const nlohmann::json& t = j.at("timing_s");
+  ASSERT_EQ(t.size(), 7u);
+  EXPECT_EQ(t.at("startup"), 0.25);
+  EXPECT_EQ(t.at("sumo"), 0.5);
+  EXPECT_EQ(t.at("world"), 0.125);
+  EXPECT_EQ(t.at("plan"), 0.75);
+  EXPECT_EQ(t.at("safety"), 0.0625);
+  EXPECT_EQ(t.at("record"), 0.03125);
+  EXPECT_EQ(t.at("other"), 0.28125);
+
+  // Goal not reached: travel time null.
+  s.travel_time_s.reset();
+  rec.write_summary(s);
+  std::ifstream again(dir.path("summary.json"));
+  EXPECT_TRUE(nlohmann::json::parse(again).at("travel_time_s").is_null());
+}
+
 TEST(Recorder, UnwritableDirectoryIsAnInputError) {
   TempDir dir;
   const std::string file = dir.path("plain_file");

@@ -1,11 +1,14 @@
 #pragma once
 /// sim::Recorder: cycles.csv (one row per cycle, flushed as it goes) and summary.json in the run
 /// folder. Columns: docs/outputs.md.
+#include <array>
 #include <fstream>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "swarmdrive/planner/plan.hpp"
+#include "swarmdrive/sim/phase_timer.hpp"
 
 namespace swarmdrive::sim {
 
@@ -23,8 +26,11 @@ struct CycleRecord {
 struct Summary {
   std::string scenario;
   long seed = 0;
-  std::string outcome;  ///< completed, collision, left_driving_area, ego_lost, ...
+  std::string driver = "swarmdrive";  ///< who drove the ego: "swarmdrive" or "sumo" (baseline)
+  std::string outcome;                ///< completed, collision, left_driving_area, ego_lost, ...
   bool goal_reached = false;
+  /// From the ego's departure (takeover) to reaching the goal (s); none if not reached.
+  std::optional<double> travel_time_s;
   double sim_time_s = 0.0;
   double distance_m = 0.0;
   double mean_speed_mps = 0.0;
@@ -35,7 +41,9 @@ struct Summary {
   std::vector<double> plan_ms;  ///< per cycle, for mean/p50/p95/p99/max
   int cycles = 0;
   int fallback_cycles = 0;
-  double wall_s = 0.0;  ///< for the real-time factor
+  int off_network_cycles = 0;                 ///< cycles with the ego mapped onto no SUMO lane
+  double wall_s = 0.0;                        ///< for the real-time factor
+  std::array<double, kNumPhases> timing_s{};  ///< wall time per Phase (s), sums to wall_s
   std::string swarmdrive_version;
   std::string sumo_version;
   std::string message;  ///< why the run ended (for failures)
