@@ -83,12 +83,14 @@ target_link_libraries(swarmdrive_sumo PUBLIC swarmdrive_core swarmdrive_lane_uni
 set_target_properties(swarmdrive_sumo PROPERTIES LINKER_LANGUAGE CXX)
 
 swarmdrive_module(sim DEPS swarmdrive_sumo nlohmann_json::nlohmann_json Boost::program_options)
+# Sweeps (docs/sweeps.md): runs `swarmdrive run` child processes and reads their JSON; no SUMO.
+swarmdrive_module(sweep DEPS swarmdrive_common nlohmann_json::nlohmann_json Boost::program_options)
 
 add_executable(swarmdrive src/cli/main.cpp)
 file(GLOB _cli_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/cli/*.cpp)
 list(REMOVE_ITEM _cli_srcs ${PROJECT_SOURCE_DIR}/src/cli/main.cpp)
 target_sources(swarmdrive PRIVATE ${_cli_srcs})
-target_link_libraries(swarmdrive PRIVATE swarmdrive_sim swarmdrive_core Boost::program_options
+target_link_libraries(swarmdrive PRIVATE swarmdrive_sim swarmdrive_sweep swarmdrive_core Boost::program_options
                       swarmdrive_warnings)
 target_compile_definitions(swarmdrive PRIVATE SWARMDRIVE_VERSION="${PROJECT_VERSION}"
                            SWARMDRIVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # run --plots: scripts/

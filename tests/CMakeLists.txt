@@ -28,8 +28,12 @@ swarmdrive_unit_tests(planner DEPS swarmdrive_planner)
 swarmdrive_unit_tests(cli DEPS swarmdrive_core)
 swarmdrive_unit_tests(sumo DEPS swarmdrive_sumo)
 swarmdrive_unit_tests(sim DEPS swarmdrive_sim)
+swarmdrive_unit_tests(sweep DEPS swarmdrive_sweep)
 if(TARGET test_cli)
   add_dependencies(test_cli swarmdrive)
+endif()
+if(TARGET test_sweep)
+  add_dependencies(test_sweep swarmdrive)  # the CLI tests run the real executable
 endif()
 
 # Integration: the real executable on every shipped scenario (headless SUMO, each in its own
@@ -48,3 +52,7 @@ foreach(_t plot_run plot_scene plot_sweep)
   add_test(NAME scripts_${_t} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_${_t}.py)
   set_tests_properties(scripts_${_t} PROPERTIES LABELS scripts TIMEOUT 300)
 endforeach()
+add_test(NAME scripts_plot_real_run COMMAND /usr/bin/python3
+         ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_plot_real_run.py --swarmdrive $<TARGET_FILE:swarmdrive>)
+set_tests_properties(scripts_plot_real_run PROPERTIES LABELS scripts TIMEOUT 600
+                     ENVIRONMENT SUMO_HOME=/usr/share/sumo)

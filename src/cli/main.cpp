@@ -21,6 +21,7 @@
 #include "swarmdrive/sim/options_binding.hpp"
 #include "swarmdrive/sim/recorder.hpp"
 #include "swarmdrive/world/snapshot_json.hpp"
+#include "sweep_command.hpp"
 
 namespace swarmdrive::cli {
 
@@ -42,12 +43,16 @@ constexpr const char* kUsage =
     "usage: swarmdrive --help | --version\n"
     "       swarmdrive plan SNAPSHOT.json [--planner.<key> VALUE ...] [--threads N] [--seed N]\n"
     "                       [--repeat N] [--out PLAN.json] [--swarms] [--config FILE.ini]\n"
-    "       swarmdrive run SCENARIO.ini|FILE.sumocfg [options]   (swarmdrive run --help)\n";
+    "       swarmdrive run SCENARIO.ini|FILE.sumocfg [options]   (swarmdrive run --help)\n"
+    "       swarmdrive sweep SWEEP.ini [--jobs N] [--out DIR] [--timeout S] [--dry-run]\n"
+    "                        [--report-only]   (swarmdrive sweep --help)\n";
 
 constexpr const char* kCommands =
     "commands:\n"
     "  run     co-simulate a scenario with SUMO; writes cycles.csv and summary.json to the run\n"
     "          folder (docs/outputs.md); exit 0 completed, 1 safety violation, 3 failure\n"
+    "  sweep   run scenarios x densities x seeds x drivers x key values as run processes;\n"
+    "          writes jobs.csv and report.md (docs/sweeps.md); exit 0 every job ran, 3 not\n"
     "  plan    plan one cycle for a snapshot (docs/snapshot.md); prints\n"
     "          {\"plan\", \"timing_ms\", \"threads\", \"seed\"} as one JSON line on stdout\n"
     "\n"
@@ -220,8 +225,9 @@ int run(const std::vector<std::string>& args) {
   }
   if (command == "plan") return run_plan({args.begin() + 1, args.end()});
   if (command == "run") return run_scenario_command({args.begin() + 1, args.end()});
+  if (command == "sweep") return sweep_command({args.begin() + 1, args.end()});
   if (command.rfind('-', 0) == 0) throw InputError(command + ": unknown option");
-  throw InputError(command + ": unknown command (expected run or plan)");
+  throw InputError(command + ": unknown command (expected run, sweep or plan)");
 }
 
 void print_error(const std::string& message) {

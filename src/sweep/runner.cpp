@@ -1,0 +1,297 @@
+// sweep::run_grid: the process pool of a sweep (runner.hpp, docs/sweeps.md).
+#include "swarmdrive/sweep/runner.hpp"
+
+#include <fcntl.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <ostream>
+
+#include "swarmdrive/common/error.hpp"
+#include "swarmdrive/sweep/progress.hpp"
+#include "swarmdrive/sweep/text.hpp"
+
+namespace swarmdrive::sweep {
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+constexpr long kPollNs = 200'000'000;  ///< wake-up period for timeouts and the bar (0.2 s)
+constexpr int kExitNotStarted = 127;   ///< the child could not exec the program
+
+/// A running job.
+struct Slot {
+  std::size_t index = 0;
+  pid_t pid = -1;
+  Clock::time_point start;
+  std::optional<Clock::time_point> term_sent;  ///< SIGTERM sent (timeout or interrupt)
+  bool killed = false;                         ///< SIGKILL sent
+  bool timed_out = false;
+  bool interrupted = false;
+};
+
+double seconds(Clock::duration d) {
+  return std::chrono::duration<double>(d).count();
+}
+
+nlohmann::json read_json(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return nullptr;
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception&) {
+    return nullptr;
+  }
+}
+
+std::string shell_quote(const std::string& s) {
+  if (!s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                        "0123456789_-+=./,:@") == std::string::npos) {
+    return s;
+  }
+  std::string q = "'";
+  for (const char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return q + "'";
+}
+
+/// Signals the sweep reacts to; blocked while it runs and taken with sigtimedwait.
+sigset_t sweep_signals() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGCHLD);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGHUP);
+  return set;
+}
+
+/// Blocks the sweep's signals for its lifetime and restores the old mask.
+class SignalBlock {
+ public:
+  SignalBlock() {
+    // SIGCHLD ignored (inherited) would reap the jobs before waitpid sees them.
+    ::signal(SIGCHLD, SIG_DFL);
+    const sigset_t set = sweep_signals();
+    pthread_sigmask(SIG_BLOCK, &set, &old_);
+  }
+  ~SignalBlock() {
+    // Take what is still pending (SIGCHLD of reaped children) before unblocking.
+    const sigset_t set = sweep_signals();
+    timespec zero{0, 0};
+    while (sigtimedwait(&set, nullptr, &zero) > 0) {
+    }
+    pthread_sigmask(SIG_SETMASK, &old_, nullptr);
+  }
+  SignalBlock(const SignalBlock&) = delete;
+  SignalBlock& operator=(const SignalBlock&) = delete;
+  const sigset_t& old_mask() const { return old_; }
+
+ private:
+  sigset_t old_{};
+};
+
+/// Starts `argv` with stdout+stderr appended to `log_fd` and stdin from /dev/null, in a process
+/// group of its own, dying with the sweep (PR_SET_PDEATHSIG). Only async-signal-safe calls after
+/// fork.
+pid_t spawn(const std::vector<std::string>& argv, int log_fd, const sigset_t& child_mask) {
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid != 0) {
+    if (pid > 0) ::setpgid(pid, pid);  // also in the child: whichever runs first
+    return pid;
+  }
+  ::setpgid(0, 0);
+  ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+  if (::getppid() != parent) ::_exit(kExitNotStarted);
+  for (const int sig : {SIGINT, SIGTERM, SIGHUP, SIGPIPE, SIGCHLD}) ::signal(sig, SIG_DFL);
+  ::pthread_sigmask(SIG_SETMASK, &child_mask, nullptr);
+  const int null_fd = ::open("/dev/null", O_RDONLY);
+  if (null_fd >= 0) ::dup2(null_fd, 0);
+  ::dup2(log_fd, 1);
+  ::dup2(log_fd, 2);
+  ::execv(args[0], args.data());
+  const char* what = "sweep: cannot execute the job's program: ";
+  const char* why = std::strerror(errno);
+  [[maybe_unused]] ssize_t n = ::write(2, what, std::strlen(what));
+  n = ::write(2, why, std::strlen(why));
+  n = ::write(2, "\n", 1);
+  ::_exit(kExitNotStarted);
+}
+
+void append_line(const std::string& path, const std::string& line) {
+  std::ofstream(path, std::ios::app) << line << '\n';
+}
+
+}  // namespace
+
+std::string job_dir(const std::string& out_dir, const Job& job) {
+  return (fs::path(out_dir) / job.name).string();
+}
+std::string log_path(const std::string& out_dir, const Job& job) {
+  return (fs::path(out_dir) / "logs" / (job.name + ".log")).string();
+}
+std::string record_path(const std::string& out_dir, const Job& job) {
+  return (fs::path(out_dir) / "logs" / (job.name + ".json")).string();
+}
+
+std::vector<JobResult> resume_state(const Grid& grid, const RunnerOptions& options) {
+  std::vector<JobResult> results(grid.jobs.size());
+  for (std::size_t i = 0; i < grid.jobs.size(); ++i) {
+    const Job& job = grid.jobs[i];
+    const std::string dir = job_dir(options.out_dir, job);
+    if (auto r = resumable_result(read_json(record_path(options.out_dir, job)), job.run_args(dir),
+                                  dir)) {
+      results[i] = std::move(*r);
+    }
+  }
+  return results;
+}
+
+RunOutcome run_grid(const Grid& grid, const RunnerOptions& options, std::ostream& progress_os) {
+  RunOutcome outcome;
+  outcome.results = resume_state(grid, options);
+  std::vector<std::size_t> todo;
+  for (std::size_t i = 0; i < grid.jobs.size(); ++i) {
+    if (outcome.results[i].status != Status::ok) todo.push_back(i);
+  }
+  const auto update = [&] {
+    if (options.on_update) options.on_update(outcome.results);
+  };
+  update();
+
+  Progress progress(progress_os, grid.jobs.size(), grid.jobs.size() - todo.size(),
+                    options.progress_bar);
+  const SignalBlock block;
+  const sigset_t signals = sweep_signals();
+  std::map<pid_t, Slot> running;
+  std::size_t next = 0;
+  int interrupts = 0;
+
+  const auto terminate = [&](Slot& s, bool timeout) {
+    if (s.term_sent) return;
+    ::killpg(s.pid, SIGTERM);
+    s.term_sent = Clock::now();
+    (timeout ? s.timed_out : s.interrupted) = true;
+  };
+
+  while (true) {
+    // Start jobs while there is room (none once interrupted).
+    while (interrupts == 0 && next < todo.size() &&
+           static_cast<int>(running.size()) < options.jobs) {
+      const std::size_t i = todo[next++];
+      const Job& job = grid.jobs[i];
+      const std::string dir = job_dir(options.out_dir, job);
+      const std::string log = log_path(options.out_dir, job);
+      std::vector<std::string> argv = job.run_args(dir);
+      const nlohmann::json record = job_record(job, argv, "running", nullptr);
+      argv.insert(argv.begin(), options.executable);
+      std::error_code ec;
+      fs::remove_all(dir, ec);  // a stale summary.json must never pass for this run's
+      fs::create_directories(fs::path(log).parent_path(), ec);
+      write_file_atomic(record_path(options.out_dir, job), record.dump(2) + '\n');
+      const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+      if (fd < 0) throw Error(log + ": cannot open for writing (" + std::strerror(errno) + ")");
+      std::string header = "# swarmdrive sweep job " + job.name + "\n# command:";
+      for (const std::string& a : argv) {
+        header += ' ';
+        header += shell_quote(a);
+      }
+      header += "\n";
+      [[maybe_unused]] const ssize_t n = ::write(fd, header.data(), header.size());
+      Slot slot;
+      slot.index = i;
+      slot.start = Clock::now();
+      slot.pid = spawn(argv, fd, block.old_mask());
+      const int fork_errno = errno;
+      ::close(fd);
+      if (slot.pid < 0)
+        throw Error("cannot start a job (fork: " + std::string(std::strerror(fork_errno)) + ")");
+      running.emplace(slot.pid, slot);
+      progress.started(job, static_cast<int>(running.size()));
+    }
+    if (running.empty() && (interrupts > 0 || next == todo.size())) break;
+
+    timespec wait{0, kPollNs};
+    siginfo_t info{};
+    const int sig = sigtimedwait(&signals, &info, &wait);
+    if (sig == SIGINT || sig == SIGTERM || sig == SIGHUP) {
+      ++interrupts;
+      outcome.interrupted = true;
+      if (interrupts == 1) {
+        progress.note("sweep: interrupted: stopping " + std::to_string(running.size()) +
+                          " running job(s) (SIGTERM; again to kill them at once)",
+                      static_cast<int>(running.size()));
+        for (auto& [pid, s] : running) terminate(s, false);
+      } else {
+        for (auto& [pid, s] : running) {
+          ::killpg(pid, SIGKILL);
+          s.killed = true;
+        }
+      }
+    }
+
+    // Reap every child that ended.
+    int status = 0;
+    pid_t pid = 0;
+    while ((pid = ::waitpid(-1, &status, WNOHANG)) > 0) {
+      const auto it = running.find(pid);
+      if (it == running.end()) continue;
+      const Slot s = it->second;
+      running.erase(it);
+      ::killpg(pid, SIGKILL);  // whatever the job left behind in its group
+      const Job& job = grid.jobs[s.index];
+      JobResult r;
+      r.wall_s = std::round(seconds(Clock::now() - s.start) * 100.0) / 100.0;
+      r.exit_code = exit_code_of(status);
+      r.summary = read_summary(job_dir(options.out_dir, job));
+      r.status = classify(status, s.timed_out, s.interrupted, r.summary);
+      outcome.results[s.index] = r;
+      write_file_atomic(
+          record_path(options.out_dir, job),
+          job_record(job, job.run_args(job_dir(options.out_dir, job)), to_string(r.status), &r)
+                  .dump(2) +
+              '\n');
+      append_line(
+          log_path(options.out_dir, job),
+          std::string("# sweep: ") + to_string(r.status) + ", exit code " +
+              std::to_string(*r.exit_code) + ", " + format_number(r.wall_s) + " s" +
+              (s.timed_out ? " (timeout after " + format_number(options.timeout_s) + " s)" : ""));
+      progress.finished(job, r, static_cast<int>(running.size()));
+      update();
+    }
+
+    // Timeouts and the SIGKILL escalation.
+    const Clock::time_point now = Clock::now();
+    for (auto& [p, s] : running) {
+      if (options.timeout_s > 0.0 && !s.term_sent && seconds(now - s.start) > options.timeout_s) {
+        progress.note("sweep: " + grid.jobs[s.index].name + ": timeout after " +
+                          format_duration(options.timeout_s) + ", terminating it",
+                      static_cast<int>(running.size()));
+        terminate(s, true);
+      }
+      if (s.term_sent && !s.killed && seconds(now - *s.term_sent) > options.kill_grace_s) {
+        ::killpg(p, SIGKILL);
+        s.killed = true;
+      }
+    }
+    progress.tick(static_cast<int>(running.size()));
+  }
+  progress.close();
+  update();
+  return outcome;
+}
+
+}  // namespace swarmdrive::sweep

@@ -1,0 +1,363 @@
+// `swarmdrive sweep` run as a user would (docs/sweeps.md): invalid sweep files (exit 2, one line
+// naming the file and key), jobs.csv and report.md of real tiny sweeps, resuming, and faults of
+// jobs (crash, hang, failure) and of the sweep (SIGINT) with a fake job program
+// (SWARMDRIVE_SWEEP_CHILD).
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "swarmdrive/sweep/results.hpp"
+#include "swarmdrive/sweep/text.hpp"
+#include "test_support.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using swarmdrive::sweep::parse_table;
+using swarmdrive::sweep::Table;
+using swarmdrive::test::quote;
+using swarmdrive::test::run_swarmdrive;
+using swarmdrive::test::slurp;
+using Scratch = swarmdrive::test::ScratchDir;
+
+/// A tiny, fast scenario in `s`: the straight test net, the ego alone, 2 s, a small swarm.
+std::string tiny_scenario(const Scratch& s) {
+  s.write("ego.rou.xml",
+          "<routes>\n  <vType id=\"ego_type\" vClass=\"passenger\" length=\"4.50\" "
+          "width=\"1.80\" minGap=\"2.00\" accel=\"2.6\" decel=\"4.5\" sigma=\"0\" "
+          "maxSpeed=\"13.9\"/>\n  <route id=\"r\" edges=\"east\"/>\n  <vehicle id=\"ego\" "
+          "type=\"ego_type\" route=\"r\" depart=\"0.00\" departLane=\"1\" departPos=\"10.00\" "
+          "departSpeed=\"max\"/>\n</routes>\n");
+  s.write("traffic/tiny.0.rou.xml", "<routes/>\n");
+  s.write("traffic/tiny.5.rou.xml", "<routes/>\n");
+  return s.write("tiny.ini", "[sim]\nnet = " + std::string(SWARMDRIVE_SOURCE_DIR) +
+                                 "/sumo_nets/straight_test/straight_test.net.xml\n"
+                                 "routes = ego.rou.xml\nstep_length = 0.05\nduration = 2\n"
+                                 "seed = 1\n\n[ego]\nid = ego\ngoal_edge = east\n"
+                                 "desired_speed = 13.9\n\n[traffic]\ndensity = 0\n"
+                                 "routes = traffic/tiny.{density}.rou.xml\n\n[planner]\n"
+                                 "particles = 20\niterations = 10\n");
+}
+
+Table read_jobs(const std::string& out) {
+  return parse_table(slurp(fs::path(out) / "jobs.csv"));
+}
+
+std::string cell(const Table& t, std::size_t row, const std::string& column) {
+  const int c = t.column(column);
+  return c < 0 || row >= t.rows.size() ? "<none>" : t.rows[row][c];
+}
+
+fs::file_time_type mtime(const std::string& p) {
+  return fs::last_write_time(p);
+}
+
+/// Sets an environment variable for the lifetime of the object.
+class EnvVar {
+ public:
+  EnvVar(const char* name, const std::string& value) : name_(name) {
+    ::setenv(name, value.c_str(), 1);
+  }
+  ~EnvVar() { ::unsetenv(name_); }
+  EnvVar(const EnvVar&) = delete;
+  EnvVar& operator=(const EnvVar&) = delete;
+
+ private:
+  const char* name_;
+};
+
+/// A fake `swarmdrive run`: behaves by its --seed (1 ok, 2 crash, 3 hang, 4 exit 3, 5 hang
+/// ignoring SIGTERM, 6 collision with exit 1, 7 exit 0 without summary, 8 wait for SIGTERM and
+/// end as interrupted). Writes summary.json like the recorder (tmp + rename).
+std::string fake_child(const Scratch& s) {
+  const std::string path = s.write(
+      "fake_run.sh",
+      "#!/bin/sh\nout=; seed=\nwhile [ $# -gt 0 ]; do\n  case \"$1\" in\n"
+      "    --out) out=$2; shift;;\n    --seed) seed=$2; shift;;\n  esac\n  shift\ndone\n"
+      "mkdir -p \"$out\"\n"
+      "summary() {\n  printf '{\"outcome\": \"%s\", \"goal_reached\": true, \"collisions\": %s, "
+      "\"mean_speed_mps\": 10.5, \"min_clearance_m\": 1.25, \"plan_ms\": {\"p50\": 1.5, "
+      "\"p99\": 2.5}, \"sumo_version\": \"SUMO fake\"}\\n' \"$1\" \"$2\" > "
+      "\"$out/summary.json.tmp\"\n"
+      "  mv \"$out/summary.json.tmp\" \"$out/summary.json\"\n}\n"
+      "echo \"fake run seed $seed\"\n"
+      "case \"$seed\" in\n"
+      "  1) summary completed 0; exit 0;;\n"
+      "  2) kill -SEGV $$;;\n"
+      "  3) touch \"$out/started\"; exec sleep 1000;;\n"
+      "  4) echo 'error: bad' >&2; exit 3;;\n"
+      "  5) trap '' TERM; touch \"$out/started\"; sleep 1000;;\n"
+      "  6) summary collision 1; exit 1;;\n"
+      "  7) exit 0;;\n"
+      "  8) trap 'summary interrupted 0; exit 130' TERM; touch \"$out/started\"; sleep 1000 & "
+      "wait;;\n"
+      "esac\n");
+  fs::permissions(path, fs::perms::owner_all);
+  return path;
+}
+
+std::string sweep_args(const std::string& file, const std::string& out,
+                       const std::string& more = "") {
+  return "sweep " + quote(file) + " --out " + quote(out) + " " + more;
+}
+
+TEST(SweepCli, InvalidSweepFilesExitTwoWithOneLineNamingFileAndKey) {
+  const Scratch s;
+  const std::string ini = tiny_scenario(s);
+  struct Case {
+    std::string body;
+    std::string expect;
+  };
+  const std::string head = "[sweep]\nscenarios = ../tiny.ini\n";
+  const std::vector<Case> cases = {
+      {head + "[planner]\npartcles = 30\n", "bad.ini: unknown key 'planner.partcles'"},
+      {head + "[simm]\nduration = 3\n", "bad.ini: line 3: unknown section '[simm]'"},
+      // Values the scenario reader rejects, found before any job runs.
+      {head + "[planner]\nparticles = 30, 0\n",
+       "bad.ini: tiny: planner.particles: must be in [2, 100000], got 0"},
+      {head + "[sim]\nduration = soon\n",
+       "bad.ini: tiny: sim.duration: expected a number, got 'soon'"},
+      {head + "density = 0, 650\n", "traffic.routes: file not found: "},
+      {head + "[density]\ntiny = 7\n", "(traffic.density = 7)"},
+      {"[sweep]\nscenarios = ../nope.ini\n", "bad.ini: sweep.scenarios: scenario file not found"},
+  };
+  for (const Case& c : cases) {
+    const std::string file = s.write("sweeps/bad.ini", c.body);
+    const auto r = run_swarmdrive(sweep_args(file, s.path("out")));
+    EXPECT_EQ(r.code, 2) << c.body << r.err;
+    EXPECT_EQ(r.err.rfind("swarmdrive: error: ", 0), 0u) << r.err;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << "stderr: " << r.err << "body:\n"
+                                                       << c.body;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(fs::exists(s.path("out"))) << "nothing is written for an invalid sweep";
+  }
+  const auto missing = run_swarmdrive(sweep_args(s.path("none.ini"), s.path("out")));
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_NE(missing.err.find("none.ini: cannot open file"), std::string::npos) << missing.err;
+  EXPECT_EQ(run_swarmdrive("sweep " + quote(s.path("none.ini")) + " --jobs 0").code, 2);
+  EXPECT_EQ(run_swarmdrive("sweep").code, 2);
+}
+
+TEST(SweepCli, DryRunListsEveryJobAndRunsNone) {
+  const Scratch s;
+  tiny_scenario(s);
+  const std::string file =
+      s.write("sweeps/dry.ini",
+              "[sweep]\nscenarios = ../tiny.ini\ndensity = shipped\nseed = 1..3\n"
+              "driver = swarmdrive,sumo\n");
+  const auto r = run_swarmdrive(sweep_args(file, s.path("out"), "--dry-run"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(
+      r.out.find("run  tiny/sumo/d5_s3  : run " + s.path("tiny.ini") + " --out " + s.path("out") +
+                 "/tiny/sumo/d5_s3 --overwrite --seed 3 --density 5 "
+                 "--driver sumo\n"),
+      std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("12 jobs (12 to run, 0 finished earlier)"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(s.path("out")));
+}
+
+TEST(SweepCli, RealJobsFillJobsCsvAndReportAndResumeSkipsFinishedJobs) {
+  const Scratch s;
+  tiny_scenario(s);
+  const std::string file = s.write("sweeps/tiny.ini",
+                                   "[sweep]\nscenarios = ../tiny.ini\ndensity = 0\nseed = 1, 2\n"
+                                   "[planner]\nparticles = 12, 16\n");
+  const std::string out = s.path("out");
+  const auto r = run_swarmdrive(sweep_args(file, out, "--jobs 2"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("sweep: 4/4 jobs ran"), std::string::npos) << r.err;
+
+  const Table t = read_jobs(out);
+  const std::vector<std::string> head = {"job",
+                                         "scenario",
+                                         "driver",
+                                         "density",
+                                         "seed",
+                                         "planner.particles",
+                                         "status",
+                                         "exit_code",
+                                         "outcome",
+                                         "goal_reached",
+                                         "sim_time_s",
+                                         "travel_time_s",
+                                         "distance_m",
+                                         "mean_speed_mps",
+                                         "collisions",
+                                         "min_clearance_m",
+                                         "max_abs_accel_mps2",
+                                         "rms_jerk_mps3",
+                                         "plan_ms_p50",
+                                         "plan_ms_p99",
+                                         "fallback_cycles",
+                                         "real_time_factor",
+                                         "wall_s",
+                                         "dir"};
+  EXPECT_EQ(t.header, head);
+  ASSERT_EQ(t.rows.size(), 4u);
+  const std::vector<std::string> jobs = {
+      "tiny/swarmdrive/d0_s1_planner.particles-12", "tiny/swarmdrive/d0_s1_planner.particles-16",
+      "tiny/swarmdrive/d0_s2_planner.particles-12", "tiny/swarmdrive/d0_s2_planner.particles-16"};
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(cell(t, i, "job"), jobs[i]);
+    EXPECT_EQ(cell(t, i, "dir"), jobs[i]);
+    EXPECT_EQ(cell(t, i, "status"), "ok");
+    EXPECT_EQ(cell(t, i, "exit_code"), "0");
+    EXPECT_EQ(cell(t, i, "outcome"), "completed");
+    EXPECT_EQ(cell(t, i, "collisions"), "0");
+    EXPECT_EQ(cell(t, i, "planner.particles"), i % 2 == 0 ? "12" : "16");
+    EXPECT_EQ(cell(t, i, "seed"), i < 2 ? "1" : "2");
+    // The metrics are the job's own summary.json.
+    const auto summary = nlohmann::json::parse(slurp(fs::path(out) / jobs[i] / "summary.json"));
+    EXPECT_EQ(cell(t, i, "mean_speed_mps"),
+              swarmdrive::sweep::format_number(summary["mean_speed_mps"].get<double>()));
+    EXPECT_EQ(summary["seed"].get<int>(), i < 2 ? 1 : 2);
+    EXPECT_EQ(cell(t, i, "sim_time_s"),
+              swarmdrive::sweep::format_number(summary["sim_time_s"].get<double>()));
+    EXPECT_EQ(cell(t, i, "goal_reached"), summary["goal_reached"].get<bool>() ? "1" : "0");
+    // The log is outside the job folder, with the command line.
+    const std::string log = slurp(fs::path(out) / "logs" / (jobs[i] + ".log"));
+    EXPECT_NE(log.find("--planner.particles " + cell(t, i, "planner.particles")),
+              std::string::npos);
+    EXPECT_NE(log.find("# sweep: ok, exit code 0"), std::string::npos) << log;
+  }
+  const std::string report = slurp(fs::path(out) / "report.md");
+  EXPECT_NE(report.find("## tiny"), std::string::npos) << report;
+  EXPECT_NE(report.find("| density (veh/h/lane) | planner.particles | ran | success |"),
+            std::string::npos)
+      << report;
+  EXPECT_NE(report.find("| 0 | 12 | 2/2 |"), std::string::npos) << report;
+  EXPECT_NE(report.find("| 0 | 16 | 2/2 |"), std::string::npos) << report;
+  EXPECT_NE(report.find("- jobs: 4 (4 ok)"), std::string::npos) << report;
+
+  // Resume: nothing finished runs again; a job whose summary is gone runs again.
+  const std::string keep = (fs::path(out) / jobs[0] / "summary.json").string();
+  const auto before = mtime(keep);
+  fs::remove(fs::path(out) / jobs[3] / "summary.json");
+  const auto again = run_swarmdrive(sweep_args(file, out, "--jobs 2"));
+  ASSERT_EQ(again.code, 0) << again.err;
+  EXPECT_NE(again.err.find("3 of 4 jobs finished in an earlier run: skipped"), std::string::npos)
+      << again.err;
+  EXPECT_EQ(again.err.find("start " + jobs[0]), std::string::npos) << again.err;
+  EXPECT_NE(again.err.find("start " + jobs[3]), std::string::npos) << again.err;
+  EXPECT_EQ(mtime(keep), before);
+  EXPECT_TRUE(fs::exists(fs::path(out) / jobs[3] / "summary.json"));
+  EXPECT_EQ(read_jobs(out).rows.size(), 4u);
+
+  // --report-only rebuilds report.md from jobs.csv alone.
+  fs::remove(fs::path(out) / "report.md");
+  const auto rep = run_swarmdrive(sweep_args(file, out, "--report-only"));
+  ASSERT_EQ(rep.code, 0) << rep.err;
+  EXPECT_NE(slurp(fs::path(out) / "report.md").find("| 0 | 16 | 2/2 |"), std::string::npos);
+}
+
+TEST(SweepCli, FailedCrashedAndHungJobsAreRecordedAndDoNotStopTheOthers) {
+  const Scratch s;
+  tiny_scenario(s);
+  const EnvVar child("SWARMDRIVE_SWEEP_CHILD", fake_child(s));
+  const std::string file = s.write("sweeps/faults.ini",
+                                   "[sweep]\nscenarios = ../tiny.ini\nseed = 1..7\ntimeout = 1\n"
+                                   "kill_grace = 1\n");
+  const std::string out = s.path("out");
+  const auto r = run_swarmdrive(sweep_args(file, out, "--jobs 3"));
+  EXPECT_EQ(r.code, 3) << r.err;
+  const Table t = read_jobs(out);
+  ASSERT_EQ(t.rows.size(), 7u);
+  const std::vector<std::pair<std::string, std::string>> expect = {
+      {"ok", "0"},     {"crashed", "-11"}, {"timeout", "-15"},
+      {"failed", "3"}, {"timeout", "-9"},  // ignores SIGTERM: killed after the grace period
+      {"ok", "1"},     {"failed", "0"},    // exit 0 without summary.json
+  };
+  for (std::size_t i = 0; i < 7; ++i) {
+    EXPECT_EQ(cell(t, i, "status"), expect[i].first) << cell(t, i, "job");
+    EXPECT_EQ(cell(t, i, "exit_code"), expect[i].second) << cell(t, i, "job");
+  }
+  EXPECT_EQ(cell(t, 0, "mean_speed_mps"), "10.5");
+  EXPECT_EQ(cell(t, 0, "goal_reached"), "1");
+  EXPECT_EQ(cell(t, 0, "plan_ms_p99"), "2.5");
+  EXPECT_EQ(cell(t, 5, "outcome"), "collision");
+  EXPECT_EQ(cell(t, 1, "outcome"), "");  // no summary: empty cells
+  EXPECT_NE(slurp(fs::path(out) / "logs/tiny/swarmdrive/d0_s4.log").find("error: bad"),
+            std::string::npos);
+  const std::string report = slurp(fs::path(out) / "report.md");
+  EXPECT_NE(report.find("| 0 | 2/7 | 50 % | 1 |"), std::string::npos) << report;
+  EXPECT_NE(
+      report.find("| tiny/swarmdrive/d0_s2 | crashed | -11 | `logs/tiny/swarmdrive/d0_s2.log` |"),
+      std::string::npos)
+      << report;
+
+  // Resuming reruns exactly the jobs that did not run: the ok ones keep their summaries.
+  const auto ok_before = mtime(s.path("out/tiny/swarmdrive/d0_s1/summary.json"));
+  const auto again = run_swarmdrive(sweep_args(file, out, "--jobs 3"));
+  EXPECT_EQ(again.code, 3);
+  EXPECT_NE(again.err.find("2 of 7 jobs finished in an earlier run: skipped"), std::string::npos)
+      << again.err;
+  EXPECT_EQ(mtime(s.path("out/tiny/swarmdrive/d0_s1/summary.json")), ok_before);
+}
+
+TEST(SweepCli, SigintStopsRunningJobsRecordsThemInterruptedAndResumeRunsThemAgain) {
+  const Scratch s;
+  tiny_scenario(s);
+  const EnvVar child("SWARMDRIVE_SWEEP_CHILD", fake_child(s));
+  const std::string file =
+      s.write("sweeps/int.ini", "[sweep]\nscenarios = ../tiny.ini\nseed = 8, 3, 1, 6\n");
+  const std::string out = s.path("out");
+
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const int null_fd = ::open("/dev/null", O_WRONLY);
+    ::dup2(null_fd, 2);
+    ::execl(SWARMDRIVE_BINARY, SWARMDRIVE_BINARY, "sweep", file.c_str(), "--out", out.c_str(),
+            "--jobs", "2", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // Wait (bounded) until both running jobs have set up their SIGTERM handling.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (!(fs::exists(out + "/tiny/swarmdrive/d0_s8/started") &&
+           fs::exists(out + "/tiny/swarmdrive/d0_s3/started")) &&
+         std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ::kill(pid, SIGINT);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  Table t = read_jobs(out);
+  ASSERT_EQ(t.rows.size(), 4u);
+  EXPECT_EQ(cell(t, 0, "status"), "interrupted");
+  EXPECT_EQ(cell(t, 0, "exit_code"), "130");  // the job's own clean stop
+  EXPECT_EQ(cell(t, 0, "outcome"), "interrupted");
+  EXPECT_EQ(cell(t, 1, "status"), "interrupted");
+  EXPECT_EQ(cell(t, 1, "exit_code"), "-15");
+  EXPECT_EQ(cell(t, 2, "status"), "pending");
+  EXPECT_EQ(cell(t, 3, "status"), "pending");
+  EXPECT_FALSE(fs::exists(out + "/jobs.csv.tmp"));
+  EXPECT_FALSE(fs::exists(out + "/report.md.tmp"));
+
+  // Resume: the interrupted and pending jobs run (seed 8 and 3 would block: make them quick).
+  s.write("sweeps/int.ini",
+          "[sweep]\nscenarios = ../tiny.ini\nseed = 8, 3, 1, 6\ntimeout = 1\n"
+          "kill_grace = 1\n");
+  const auto again = run_swarmdrive(sweep_args(file, out, "--jobs 2"));
+  EXPECT_EQ(again.code, 3) << again.err;  // seeds 8 and 3 time out
+  t = read_jobs(out);
+  EXPECT_EQ(cell(t, 0, "status"), "timeout");
+  EXPECT_EQ(cell(t, 2, "status"), "ok");
+  EXPECT_EQ(cell(t, 3, "status"), "ok");
+}
+
+}  // namespace
