@@ -41,13 +41,21 @@ const char* to_string(Violation v) {
 Workspace::Workspace(int count)
     : controls(static_cast<std::size_t>(count)),
       poses(static_cast<std::size_t>(count) + 1),
-      kinematics(static_cast<std::size_t>(count)) {}
+      kinematics(static_cast<std::size_t>(count)),
+      headings(static_cast<std::size_t>(count) + 1),
+      half_turn_sinc(static_cast<std::size_t>(count)) {}
 
 namespace {
 
 /// Relative slack on the internal limits, so trajectories built exactly at a limit (sampler,
 /// fallback) are not rejected for rounding.
 constexpr double kLimitSlack = 1e-6;
+/// Steering changes per step (rad) from which the tan form of the steering-rate check is not
+/// used (tan has its pole at π/2).
+constexpr double kMaxSteerChange = 1.5;
+/// Slack (m) on the exact culling bounds of the obstacle loop, far above the rounding of the
+/// distances involved (1e-12 m at 1 km), so a culled obstacle provably changes no cost.
+constexpr double kCullSlackM = 1e-6;
 /// Clearance reported when no obstacle is within reach (m).
 constexpr double kFarClearance = 50.0;
 
@@ -129,6 +137,26 @@ double squared(double x) {
   return x * x;
 }
 
+/// min over the points q[0, count) of box_signed_distance(c, a, h, q[j]), with one square root:
+/// sqrt is correctly rounded and monotonic, so min_j sqrt(x_j) == sqrt(min_j x_j) bit for bit.
+double box_min_distance(const Vec2& c, const Vec2& a, const Vec2& h, const Vec2* q, int count) {
+  double inside = std::numeric_limits<double>::infinity();  // most negative inside distance
+  double outside2 = std::numeric_limits<double>::infinity();
+  for (int j = 0; j < count; ++j) {
+    const Vec2 d = q[j] - c;
+    const double dx = std::abs(d.x() * a.x() + d.y() * a.y()) - h.x();
+    const double dy = std::abs(d.y() * a.x() - d.x() * a.y()) - h.y();
+    if (dx <= 0.0 && dy <= 0.0) {
+      inside = std::min(inside, std::max(dx, dy));
+    } else {
+      const double ox = std::max(dx, 0.0);
+      const double oy = std::max(dy, 0.0);
+      outside2 = std::min(outside2, ox * ox + oy * oy);
+    }
+  }
+  return inside <= 0.0 ? inside : std::sqrt(outside2);
+}
+
 /// Speed (m/s) of the halting profile at the front-bumper arc length s: a comfortable stop at the
 /// line, v = sqrt(2·a·max(0, s_stop − s)).
 double halting_speed(double stop_s, double s_front, double decel) {
@@ -157,8 +185,10 @@ Evaluation TrajectoryEvaluator::evaluate(std::span<const Control> controls, Work
 
   std::span<Pose2> poses(ws.poses.data(), static_cast<std::size_t>(n) + 1);
   std::span<StepKinematics> kin(ws.kinematics.data(), static_cast<std::size_t>(n));
-  trajectory::rollout(sc.start, controls, poses);
-  trajectory::derive_kinematics(sc.prefix, controls, dt, sc.shape.wheelbase_m, kin);
+  std::span<Vec2> headings(ws.headings.data(), static_cast<std::size_t>(n) + 1);
+  std::span<double> sincs(ws.half_turn_sinc.data(), static_cast<std::size_t>(n));
+  trajectory::rollout(sc.start, controls, poses, headings, sincs);
+  trajectory::derive_limit_kinematics(sc.prefix, controls, sincs, dt, sc.shape.wheelbase_m, kin);
 
   // --- Internal constraints (paper §Constraints) on the steps the planner may still change.
   // A prefix already beyond the acceleration limits (e.g. hard braking before takeover) may not
@@ -169,6 +199,18 @@ Evaluation TrajectoryEvaluator::evaluate(std::span<const Control> controls, Work
   const bool prefix_beyond_limits =
       prefix_accel > lim.max_accel_mps2 || prefix_accel < -lim.max_decel_mps2;
   const double tol = 1.0 + kLimitSlack;
+  // Steering rate |δ_i − δ_{i−1}|/Δt <= limit, checked on tan δ (no atan per step).
+  const double max_steer_change = lim.max_steer_rate_radps * tol * dt;
+  const double tan_steer_change = std::tan(std::min(max_steer_change, kMaxSteerChange));
+  auto steer_rate_exceeded = [&](int i) {
+    const double prev = i == 0 ? trajectory::prefix_steer_tan(sc.prefix, sc.shape.wheelbase_m)
+                               : kin[static_cast<std::size_t>(i) - 1].steer_tan;
+    const double cur = kin[static_cast<std::size_t>(i)].steer_tan;
+    if (max_steer_change >= kMaxSteerChange) {  // a limit that tan cannot express: exact atan
+      return std::abs(std::atan(cur) - std::atan(prev)) > max_steer_change;
+    }
+    return trajectory::steer_change_exceeds(prev, cur, tan_steer_change);
+  };
   for (int i = first_free; i < n && (!early_exit || ev.violation == Violation::kNone); ++i) {
     const StepKinematics& k = kin[static_cast<std::size_t>(i)];
     const double envelope = sc.speed_envelope_mps[static_cast<std::size_t>(i)];
@@ -186,7 +228,7 @@ Evaluation TrajectoryEvaluator::evaluate(std::span<const Control> controls, Work
       violate(Violation::kYawRate, i);
     } else if (std::abs(k.curvature_1pm) > sc.max_curvature_1pm * tol) {
       violate(Violation::kCurvature, i);
-    } else if (std::abs(k.steer_rate_radps) > lim.max_steer_rate_radps * tol) {
+    } else if (steer_rate_exceeded(i)) {
       violate(Violation::kSteerRate, i);
     }
   }
@@ -212,7 +254,7 @@ Evaluation TrajectoryEvaluator::evaluate(std::span<const Control> controls, Work
   const double clearance_range = sc.interaction_range_m;
   const bool has_area = !sc.area.empty();
   const bool has_ref = sc.reference.points.size() >= 2;
-  int hint = -1;
+  int hint = sc.reference_hint;
 
   double area_cost = 0.0;
   double obstacle_cost = 0.0;
@@ -223,10 +265,10 @@ Evaluation TrajectoryEvaluator::evaluate(std::span<const Control> controls, Work
   double min_gap = kFarClearance;
   std::array<Vec2, geometry::kMaxCircles> centres;
 
-  for (int p = 1; p <= n && (!early_exit || ev.violation == Violation::kNone); ++p) {
+  for (int p = 1; p <= n; ++p) {
     const Pose2& pose = poses[static_cast<std::size_t>(p)];
-    const double c = std::cos(pose.yaw_rad);
-    const double s = std::sin(pose.yaw_rad);
+    const double c = headings[static_cast<std::size_t>(p)].x();
+    const double s = headings[static_cast<std::size_t>(p)].y();
     for (int j = 0; j < cc.count; ++j) {
       const double off = cc.offsets_m[static_cast<std::size_t>(j)];
       centres[static_cast<std::size_t>(j)] = Vec2(pose.x + c * off, pose.y + s * off);
@@ -242,6 +284,9 @@ Evaluation TrajectoryEvaluator::evaluate(std::span<const Control> controls, Work
       }
       if (area_gap < opt.area_margin_m) {
         violate(Violation::kDrivingArea, p);
+        if (early_exit) {
+          break;
+        }
       }
       area_cost +=
           squared(std::max(0.0, 1.0 - (area_gap - opt.area_margin_m) / shp.area_comfort_m));
@@ -250,15 +295,47 @@ Evaluation TrajectoryEvaluator::evaluate(std::span<const Control> controls, Work
     // Obstacles at this pose's time: bounding-circle culling, then exact circle-polygon distance.
     const StepObstacles& obs = sc.steps[static_cast<std::size_t>(p)];
     const Vec2 ego_centre(pose.x + c * centre_m, pose.y + s * centre_m);
+    // Clearance (safe distance grows with speed) and, for a road user ahead in the ego's path,
+    // the following distance (time headway); the larger penalty counts.
+    const double safe = shp.clearance_base_m + shp.clearance_time_gap_s * v;
+    const double follow = shp.following_base_m + shp.following_time_gap_s * v;
+    // Exact culling (see kCullSlackM): an obstacle whose centre is farther than
+    // clear_reach + its radius ro from the ego centre has a gap >= safety margin + safe, so it
+    // adds nothing to the clearance term nor to the constraint; only min_clearance_m can differ,
+    // which the check mode does not report. leader_gap is kFarClearance (beside or behind) or at
+    // least `follow` (following term 0) for a centre more than across_reach + ro to the side,
+    // more than along_reach + ro ahead, or with its centre (along + centre_m from the rear axle,
+    // an upper bound of its nearest point) at most front_m − 0.5 ("behind the bumper").
+    const double clear_reach = cover_reach + opt.safety_margin_m + safe + kCullSlackM;
+    const double along_reach = follow + (front_m - centre_m) + kCullSlackM;
+    const double across_reach = half_width + 0.3 + kCullSlackM;
     double step_gap = kFarClearance;
     double follow_gap = kFarClearance;
     for (const std::uint32_t o : obs.near(ego_centre)) {
       const auto oi = static_cast<std::size_t>(o);
-      const double reach = ego_radius + obs.radius[oi] + clearance_range;
-      if ((obs.centre[oi] - ego_centre).squaredNorm() > reach * reach) {
+      const double ro = obs.radius[oi];
+      // In the check mode only what can change a cost or the constraint is needed: the
+      // clearance reach, or the leader corridor (|along| + |across| bounds its centre distance).
+      const double full_reach = ego_radius + ro + clearance_range;
+      const double reach =
+          early_exit ? std::min(full_reach,
+                                std::max(clear_reach + ro, along_reach + across_reach + 2.0 * ro))
+                     : full_reach;
+      const double d2 = (obs.centre[oi] - ego_centre).squaredNorm();
+      if (d2 > reach * reach) {
         continue;
       }
-      follow_gap = std::min(follow_gap, leader_gap(obs, oi, pose, c, s, front_m, half_width));
+      // The obstacle's centre in the ego frame (origin: ego centre): its extent is within ±ro.
+      const Vec2 rel = obs.centre[oi] - ego_centre;
+      const double along = rel.x() * c + rel.y() * s;
+      const double across = rel.y() * c - rel.x() * s;
+      if (std::abs(across) <= across_reach + ro && along <= along_reach + ro &&
+          along + centre_m > front_m - 0.5 - kCullSlackM) {
+        follow_gap = std::min(follow_gap, leader_gap(obs, oi, pose, c, s, front_m, half_width));
+      }
+      if (early_exit && d2 > squared(clear_reach + ro)) {
+        continue;
+      }
       if (obs.half[oi].x() >= 0.0) {
         // Rectangle: only the smallest gap matters, so skip it when even the most favourable
         // circle (distance from the ego centre minus the cover's reach) cannot beat the best.
@@ -268,30 +345,30 @@ Evaluation TrajectoryEvaluator::evaluate(std::span<const Control> controls, Work
         if (lower >= step_gap) {
           continue;
         }
+        step_gap = std::min(step_gap, box_min_distance(obs.centre[oi], obs.axis[oi], obs.half[oi],
+                                                       centres.data(), cc.count) -
+                                          r);
+      } else {
+        const std::uint32_t b = obs.begin[oi];
+        const std::uint32_t e = obs.begin[oi + 1];
         for (int j = 0; j < cc.count; ++j) {
-          step_gap =
-              std::min(step_gap, box_signed_distance(obs.centre[oi], obs.axis[oi], obs.half[oi],
-                                                     centres[static_cast<std::size_t>(j)]) -
-                                     r);
+          step_gap = std::min(
+              step_gap,
+              polygon_signed_distance(obs.vertices, b, e, centres[static_cast<std::size_t>(j)]) -
+                  r);
         }
-        continue;
       }
-      const std::uint32_t b = obs.begin[oi];
-      const std::uint32_t e = obs.begin[oi + 1];
-      for (int j = 0; j < cc.count; ++j) {
-        step_gap = std::min(
-            step_gap,
-            polygon_signed_distance(obs.vertices, b, e, centres[static_cast<std::size_t>(j)]) - r);
+      if (early_exit && step_gap < opt.safety_margin_m) {
+        break;  // a collision: the evaluation stops below, the rest cannot change that
       }
     }
     if (step_gap < opt.safety_margin_m) {
       violate(Violation::kCollision, p);
+      if (early_exit) {
+        break;
+      }
     }
     min_gap = std::min(min_gap, step_gap);
-    // Clearance (safe distance grows with speed) and, for a road user ahead in the ego's path,
-    // the following distance (time headway); the larger penalty counts.
-    const double safe = shp.clearance_base_m + shp.clearance_time_gap_s * v;
-    const double follow = shp.following_base_m + shp.following_time_gap_s * v;
     obstacle_cost += std::max(squared(std::max(0.0, 1.0 - (step_gap - opt.safety_margin_m) / safe)),
                               squared(std::max(0.0, 1.0 - follow_gap / follow)));
 
@@ -301,12 +378,20 @@ Evaluation TrajectoryEvaluator::evaluate(std::span<const Control> controls, Work
       const ReferencePath::Projection pr =
           sc.reference.project(Vec2(pose.x + c * centre_m, pose.y + s * centre_m), hint);
       hint = pr.segment;
-      orientation_cost += 1.0 - std::cos(pose.yaw_rad - pr.yaw_rad);
+      // 1 − cos(θ − θ_ref) from the unit vectors, without cancellation: with d = h·u and
+      // x = h × u, 1 − cos = x²/(1 + d) for d > 0 (relative error a few 1e-16).
+      const Vec2& u = sc.reference.direction[static_cast<std::size_t>(pr.segment)];
+      const double dot = c * u.x() + s * u.y();
+      const double crs = c * u.y() - s * u.x();
+      orientation_cost += dot > 0.0 ? crs * crs / (1.0 + dot) : 1.0 - dot;
       lateral_cost += squared((pr.d_m - sc.lateral_bias_m) / shp.lateral_scale_m);
       if (sc.stop_s_m) {
         const double s_front = pr.s_m + (front_m - centre_m);
         if (sc.stop_line_enforced && s_front > *sc.stop_s_m) {
           violate(Violation::kStopLine, p);
+          if (early_exit) {
+            break;
+          }
         }
         const double v_stop = halting_speed(*sc.stop_s_m, s_front, shp.halting_decel_mps2);
         halting_cost += squared(std::max(0.0, v - v_stop) / shp.halting_speed_scale_mps);

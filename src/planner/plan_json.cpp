@@ -72,6 +72,7 @@ nlohmann::json plan_to_json(const planner::Plan& plan, bool include_swarms) {
   json j = {
       {"status", planner::to_string(plan.status)},
       {"termination", planner::to_string(plan.termination)},
+      {"budget_exceeded", plan.budget_exceeded},
       {"iterations", plan.iterations},
       {"evaluations", plan.evaluations},
       {"valid_initial", plan.valid_initial},

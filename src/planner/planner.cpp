@@ -259,7 +259,13 @@ Plan Planner::Impl::plan(const world::Snapshot& snapshot, bool keep_swarms) {
   });
   int rounds = 1;
   auto count_valid = [&] { return static_cast<int>(std::count(valid.begin(), valid.end(), 1)); };
+  const bool has_budget = opt.pso.time_budget_ms > 0.0;
+  auto budget_spent = [&] { return has_budget && ms_since(t0) >= opt.pso.time_budget_ms; };
   while (count_valid() < opt.min_valid_initial && rounds < opt.max_sampling_rounds) {
+    if (budget_spent()) {
+      plan.budget_exceeded = true;  // anytime: optimise what was sampled so far
+      break;
+    }
     pool.parallel_for(static_cast<std::size_t>(particles), [&](std::size_t k, int worker) {
       if (static_cast<int>(k) >= memory_count && valid[k] == 0) {
         sample_slot(k, worker, false);
@@ -273,7 +279,9 @@ Plan Planner::Impl::plan(const world::Snapshot& snapshot, bool keep_swarms) {
   // --- Optimise.
   PsoOptions pso = opt.pso;
   pso.seed = cycle_seed;
-  if (opt.pso.time_budget_ms > 0.0) {
+  if (has_budget) {
+    // What is left of the cycle's budget; at least 0.01 ms, so the engine still runs (and
+    // reports time_budget after) one iteration.
     pso.time_budget_ms = std::max(0.01, opt.pso.time_budget_ms - ms_since(t0));
   }
   SwarmEngine engine(problem, pso, pool);
@@ -284,6 +292,7 @@ Plan Planner::Impl::plan(const world::Snapshot& snapshot, bool keep_swarms) {
   plan.iterations = result.iterations;
   plan.evaluations = result.evaluations;
   plan.termination = result.termination;
+  plan.budget_exceeded = plan.budget_exceeded || result.termination == Termination::kTimeBudget;
 
   Workspace ws(n);
   std::vector<Control> best(static_cast<std::size_t>(n));

@@ -166,6 +166,7 @@ ReferencePath make_reference_path(const std::vector<Vec2>& points) {
     const Vec2 d = ref.points[i] - ref.points[i - 1];
     ref.s[i] = ref.s[i - 1] + d.norm();
     ref.yaw.push_back(std::atan2(d.y(), d.x()));
+    ref.direction.push_back(d / d.norm());
   }
   return ref;
 }
@@ -191,6 +192,11 @@ Scene build_scene(const world::Snapshot& snapshot, const Options& options,
   scene.lateral_bias_m = snapshot.mode.lateral_bias_m;
   scene.reference = make_reference_path(snapshot.area.reference.points);
   scene.speed_envelope_mps = speed_envelope(scene);
+  if (scene.reference.points.size() >= 2) {
+    scene.reference_hint =
+        scene.reference.project(geometry::to_world(start, Vec2(scene.shape.centre_offset_m(), 0.0)))
+            .segment;
+  }
 
   if (snapshot.mode.stop_line) {
     scene.stop_s_m = snapshot.mode.stop_line->s_m;

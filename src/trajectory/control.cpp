@@ -16,15 +16,6 @@ constexpr double k_series_below = 1e-4;
 /// Chords (m) shorter than this carry no usable bearing: control_between returns κ = 0.
 constexpr double k_min_chord_m = 1e-9;
 
-/// sin(x)/x, stable at 0.
-double sinc(double x) {
-  if (std::abs(x) < k_series_below) {
-    const double x2 = x * x;
-    return 1.0 - x2 / 6.0 + x2 * x2 / 120.0;
-  }
-  return std::sin(x) / x;
-}
-
 /// asin(y)/y for |y| <= 1, stable at 0.
 double asinc(double y) {
   if (std::abs(y) < k_series_below) {
@@ -35,6 +26,15 @@ double asinc(double y) {
 }
 
 }  // namespace
+
+double sinc(double x) {
+  // k_series_below is the threshold sinc_from_sin uses.
+  static_assert(k_series_below == 1e-4);
+  if (std::abs(x) < k_series_below) {
+    return sinc_from_sin(x, 0.0);
+  }
+  return sinc_from_sin(x, std::sin(x));
+}
 
 Eigen::Vector3d polar_offset(const Control& c) {
   const double theta = turn_rad(c);

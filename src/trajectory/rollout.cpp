@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstddef>
 
+#include "swarmdrive/common/fast_math.hpp"
+
 namespace swarmdrive::trajectory {
 namespace {
 
@@ -82,6 +84,37 @@ void rollout(const Pose2& start, std::span<const Control> controls, std::span<Po
   }
 }
 
+void rollout(const Pose2& start, std::span<const Control> controls, std::span<Pose2> poses,
+             std::span<geometry::Vec2> headings, std::span<double> half_turn_sinc) {
+  assert(poses.size() == controls.size() + 1);
+  assert(headings.size() == poses.size() && half_turn_sinc.size() == controls.size());
+  if (poses.empty()) {
+    return;
+  }
+  // apply() = compose(p, polar_offset(c)) with the heading carried as a unit vector h_i: the
+  // chord points along h_i·q and h_{i+1} = h_i·q² (complex products), q = (cos θ/2, sin θ/2).
+  poses[0] = start;
+  headings[0] = start.heading();
+  const std::size_t n = std::min(controls.size(), poses.size() - 1);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Pose2& p = poses[i];
+    const double c = headings[i].x();
+    const double s = headings[i].y();
+    const double theta = turn_rad(controls[i]);
+    const double half = 0.5 * theta;
+    const SinCos q = sincos_small(half);
+    const double dx = controls[i].l_m * q.cos;
+    const double dy = controls[i].l_m * q.sin;
+    poses[i + 1] = {p.x + c * dx - s * dy, p.y + s * dx + c * dy,
+                    geometry::wrap_angle(p.yaw_rad + theta)};
+    // cos θ = 1 − 2·sin²(θ/2) and sin θ = 2·sin(θ/2)·cos(θ/2), accurate for small θ.
+    const double cos_t = 1.0 - 2.0 * q.sin * q.sin;
+    const double sin_t = 2.0 * q.sin * q.cos;
+    headings[i + 1] = geometry::Vec2(c * cos_t - s * sin_t, s * cos_t + c * sin_t);
+    half_turn_sinc[i] = q.sinc;
+  }
+}
+
 Prefix prefix_from_poses(const Pose2& at_minus_2dt, const Pose2& at_minus_dt, const Pose2& start) {
   return {control_between(at_minus_2dt, at_minus_dt), control_between(at_minus_dt, start)};
 }
@@ -116,11 +149,43 @@ void derive_kinematics(const Prefix& prefix, std::span<const Control> controls, 
     k.jerk_mps3 = (k.accel_mps2 - a_prev) * inv_dt;
     k.yaw_rate_radps = turn_rad(c) * inv_dt;
     k.curvature_1pm = arc_curvature(c);
-    k.steer_rad = std::atan(wheelbase_m * k.curvature_1pm);
+    k.steer_tan = wheelbase_m * k.curvature_1pm;
+    k.steer_rad = std::atan(k.steer_tan);
     k.steer_rate_radps = (k.steer_rad - steer_prev) * inv_dt;
     v_prev = k.speed_mps;
     a_prev = k.accel_mps2;
     steer_prev = k.steer_rad;
+  }
+}
+
+double prefix_steer_tan(const Prefix& prefix, double wheelbase_m) {
+  return wheelbase_m * arc_curvature(prefix.last);
+}
+
+void derive_limit_kinematics(const Prefix& prefix, std::span<const Control> controls,
+                             std::span<const double> half_turn_sinc, double dt_s,
+                             double wheelbase_m, std::span<StepKinematics> kin) {
+  assert(kin.size() == controls.size() && half_turn_sinc.size() == controls.size());
+  assert(dt_s > 0.0 && wheelbase_m > 0.0);
+  // The expressions of derive_kinematics, with arc_length(c) = l / sinc and
+  // arc_curvature(c) = κ · sinc.
+  const double inv_dt = 1.0 / dt_s;
+  double v_prev = arc_length(prefix.last) * inv_dt;
+  double a_prev = (v_prev - arc_length(prefix.before_last) * inv_dt) * inv_dt;
+  const std::size_t n = std::min(controls.size(), kin.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    const Control& c = controls[i];
+    StepKinematics& k = kin[i];
+    k.speed_mps = c.l_m / half_turn_sinc[i] * inv_dt;
+    k.accel_mps2 = (k.speed_mps - v_prev) * inv_dt;
+    k.jerk_mps3 = (k.accel_mps2 - a_prev) * inv_dt;
+    k.yaw_rate_radps = turn_rad(c) * inv_dt;
+    k.curvature_1pm = c.kappa_1pm * half_turn_sinc[i];
+    k.steer_tan = wheelbase_m * k.curvature_1pm;
+    k.steer_rad = 0.0;
+    k.steer_rate_radps = 0.0;
+    v_prev = k.speed_mps;
+    a_prev = k.accel_mps2;
   }
 }
 

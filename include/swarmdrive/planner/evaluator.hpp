@@ -30,6 +30,8 @@ struct Workspace {
   std::vector<trajectory::Control> controls;
   std::vector<geometry::Pose2> poses;
   std::vector<trajectory::StepKinematics> kinematics;
+  std::vector<Vec2> headings;          ///< (cos θ_i, sin θ_i) per pose, from the rollout
+  std::vector<double> half_turn_sinc;  ///< sinc(κ_i·l_i/2) per control, from the rollout
   explicit Workspace(int controls = 24);
 };
 
@@ -44,9 +46,13 @@ struct Evaluation {
 class TrajectoryEvaluator {
  public:
   explicit TrajectoryEvaluator(const Scene& scene);
-  /// Evaluates `controls` (all of them, the frozen ones included). With `early_exit` the check
-  /// stops at the first violation (costs are then not computed); otherwise every term is
-  /// computed regardless, for reporting.
+  /// Evaluates `controls` (all of them, the frozen ones included). With `early_exit` (the check
+  /// mode the PSO runs) the check stops at the first violation (costs are then not computed) and
+  /// obstacles that provably change no cost term nor the collision constraint are skipped, so
+  /// violation, violation_step, costs and total equal the full evaluation's bit for bit
+  /// (planner_check_mode_test) while min_clearance_m is exact only where it is below the
+  /// safety margin plus the pose's safe distance (else it may read kFarClearance = 50 m).
+  /// Without `early_exit` every term and the exact min_clearance_m are computed, for reporting.
   Evaluation evaluate(std::span<const trajectory::Control> controls, Workspace& ws,
                       bool early_exit = true) const;
   const Scene& scene() const { return scene_; }

@@ -34,6 +34,13 @@ struct Plan {
   int evaluations = 0;
   int sampling_rounds = 0;  ///< resampling rounds used to reach min_valid_initial
   Termination termination = Termination::kMaxIterations;
+  /// planner.time_budget_ms > 0 and it ran out: resampling or the PSO iterations were cut short
+  /// and the anytime result (best valid particle so far, else the fallback) is the plan. Not
+  /// interruptible: the scene build and the first sampling round, the PSO's initial evaluation
+  /// and first iteration, one iteration in flight, the final evaluation and rollout. Measured on
+  /// tests/data/parked_cars.json at the paper's settings, one thread on a loaded 2-core machine:
+  /// budget 0.001 ms → p50 1.2 ms, budget 2 ms → p50 2.4 ms (margin ≈ 0.4–1.2 ms).
+  bool budget_exceeded = false;
   double wall_ms = 0.0;       ///< wall time of plan()
   bool warm_started = false;  ///< previous cycle's swarm was used
   /// Minimum over the trajectory of the ego-circle distance to any obstacle (m), capped at 50.

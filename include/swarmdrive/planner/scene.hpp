@@ -55,8 +55,9 @@ struct StepObstacles {
 /// Reference line with arc lengths, for projections (s along, d lateral, lane yaw).
 struct ReferencePath {
   std::vector<Vec2> points;
-  std::vector<double> s;    ///< cumulative arc length at each point
-  std::vector<double> yaw;  ///< direction of segment i (size points − 1)
+  std::vector<double> s;        ///< cumulative arc length at each point
+  std::vector<double> yaw;      ///< direction of segment i (size points − 1)
+  std::vector<Vec2> direction;  ///< unit vector (cos yaw[i], sin yaw[i]) of segment i
   struct Projection {
     double s_m = 0.0;      ///< arc length of the foot point
     double d_m = 0.0;      ///< signed lateral offset, + = left of the line
@@ -106,6 +107,10 @@ struct Scene {
   double interaction_range_m = 0.0;
   geometry::DistanceGrid area;
   ReferencePath reference;
+  /// Segment of the reference path nearest the start pose's centre (global search), the hint
+  /// for projecting pose 1: successive poses then search only a window around the previous one.
+  /// −1 without a reference path.
+  int reference_hint = -1;
   const Options* options = nullptr;
 };
 

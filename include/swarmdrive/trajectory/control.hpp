@@ -35,6 +35,20 @@ inline double turn_rad(const Control& c) {
   return c.kappa_1pm * c.l_m;
 }
 
+/// sin(x)/x from x and an already computed sin(x) (series below |x| = 1e-4, where it is exact to
+/// double precision), so a caller that has sin(θ/2) from the transition gets sinc without a
+/// second libm call. sinc(x) == sinc_from_sin(x, std::sin(x)) bit for bit.
+inline double sinc_from_sin(double x, double sin_x) {
+  if (x < 1e-4 && x > -1e-4) {
+    const double x2 = x * x;
+    return 1.0 - x2 / 6.0 + x2 * x2 / 120.0;
+  }
+  return sin_x / x;
+}
+
+/// sin(x)/x, stable at 0.
+double sinc(double x);
+
 /// Arc length (m, signed like l) of the step: l·(θ/2)/sin(θ/2).
 double arc_length(const Control& c);
 

@@ -13,6 +13,17 @@ namespace swarmdrive::trajectory {
 /// poses.size() == controls.size() + 1.
 void rollout(const Pose2& start, std::span<const Control> controls, std::span<Pose2> poses);
 
+/// The rollout of the PSO hot loop: the same poses without a libm call per step, also returning
+/// what the evaluator needs next: headings[i] ≈ (cos θ_i, sin θ_i) of pose i (size controls + 1)
+/// and half_turn_sinc[i] = sinc(κ_i·l_i/2) of control i (size controls), the factor of
+/// arc_length and arc_curvature. The heading is carried as a unit vector (rotated by the step's
+/// turn each step) and the half turn's sin/cos come from sincos_small. Yaws are those of
+/// rollout() bit for bit; headings, positions and sinc values agree with it to a few 1e-16
+/// relative per step (tested: positions within 1e-12 m of rollout over 25 steps), far below
+/// every tolerance of the constraints (kLimitSlack 1e-6 relative; metres of margins).
+void rollout(const Pose2& start, std::span<const Control> controls, std::span<Pose2> poses,
+             std::span<geometry::Vec2> headings, std::span<double> half_turn_sinc);
+
 /// Per-step kinematics of control i (over [t_i, t_{i+1}]), derived by finite differences.
 struct StepKinematics {
   double speed_mps = 0.0;         ///< v_i = arc_length(c_i) / Δt (negative when reversing)
@@ -22,6 +33,7 @@ struct StepKinematics {
   double curvature_1pm = 0.0;     ///< arc_curvature(c_i)
   double steer_rad = 0.0;         ///< δ_i = atan(wheelbase · curvature)
   double steer_rate_radps = 0.0;  ///< (δ_i − δ_{i−1}) / Δt
+  double steer_tan = 0.0;         ///< tan δ_i = wheelbase · curvature (no libm call)
 };
 
 /// The two controls before the start (c_{−2}, c_{−1}), from the ego's past poses (the paper's
@@ -45,6 +57,29 @@ Prefix prefix_from_state(double speed_mps, double accel_mps2, double curvature_1
 /// Fills kin[i] for every control; kin.size() == controls.size(). wheelbase_m > 0.
 void derive_kinematics(const Prefix& prefix, std::span<const Control> controls, double dt_s,
                        double wheelbase_m, std::span<StepKinematics> kin);
+
+/// derive_kinematics for the constraint checks of the evaluator, from the half_turn_sinc values
+/// of the rollout above: every field the expression of derive_kinematics (bit for bit given
+/// sinc values equal to sinc(κl/2)), except steer_rad and steer_rate_radps,
+/// which are left 0 (the atan per step is the costliest part; the steering rate is checked
+/// through steer_tan with steer_change_exceeds instead).
+void derive_limit_kinematics(const Prefix& prefix, std::span<const Control> controls,
+                             std::span<const double> half_turn_sinc, double dt_s,
+                             double wheelbase_m, std::span<StepKinematics> kin);
+
+/// tan δ_{−1} = wheelbase · arc_curvature(c_{−1}) of the prefix's last step.
+double prefix_steer_tan(const Prefix& prefix, double wheelbase_m);
+
+/// |atan(tan_cur) − atan(tan_prev)| > max_change_rad, without atan: for w = 1 + t₁·t₀ > 0 the
+/// difference is atan((t₁ − t₀)/w), so it exceeds the limit iff |t₁ − t₀| > tan(limit)·w; for
+/// w <= 0 the difference is at least π/2. tan_limit = tan(max_change_rad), max_change_rad in
+/// [0, π/2). Mathematically identical to the atan comparison; only a pair within ~1e-15 rad of
+/// the limit can be decided differently by rounding.
+inline bool steer_change_exceeds(double tan_prev, double tan_cur, double tan_limit) {
+  const double w = 1.0 + tan_cur * tan_prev;
+  const double u = tan_cur - tan_prev;
+  return !(w > 0.0) || (u < 0.0 ? -u : u) > tan_limit * w;
+}
 
 /// The pose at time t (s) along the rollout from `start` (t clamped to [0, n·Δt]); exact on the
 /// step's arc.
