@@ -491,6 +491,7 @@ Summary run_cosimulation(const Scenario& scenario, const RunOptions& options) {
         }
         summary.plan_ms.push_back(plan->wall_ms);
         summary.fallback_cycles += plan->status == planner::PlanStatus::kFallback ? 1 : 0;
+        summary.budget_exceeded_cycles += plan->budget_exceeded ? 1 : 0;
         const EgoMotion::Step next = ego.planned().advance(*plan, bridge.time_s() + step);
         moved = motion_of(next);
         // keepRoute 3: the ego stays mapped onto its route's lanes, inside junctions too (2 would

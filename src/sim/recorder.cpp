@@ -149,6 +149,7 @@ void Recorder::write_summary(const Summary& s) const {
                   {"count", ms.size()}};
   j["cycles"] = s.cycles;
   j["fallback_cycles"] = s.fallback_cycles;
+  j["budget_exceeded_cycles"] = s.budget_exceeded_cycles;
   j["off_network_cycles"] = s.off_network_cycles;
   j["wall_s"] = s.wall_s;
   nlohmann::json timing = nlohmann::json::object();

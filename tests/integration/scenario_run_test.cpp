@@ -102,6 +102,7 @@ void expect_clean_completion(const RunResult& r) {
   EXPECT_LE(fallbacks, static_cast<int>(r.rows.size()) / 100) << "at most 1 % fallback cycles";
   EXPECT_EQ(r.summary.at("driver"), "swarmdrive");
   EXPECT_EQ(r.summary.at("off_network_cycles").get<int>(), 0);
+  EXPECT_EQ(r.summary.at("budget_exceeded_cycles").get<int>(), 0) << "no budget by default";
   const double travel = r.summary.at("travel_time_s").get<double>();
   EXPECT_GT(travel, 0.0);
   EXPECT_LE(travel, r.summary.at("sim_time_s").get<double>());
@@ -288,6 +289,21 @@ TEST(ScenarioRun, PlotsRunTheScriptAndAFailureIsOnlyAWarning) {
   EXPECT_NE(text_of(none.out_dir.string() + ".err").find("plot_run.py not found"),
             std::string::npos);
   fs::remove_all(scripts);
+}
+
+TEST(ScenarioRun, TimeBudgetCutsPlanningShortAndIsCounted) {
+  // 0.01 ms: every cycle runs out of budget; the anytime plan still drives without collision.
+  const RunResult r =
+      run_scenario("suburban_main", "--duration 4 --planner.time_budget_ms 0.01", "budget");
+  ASSERT_EQ(r.exit_code, 0) << r.summary.dump(2);
+  EXPECT_EQ(r.summary.at("collisions").get<int>(), 0);
+  const int cycles = r.summary.at("cycles").get<int>();
+  EXPECT_GT(cycles, 40);
+  EXPECT_EQ(r.summary.at("budget_exceeded_cycles").get<int>(), cycles);
+  int max_iterations = 0;
+  for (const auto& row : r.rows)
+    max_iterations = std::max(max_iterations, std::stoi(row.at("iterations")));
+  EXPECT_LE(max_iterations, 1) << "cut short after the first PSO iteration";
 }
 
 TEST(ScenarioRun, PlainSumocfgWithPlannerDefaults) {

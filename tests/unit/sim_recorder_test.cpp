@@ -224,6 +224,7 @@ TEST(Recorder, Summary) {
   s.plan_ms = {4.0, 1.0, 3.0, 2.0};
   s.cycles = 850;
   s.fallback_cycles = 2;
+  s.budget_exceeded_cycles = 5;
   s.wall_s = 17.0;
   s.swarmdrive_version = "0.1.0";
   s.sumo_version = "1.15.0";
@@ -244,6 +245,7 @@ TEST(Recorder, Summary) {
   EXPECT_EQ(j.at("rms_jerk_mps3"), 0.4);
   EXPECT_EQ(j.at("cycles"), 850);
   EXPECT_EQ(j.at("fallback_cycles"), 2);
+  EXPECT_EQ(j.at("budget_exceeded_cycles"), 5);
   EXPECT_EQ(j.at("wall_s"), 17.0);
   EXPECT_EQ(j.at("real_time_factor"), 2.5);
   EXPECT_EQ(j.at("swarmdrive_version"), "0.1.0");

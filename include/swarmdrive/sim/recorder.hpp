@@ -41,8 +41,9 @@ struct Summary {
   std::vector<double> plan_ms;  ///< per cycle, for mean/p50/p95/p99/max
   int cycles = 0;
   int fallback_cycles = 0;
-  int off_network_cycles = 0;                 ///< cycles with the ego mapped onto no SUMO lane
-  double wall_s = 0.0;                        ///< for the real-time factor
+  int budget_exceeded_cycles = 0;  ///< plans cut short by planner.time_budget_ms (anytime result)
+  int off_network_cycles = 0;      ///< cycles with the ego mapped onto no SUMO lane
+  double wall_s = 0.0;             ///< for the real-time factor
   std::array<double, kNumPhases> timing_s{};  ///< wall time per Phase (s), sums to wall_s
   std::string swarmdrive_version;
   std::string sumo_version;
