@@ -5,9 +5,14 @@
 #   free_road   multilane at --traffic.density 0, early (on the ramp/merge, fewest obstacles)
 #   parked_cars suburban_main (default density), the cycle with the most static obstacles
 #   junction    side_street_junction, stop sign active, the closest approach still moving
-#   dense       multilane at --traffic.density 1500, the cycle with the most obstacles
+#   dense_multilane  multilane at --traffic.density 1500, the cycle with the most obstacles
+#   dense_traffic    suburban_main at --traffic.density 900 (its densest level), the cycle with the
+#                    most obstacles while the ego still drives faster than 3 m/s (>= 50 obstacles:
+#                    the multilane motorway never has more than ~22 within the 120 m neighbour
+#                    radius, even at 3000 veh/h/lane, since SUMO cannot insert more than capacity)
 # Usage: scripts/record_bench_snapshots.sh [SWARMDRIVE_BINARY]   (default build/release/swarmdrive)
 # Env: WORK=DIR keeps the run folders there (default: a temporary folder, removed at the end).
+#      CASES="free_road parked_cars junction dense_multilane dense_traffic"  which to (re)record
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=${1:-build/release/swarmdrive}
@@ -32,15 +37,23 @@ run() {  # name scenario every args...
   }
 }
 
-run free_road multilane 10 --traffic.density 0 --duration 8
-run parked_cars suburban_main 10 --duration 32
-run junction side_street_junction 5 --duration 16
-run dense multilane 10 --traffic.density 1500 --duration 60
+cases=${CASES:-free_road parked_cars junction dense_multilane dense_traffic}
+for c in $cases; do
+  case $c in
+    free_road) run free_road multilane 10 --traffic.density 0 --duration 8 ;;
+    parked_cars) run parked_cars suburban_main 10 --duration 32 ;;
+    junction) run junction side_street_junction 5 --duration 16 ;;
+    dense_multilane) run dense multilane 10 --traffic.density 1500 --duration 60 ;;
+    dense_traffic) run dense_traffic suburban_main 10 --traffic.density 900 --duration 40 ;;
+    *) echo "unknown case '$c' (expected free_road parked_cars junction dense_multilane dense_traffic)" >&2
+       exit 2 ;;
+  esac
+done
 
-/usr/bin/python3 - "$work" tests/data <<'EOF'
+/usr/bin/python3 - "$work" tests/data "$cases" <<'EOF'
 import glob, json, math, os, sys
 
-work, out_dir = sys.argv[1], sys.argv[2]
+work, out_dir, cases = sys.argv[1], sys.argv[2], sys.argv[3].split()
 
 
 def load(name):
@@ -79,28 +92,37 @@ def pick(name, cycles, key, note=""):
     return snap
 
 
-# Free road: no stop line, fewest obstacles, then the earliest after the first 2 s (settled).
-free = load("free_road")
-pick("free_road", free, lambda c: (stop_line(c[1]) is not None, len(c[1]["obstacles"]),
-                                   abs(c[1]["time_s"] - 3.0)))
+if "free_road" in cases:
+    # Free road: no stop line, fewest obstacles, then the earliest after the first 2 s (settled).
+    free = load("free_road")
+    pick("free_road", free, lambda c: (stop_line(c[1]) is not None, len(c[1]["obstacles"]),
+                                       abs(c[1]["time_s"] - 3.0)))
 
-# Parked cars: most static obstacles (ties: most obstacles, then earliest).
-parked = load("parked_cars")
-snap = pick("parked_cars", parked, lambda c: (-n_static(c[1]), -len(c[1]["obstacles"]), c[0]))
-if len(snap["obstacles"]) < 20:
-    print(f"  WARNING: parked_cars has only {len(snap['obstacles'])} obstacles (< 20)")
+if "parked_cars" in cases:
+    # Parked cars: most static obstacles (ties: most obstacles, then earliest).
+    parked = load("parked_cars")
+    snap = pick("parked_cars", parked, lambda c: (-n_static(c[1]), -len(c[1]["obstacles"]), c[0]))
+    if len(snap["obstacles"]) < 20:
+        print(f"  WARNING: parked_cars has only {len(snap['obstacles'])} obstacles (< 20)")
 
-# Junction: stop sign active and ego still moving (> 1 m/s): the smallest stop-line distance
-# (s_m is measured along the reference line from its start at the ego).
-junction = load("junction")
-moving = [c for c in junction if stop_line(c[1]) is not None and speed(c[1]) > 1.0]
-pick("junction", moving or junction,
-     lambda c: (stop_line(c[1])["s_m"] if stop_line(c[1]) else math.inf, c[0]))
+if "junction" in cases:
+    # Junction: stop sign active and ego still moving (> 1 m/s): the smallest stop-line distance
+    # (s_m is measured along the reference line from its start at the ego).
+    junction = load("junction")
+    moving = [c for c in junction if stop_line(c[1]) is not None and speed(c[1]) > 1.0]
+    pick("junction", moving or junction,
+         lambda c: (stop_line(c[1])["s_m"] if stop_line(c[1]) else math.inf, c[0]))
 
-# Dense multi-lane: most obstacles.
-dense = load("dense")
-snap = pick("dense_multilane", dense, lambda c: (-len(c[1]["obstacles"]), c[0]))
-if len(snap["obstacles"]) < 50:
-    print(f"  NOTE: dense_multilane has {len(snap['obstacles'])} obstacles, fewer than the "
-          f"wanted 50 (the maximum over the recorded cycles)")
+if "dense_multilane" in cases:
+    # Dense multi-lane: most obstacles.
+    dense = load("dense")
+    snap = pick("dense_multilane", dense, lambda c: (-len(c[1]["obstacles"]), c[0]))
+
+if "dense_traffic" in cases:
+    # Dense traffic: most obstacles while the ego drives > 3 m/s (ties: earliest).
+    dense = load("dense_traffic")
+    moving = [c for c in dense if speed(c[1]) > 3.0]
+    snap = pick("dense_traffic", moving or dense, lambda c: (-len(c[1]["obstacles"]), c[0]))
+    if len(snap["obstacles"]) < 50:
+        print(f"  WARNING: dense_traffic has only {len(snap['obstacles'])} obstacles (< 50)")
 EOF

@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
+#include <ctime>
 #include <map>
 #include <string>
 #include <vector>
@@ -31,6 +33,23 @@ inline double p50_stat(const std::vector<double>& v) {
 }
 inline double p99_stat(const std::vector<double>& v) {
   return percentile(v, 99.0);
+}
+
+/// Minimum time per benchmark case (s): `normal`, or SWARMDRIVE_BENCH_MIN_TIME when set to a
+/// positive number (scripts/bench.sh --quick sets 0.3). A benchmark's own MinTime() wins over
+/// Google Benchmark's --benchmark_min_time flag, hence the variable.
+inline double min_time_s(double normal) {
+  const char* env = std::getenv("SWARMDRIVE_BENCH_MIN_TIME");
+  const double v = env != nullptr ? std::atof(env) : 0.0;
+  return v > 0.0 ? v : normal;
+}
+
+/// CPU time of the calling thread (ms): with one thread close to the uncontended wall time when
+/// other processes compete for the CPUs.
+inline double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
 }
 
 inline double ms_since(std::chrono::steady_clock::time_point t0) {
@@ -96,6 +115,30 @@ inline world::Snapshot synthetic_road(int obstacles, int poses = 25, double dt_s
     s.obstacles.push_back(std::move(o));
   }
   return s;
+}
+
+/// Adds `count` cars far from every candidate trajectory (the 7.2 s horizon reaches < 200 m at
+/// the synthetic road's 13.9 m/s limit): spread over x in [600, 1800] m on the three lanes'
+/// lines, every other one moving away at 12 m/s with its predictions, the rest static. The
+/// planner's culling should make them cost almost nothing.
+inline void add_far_obstacles(world::Snapshot& s, int count, int poses = 25, double dt_s = 0.3) {
+  const geometry::Polygon car = geometry::oriented_box({0.0, 0.0, 0.0}, 4.5, 1.8);
+  for (int i = 0; i < count; ++i) {
+    world::Obstacle o;
+    o.id = "far_" + std::to_string(i);
+    o.shape = car;
+    o.prediction_dt_s = dt_s;
+    const double x = 600.0 + 1200.0 * (i + 0.5) / count;
+    const double y = 3.5 * static_cast<double>(i % 3 - 1);
+    if (i % 2 == 0) {
+      o.is_static = true;
+      o.predicted = {{x, y, 0.0}};
+    } else {
+      o.speed_mps = 12.0;
+      for (int p = 0; p < poses; ++p) o.predicted.push_back({x + o.speed_mps * p * dt_s, y, 0.0});
+    }
+    s.obstacles.push_back(std::move(o));
+  }
 }
 
 }  // namespace swarmdrive::bench

@@ -1,12 +1,13 @@
-// Planner::plan on the four recorded snapshots (tests/data/bench_*.json, written by
+// Planner::plan on the five recorded snapshots (tests/data/bench_*.json, written by
 // scripts/record_bench_snapshots.sh) at the paper's settings (default Options: 60 particles,
 // 50 iterations, 25 poses), threads 1 and 2 (the benchmark argument).
 //   BM_PlanCold: every plan a cold start (planner.reset() before each, untimed is negligible).
 //   BM_PlanWarm: the co-simulation's steady state: the same scene replanned every 0.05 s with the
 //     ego moved along the previous plan and the predictions advanced; restarts (untimed) from
 //     the recorded snapshot every kWarmCycles cycles so the ego stays in the recorded area.
-// Counters: p50_ms / p99_ms over the plans of the run (nearest rank), valid_initial,
-// valid_final, evaluations, total_cost, fallback (share of fallback plans), all per plan.
+// Counters: obstacles (in the snapshot), p50_ms / p99_ms over the plans of the run (nearest rank),
+// valid_initial, valid_final, evaluations, total_cost, fallback (share of fallback plans), all
+// per plan.
 // With --benchmark_repetitions=N the p50/p99 statistics are also computed over repetitions.
 #include <benchmark/benchmark.h>
 
@@ -43,8 +44,9 @@ struct Totals {
     total_cost += p.total_cost;
     fallback += p.status == PlanStatus::kFallback ? 1.0 : 0.0;
   }
-  void report(benchmark::State& state) const {
+  void report(benchmark::State& state, const Snapshot& snap) const {
     const auto avg = benchmark::Counter::kAvgIterations;
+    state.counters["obstacles"] = static_cast<double>(snap.obstacles.size());
     state.counters["p50_ms"] = percentile(ms, 50.0);
     state.counters["p99_ms"] = percentile(ms, 99.0);
     state.counters["valid_initial"] = benchmark::Counter(valid_initial, avg);
@@ -77,7 +79,7 @@ void BM_PlanCold(benchmark::State& state, const std::string& name) {
     const double ms = ms_since(t0);
     totals.add(p, ms);
   }
-  totals.report(state);
+  totals.report(state, *snap);
 }
 
 /// Moves `cur` forward by one cycle: time + 0.05 s, the ego where the previous plan puts it
@@ -136,7 +138,7 @@ void BM_PlanWarm(benchmark::State& state, const std::string& name) {
     warm += p.warm_started ? 1.0 : 0.0;
     prev = std::move(p);
   }
-  totals.report(state);
+  totals.report(state, *base);
   state.counters["warm_started"] = benchmark::Counter(warm, benchmark::Counter::kAvgIterations);
 }
 
@@ -146,7 +148,7 @@ void configure(benchmark::internal::Benchmark* b) {
       ->Arg(2)
       ->UseRealTime()
       ->Unit(benchmark::kMillisecond)
-      ->MinTime(3.0)
+      ->MinTime(swarmdrive::bench::min_time_s(3.0))
       ->ComputeStatistics("p50", swarmdrive::bench::p50_stat)
       ->ComputeStatistics("p99", swarmdrive::bench::p99_stat);
 }
@@ -157,9 +159,11 @@ BENCHMARK_CAPTURE(BM_PlanCold, free_road, std::string("free_road"))->Apply(confi
 BENCHMARK_CAPTURE(BM_PlanCold, parked_cars, std::string("parked_cars"))->Apply(configure);
 BENCHMARK_CAPTURE(BM_PlanCold, junction, std::string("junction"))->Apply(configure);
 BENCHMARK_CAPTURE(BM_PlanCold, dense_multilane, std::string("dense_multilane"))->Apply(configure);
+BENCHMARK_CAPTURE(BM_PlanCold, dense_traffic, std::string("dense_traffic"))->Apply(configure);
 BENCHMARK_CAPTURE(BM_PlanWarm, free_road, std::string("free_road"))->Apply(configure);
 BENCHMARK_CAPTURE(BM_PlanWarm, parked_cars, std::string("parked_cars"))->Apply(configure);
 BENCHMARK_CAPTURE(BM_PlanWarm, junction, std::string("junction"))->Apply(configure);
 BENCHMARK_CAPTURE(BM_PlanWarm, dense_multilane, std::string("dense_multilane"))->Apply(configure);
+BENCHMARK_CAPTURE(BM_PlanWarm, dense_traffic, std::string("dense_traffic"))->Apply(configure);
 
 BENCHMARK_MAIN();

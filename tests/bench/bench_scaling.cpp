@@ -5,6 +5,8 @@
 //   BM_Particles/N:   N = 15 .. 240 particles, 20 obstacles
 //   BM_Iterations/N:  N = 10 .. 200 iterations, 20 obstacles
 //   BM_Poses/N:       N = 10, 25, 50 poses per trajectory (Δt = 0.3 s), 20 obstacles
+//   BM_FarObstacles/N: the 20-obstacle road plus N = 0 .. 1000 cars 600–1800 m ahead, out of
+//                     reach of every candidate (bench_common.hpp: add_far_obstacles): culling
 // Counter us_per_eval = plan time / evaluations: flat when the cost is linear in evaluations.
 #include <benchmark/benchmark.h>
 
@@ -68,8 +70,14 @@ void BM_Poses(benchmark::State& state) {
   run_plans(state, o, swarmdrive::bench::synthetic_road(kDefaultObstacles, o.poses, o.dt_s));
 }
 
+void BM_FarObstacles(benchmark::State& state) {
+  auto snap = swarmdrive::bench::synthetic_road(kDefaultObstacles);
+  swarmdrive::bench::add_far_obstacles(snap, static_cast<int>(state.range(0)));
+  run_plans(state, Options{}, snap);
+}
+
 void common(benchmark::internal::Benchmark* b) {
-  b->UseRealTime()->Unit(benchmark::kMillisecond)->MinTime(1.0);
+  b->UseRealTime()->Unit(benchmark::kMillisecond)->MinTime(swarmdrive::bench::min_time_s(1.0));
 }
 
 }  // namespace
@@ -100,5 +108,6 @@ BENCHMARK(BM_Iterations)
     ->Arg(200)
     ->Apply(common);
 BENCHMARK(BM_Poses)->ArgName("poses")->Arg(10)->Arg(25)->Arg(50)->Apply(common);
+BENCHMARK(BM_FarObstacles)->ArgName("far")->Arg(0)->Arg(50)->Arg(200)->Arg(1000)->Apply(common);
 
 BENCHMARK_MAIN();
