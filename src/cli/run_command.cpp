@@ -5,6 +5,7 @@
 
 #include <boost/program_options.hpp>
 #include <cerrno>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <iomanip>
@@ -253,15 +254,21 @@ int run_scenario_command(const std::vector<std::string>& all_args) {
             << (s.goal_reached ? ", goal reached" : "");
   if (s.travel_time_s) std::cout << " in " << fixed(*s.travel_time_s, 2) << " s";
   std::cout << " after " << fixed(s.sim_time_s, 2) << " s; " << s.cycles << " cycles, mean speed "
-            << fixed(s.mean_speed_mps, 2) << " m/s, min clearance " << fixed(s.min_clearance_m, 2)
-            << " m, collisions " << s.collisions;
+            << fixed(s.mean_speed_mps, 2) << " m/s, min clearance "
+            << (std::isnan(s.min_clearance_m) ? std::string("- (nobody near)")
+                                              : fixed(s.min_clearance_m, 2) + " m")
+            << ", collisions " << s.collisions;
   if (run.driver == sim::Driver::kSwarmdrive) {
     std::cout << ", plan ms p50 " << fixed(sim::percentile(ms, 50.0), 2) << " p99 "
               << fixed(sim::percentile(ms, 99.0), 2);
   }
-  std::cout << ", real-time factor " << fixed(s.wall_s > 0 ? s.sim_time_s / s.wall_s : 0.0, 1)
-            << '\n'
-            << timing_line(s) << "\n  outputs: " << run.out_dir << '\n';
+  std::cout << ", real-time factor " << fixed(s.wall_s > 0 ? s.sim_time_s / s.wall_s : 0.0, 1);
+  for (const sim::SafetyEvent& e : s.events) {  // what the safety monitor found, one line each
+    std::cout << "\n  " << e.kind << (e.other_id.empty() ? "" : " with " + e.other_id) << " at "
+              << fixed(e.time_s, 2) << "-" << fixed(e.end_time_s, 2) << " s, max overlap "
+              << fixed(e.max_overlap_m2, 3) << " m²";
+  }
+  std::cout << '\n' << timing_line(s) << "\n  outputs: " << run.out_dir << '\n';
   int code = sim::kExitSimulationFailure;
   if (s.outcome == "completed") code = sim::kExitCompleted;
   if (s.outcome == "collision" || s.outcome == "left_driving_area") code = sim::kExitViolation;

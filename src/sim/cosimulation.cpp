@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <regex>
@@ -377,8 +378,10 @@ Summary run_cosimulation(const Scenario& scenario, const RunOptions& options) {
     summary.outcome = outcome;
     summary.message = message;
     summary.collisions = monitor.collisions();
-    summary.min_clearance_m =
-        monitor.min_clearance_m() >= kNoClearance_m ? -1.0 : monitor.min_clearance_m();
+    summary.min_clearance_m = monitor.min_clearance_m() >= kNoClearance_m
+                                  ? std::numeric_limits<double>::quiet_NaN()
+                                  : monitor.min_clearance_m();
+    summary.events = monitor.events();
     summary.distance_m = stats.distance_m;
     summary.mean_speed_mps = stats.driven_s > 0.0 ? stats.distance_m / stats.driven_s : 0.0;
     summary.max_abs_accel_mps2 = stats.max_abs_accel;

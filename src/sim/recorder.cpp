@@ -135,7 +135,16 @@ void Recorder::write_summary(const Summary& s) const {
   j["distance_m"] = s.distance_m;
   j["mean_speed_mps"] = s.mean_speed_mps;
   j["collisions"] = s.collisions;
-  j["min_clearance_m"] = s.min_clearance_m;
+  j["min_clearance_m"] = s.min_clearance_m;  // NaN: null
+  nlohmann::json events = nlohmann::json::array();
+  for (const SafetyEvent& e : s.events) {
+    events.push_back({{"kind", e.kind},
+                      {"other", e.other_id},
+                      {"start_s", e.time_s},
+                      {"end_s", e.end_time_s},
+                      {"max_overlap_m2", e.max_overlap_m2}});
+  }
+  j["events"] = events;
   j["max_abs_accel_mps2"] = s.max_abs_accel_mps2;
   j["rms_jerk_mps3"] = s.rms_jerk_mps3;
   std::vector<double> ms;

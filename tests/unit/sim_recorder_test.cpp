@@ -225,6 +225,7 @@ TEST(Recorder, Summary) {
   s.cycles = 850;
   s.fallback_cycles = 2;
   s.budget_exceeded_cycles = 5;
+  s.events.push_back({12.5, "collision", "car_7", 0.1, 13.0, 0.25});
   s.wall_s = 17.0;
   s.swarmdrive_version = "0.1.0";
   s.sumo_version = "1.15.0";
@@ -246,6 +247,12 @@ TEST(Recorder, Summary) {
   EXPECT_EQ(j.at("cycles"), 850);
   EXPECT_EQ(j.at("fallback_cycles"), 2);
   EXPECT_EQ(j.at("budget_exceeded_cycles"), 5);
+  ASSERT_EQ(j.at("events").size(), 1u);
+  EXPECT_EQ(j.at("events")[0].at("kind"), "collision");
+  EXPECT_EQ(j.at("events")[0].at("other"), "car_7");
+  EXPECT_EQ(j.at("events")[0].at("start_s"), 12.5);
+  EXPECT_EQ(j.at("events")[0].at("end_s"), 13.0);
+  EXPECT_EQ(j.at("events")[0].at("max_overlap_m2"), 0.25);
   EXPECT_EQ(j.at("wall_s"), 17.0);
   EXPECT_EQ(j.at("real_time_factor"), 2.5);
   EXPECT_EQ(j.at("swarmdrive_version"), "0.1.0");

@@ -9,6 +9,7 @@
 
 #include "swarmdrive/planner/plan.hpp"
 #include "swarmdrive/sim/phase_timer.hpp"
+#include "swarmdrive/sim/safety_monitor.hpp"
 
 namespace swarmdrive::sim {
 
@@ -35,15 +36,19 @@ struct Summary {
   double distance_m = 0.0;
   double mean_speed_mps = 0.0;
   int collisions = 0;
+  /// Smallest footprint distance to any other road user (m); NaN (JSON null) if nobody came
+  /// within the neighbour radius during the run.
   double min_clearance_m = 0.0;
   double max_abs_accel_mps2 = 0.0;
   double rms_jerk_mps3 = 0.0;
   std::vector<double> plan_ms;  ///< per cycle, for mean/p50/p95/p99/max
   int cycles = 0;
   int fallback_cycles = 0;
-  int budget_exceeded_cycles = 0;  ///< plans cut short by planner.time_budget_ms (anytime result)
-  int off_network_cycles = 0;      ///< cycles with the ego mapped onto no SUMO lane
-  double wall_s = 0.0;             ///< for the real-time factor
+  int budget_exceeded_cycles = 0;
+  std::vector<SafetyEvent> events;  ///< every collision / driving-area exit episode, in order  ///<
+                                    ///< plans cut short by planner.time_budget_ms (anytime result)
+  int off_network_cycles = 0;       ///< cycles with the ego mapped onto no SUMO lane
+  double wall_s = 0.0;              ///< for the real-time factor
   std::array<double, kNumPhases> timing_s{};  ///< wall time per Phase (s), sums to wall_s
   std::string swarmdrive_version;
   std::string sumo_version;
