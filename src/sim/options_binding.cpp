@@ -11,6 +11,7 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <sstream>
 #include <string_view>
 #include <system_error>
 #include <type_traits>
@@ -141,6 +142,33 @@ std::string_view trim(std::string_view s) {
   return s;
 }
 
+/// The value as shown in an error message: control characters escaped ("\\n") and cut after
+/// 60 characters, so the message stays one line (a .sumocfg value may span lines; found by
+/// tests/fuzz).
+std::string shown(std::string_view text) {
+  constexpr std::size_t kMax = 60;
+  std::string out;
+  for (std::size_t i = 0; i < text.size() && i < kMax; ++i) {
+    const auto ch = static_cast<unsigned char>(text[i]);
+    if (ch == '\n') {
+      out += "\\n";
+    } else if (ch == '\r') {
+      out += "\\r";
+    } else if (ch == '\t') {
+      out += "\\t";
+    } else if (ch < 0x20 || ch == 0x7f) {
+      static constexpr char kHex[] = "0123456789abcdef";
+      out += "\\x";
+      out += kHex[ch >> 4];
+      out += kHex[ch & 0xf];
+    } else {
+      out += static_cast<char>(ch);
+    }
+  }
+  if (text.size() > kMax) out += "...";
+  return out;
+}
+
 }  // namespace
 
 template <>
@@ -148,7 +176,7 @@ bool parse_option_value<bool>(const std::string& key, const std::string& text, b
   const std::string_view s = trim(text);
   if (s == "true" || s == "1" || s == "yes" || s == "on") return true;
   if (s == "false" || s == "0" || s == "no" || s == "off") return false;
-  throw InputError(key + ": expected true or false, got '" + text + "'");
+  throw InputError(key + ": expected true or false, got '" + shown(text) + "'");
 }
 
 template <class T>
@@ -159,7 +187,7 @@ T parse_option_value(const std::string& key, const std::string& text, bool allow
   const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
   const bool complete = ec == std::errc() && ptr == s.data() + s.size() && !s.empty();
   const auto fail = [&](const std::string& expected) {
-    return InputError(key + ": expected " + expected + ", got '" + text + "'");
+    return InputError(key + ": expected " + expected + ", got '" + shown(text) + "'");
   };
   if constexpr (std::is_floating_point_v<T>) {
     if (ec == std::errc::result_out_of_range) throw fail("a finite number");
@@ -214,6 +242,18 @@ void add_planner_options(po::options_description& desc, planner::Options& target
 }
 
 void validate_options(const planner::Options& options) {
+  // Options::frozen_controls() converts frozen_horizon / dt to an int, which is undefined for a
+  // horizon (or a Δt) off by hundreds of orders of magnitude ("frozen_horizon = 1e300", found by
+  // tests/fuzz): reject it here with Options::validate()'s own message before it is converted.
+  const double steps = options.frozen_horizon_s / options.dt_s;
+  if (options.poses >= 3 && options.poses <= 200 && options.dt_s > 0.0 &&
+      std::isfinite(options.dt_s) && std::isfinite(options.frozen_horizon_s) &&
+      options.frozen_horizon_s >= 0.0 && !(steps < options.controls())) {
+    std::ostringstream os;
+    os << "planner.frozen_horizon: must be shorter than the trajectory ((poses - 2) * dt = "
+       << (options.poses - 2) * options.dt_s << " s), got " << options.frozen_horizon_s;
+    throw InputError(os.str());
+  }
   options.validate();
 }
 

@@ -10,7 +10,6 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <regex>
 #include <set>
 #include <sstream>
 #include <string_view>
@@ -181,20 +180,55 @@ void require_file(const Values& v, const std::string& key, const std::string& pa
   if (!fs::is_regular_file(status)) v.fail(key, "not a regular file: " + path + note);
 }
 
-/// The value of `<tag value="..."/>` in a SUMO configuration ("" if absent). Comments skipped.
+/// The value of `<tag value="..."/>` in a SUMO configuration ("" if absent): the first element
+/// `tag` with a `value` attribute (quoted with " or '). Comments are stripped before.
+/// A scanner, not std::regex: libstdc++'s regex recurses once per character and overflowed the
+/// stack on a 100 kB attribute (segfault; found by tests/fuzz/fuzz_scenario).
 std::string sumocfg_value(const std::string& xml, const std::string& tag) {
-  const std::regex re("<" + tag + R"re(\s[^>]*?\bvalue\s*=\s*"([^"]*)")re");
-  std::smatch m;
-  if (std::regex_search(xml, m, re)) return m[1].str();
+  const auto space = [](char ch) { return ch == ' ' || ch == '\t' || ch == '\n' || ch == '\r'; };
+  const std::string open = "<" + tag;
+  for (std::size_t pos = xml.find(open); pos != std::string::npos; pos = xml.find(open, pos + 1)) {
+    std::size_t i = pos + open.size();
+    if (i >= xml.size() || !space(xml[i])) continue;  // a longer tag name, e.g. <end-time
+    // Attributes up to the end of the element: name = "value" or name = 'value'.
+    while (i < xml.size()) {
+      while (i < xml.size() && space(xml[i])) ++i;
+      if (i >= xml.size() || xml[i] == '>' || xml[i] == '/') break;
+      const std::size_t name_begin = i;
+      while (i < xml.size() && !space(xml[i]) && xml[i] != '=' && xml[i] != '>' && xml[i] != '/') {
+        ++i;
+      }
+      const std::string_view name(xml.data() + name_begin, i - name_begin);
+      while (i < xml.size() && space(xml[i])) ++i;
+      if (i >= xml.size() || xml[i] != '=') break;  // malformed: SUMO will say so
+      ++i;
+      while (i < xml.size() && space(xml[i])) ++i;
+      if (i >= xml.size() || (xml[i] != '"' && xml[i] != '\'')) break;
+      const char quote = xml[i++];
+      const std::size_t end = xml.find(quote, i);
+      if (end == std::string::npos) return {};
+      if (name == "value") return xml.substr(i, end - i);
+      i = end + 1;
+    }
+  }
   return {};
 }
 
-std::string strip_xml_comments(std::string xml) {
-  for (std::size_t open = xml.find("<!--"); open != std::string::npos; open = xml.find("<!--")) {
+/// The text without its <!-- --> comments (an unclosed one runs to the end). One pass: erasing
+/// in place from the front was quadratic in the number of comments.
+std::string strip_xml_comments(const std::string& xml) {
+  std::string out;
+  out.reserve(xml.size());
+  std::size_t from = 0;
+  for (std::size_t open = xml.find("<!--"); open != std::string::npos;
+       open = xml.find("<!--", from)) {
+    out.append(xml, from, open - from);
     const std::size_t close = xml.find("-->", open + 4);
-    xml.erase(open, close == std::string::npos ? std::string::npos : close + 3 - open);
+    if (close == std::string::npos) return out;
+    from = close + 3;
   }
-  return xml;
+  out.append(xml, from, std::string::npos);
+  return out;
 }
 
 /// Reads step length, seed, end time and lateral resolution of a .sumocfg into `s` (those
@@ -277,7 +311,15 @@ Scenario load_scenario(const std::string& path,
   {
     po::parsed_options parsed(&desc);
     for (const auto& [key, value] : overrides) {
-      if (desc.find_nothrow(key, /*approx=*/false) == nullptr) {
+      // An empty key matches every option and find_nothrow() throws ambiguous_option for it,
+      // uncaught (terminate; found by tests/fuzz): such a key is simply unknown.
+      const po::option_description* known = nullptr;
+      try {
+        known = key.empty() ? nullptr : desc.find_nothrow(key, /*approx=*/false);
+      } catch (const po::error&) {
+        known = nullptr;
+      }
+      if (known == nullptr) {
         throw InputError(std::string(kCommandLine) + ": unknown key '" + key + "'");
       }
       if (from_sumocfg && is_file_key(key)) {

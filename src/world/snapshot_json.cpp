@@ -258,7 +258,10 @@ Snapshot parse_snapshot(const json& j) {
   const Object o(j, "", {"schema", "time_s", "ego", "obstacles", "area", "mode"});
   const json& schema = o.need("schema", std::string("\"") + kSchema + "\"");
   if (!schema.is_string() || schema.get<std::string>() != kSchema) {
-    fail(o.at("schema"), std::string("expected \"") + kSchema + "\", got " + schema.dump());
+    // A structured value is named by its type: dump() of a deeply nested one recursed per level.
+    const std::string got =
+        schema.is_structured() ? std::string(schema.type_name()) : schema.dump();
+    fail(o.at("schema"), std::string("expected \"") + kSchema + "\", got " + got);
   }
   Snapshot s;
   o.number("time_s", s.time_s);
@@ -298,7 +301,11 @@ json poses_json(const std::vector<Pose2>& poses) {
   return a;
 }
 
-/// Parses text, rejecting duplicate keys (nlohmann would silently keep the last one).
+/// Deepest nesting of arrays and objects accepted in a snapshot file.
+constexpr std::size_t kMaxDepth = 32;
+
+/// Parses text, rejecting duplicate keys (nlohmann would silently keep the last one) and
+/// documents nested deeper than kMaxDepth.
 json parse_text(const std::string& text) {
   struct Frame {
     bool object = false;
@@ -319,10 +326,13 @@ json parse_text(const std::string& text) {
                                                json& parsed) {
     switch (event) {
       case json::parse_event_t::object_start:
-        stack.push_back({true, {}, {}, 0});
-        break;
       case json::parse_event_t::array_start:
-        stack.push_back({false, {}, {}, 0});
+        // The schema nests 4 levels; recursion over a deep document (dump() in an error message,
+        // copies) overflowed the stack at ~100000 levels (found fuzzing, tests/fuzz).
+        if (stack.size() >= kMaxDepth) {
+          fail(path_of(), "nested deeper than " + std::to_string(kMaxDepth) + " levels");
+        }
+        stack.push_back({event == json::parse_event_t::object_start, {}, {}, 0});
         break;
       case json::parse_event_t::key:
         stack.back().key = parsed.get<std::string>();

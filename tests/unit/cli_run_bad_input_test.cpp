@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
@@ -79,6 +80,8 @@ Result run(const std::string& args) {
 
 /// Exit code `code` and exactly one stderr line "swarmdrive: error: ..." containing every part.
 void expect_error(const Result& r, int code, std::initializer_list<std::string> parts) {
+  // In the XML report (--gtest_output=xml): the message a user sees, for the record of cases.
+  ::testing::Test::RecordProperty("stderr", r.err);
   EXPECT_EQ(r.code, code) << r.err;
   EXPECT_EQ(r.err.rfind("swarmdrive: error: ", 0), 0U) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "not one line: " << r.err;
@@ -162,6 +165,30 @@ TEST(CliRunBadInput, NetFileDoesNotExist) {
   expect_no_run_folder(t.out());
 }
 
+TEST(CliRunBadInput, RoutesFileDoesNotExist) {
+  Tiny t;
+  fs::remove(t.dir.path("ego.rou.xml"));
+  const Result r = run(sh(t.ini) + " --out " + sh(t.out()));
+  expect_error(r, 2, {"scenario.ini", "sim.routes", "file not found", "ego.rou.xml"});
+  expect_no_run_folder(t.out());
+}
+
+TEST(CliRunBadInput, MissingSumocfgFile) {
+  const Scratch d;
+  const Result r = run(sh(d.path("nope.sumocfg")) + " --out " + sh(d.path("out")));
+  expect_error(r, 2, {"nope.sumocfg", "cannot open file", "No such file"});
+  expect_no_run_folder(d.path("out"));
+}
+
+TEST(CliRunBadInput, NetFileIsMalformedXml) {
+  Tiny t;
+  t.dir.write("broken.net.xml", "<net version=\"1.9\">\n  <edge id=\"east\"\n");
+  t.dir.write("scenario.ini", tiny_ini("broken.net.xml"));
+  const Result r = run(sh(t.ini) + " --out " + sh(t.out()));
+  expect_error(r, 2, {"scenario.ini", "broken.net.xml"});
+  expect_no_run_outputs(t.out());
+}
+
 // A file that exists but SUMO rejects is invalid input (2), not a simulation failure (3).
 TEST(CliRunBadInput, RoutesFileIsMalformedXml) {
   Tiny t;
@@ -224,7 +251,27 @@ INSTANTIATE_TEST_SUITE_P(
         IniCase{"FrozenHorizonTooLong",
                 "frozen_horizon = 100\n",
                 "",
-                {"planner.frozen_horizon", "shorter than the trajectory", "100"}}),
+                {"planner.frozen_horizon", "shorter than the trajectory", "100"}},
+        // 1e300 / Δt overflowed the int conversion of the frozen steps (found by tests/fuzz).
+        IniCase{"FrozenHorizonHuge",
+                "frozen_horizon = 1e300\n",
+                "",
+                {"planner.frozen_horizon", "shorter than the trajectory", "1e+300"}},
+        IniCase{"InfiniteWeight",
+                "weight.obstacle = inf\n",
+                "",
+                {"planner.weight.obstacle", "expected a finite number", "'inf'"}},
+        IniCase{"ZeroDt", "dt = 0\n", "", {"planner.dt", "must be > 0", "got 0"}},
+        IniCase{
+            "NegativeHorizon", "poses = -3\n", "", {"planner.poses", "must be in [3, 200]", "-3"}},
+        IniCase{"NegativeSafetyMargin",
+                "safety_margin = -0.5\n",
+                "",
+                {"planner.safety_margin", "must be >= 0", "-0.5"}},
+        IniCase{"NegativeFallbackDecel",
+                "fallback_decel = -3\n",
+                "",
+                {"planner.fallback_decel", "must be > 0", "-3"}}),
     [](const auto& p) { return std::string(p.param.name); });
 
 // Values that replace a key of the good scenario (the file must not repeat the key).
@@ -270,7 +317,23 @@ INSTANTIATE_TEST_SUITE_P(
                   "duration = 3",
                   "duration = soon",
                   {"sim.duration", "expected a number", "'soon'"}},
-        ValueCase{"MissingRequiredKey", "seed = 1\n", "", {"sim.seed", "missing required key"}}),
+        ValueCase{"MissingRequiredKey", "seed = 1\n", "", {"sim.seed", "missing required key"}},
+        ValueCase{"IterationsNegative",
+                  "iterations = 10",
+                  "iterations = -1",
+                  {"planner.iterations", "must be >= 0", "-1"}},
+        ValueCase{"NegativeParticles",
+                  "particles = 20",
+                  "particles = -4",
+                  {"planner.particles", "must be in [2, 100000]", "got -4"}},
+        ValueCase{"ZeroDuration",
+                  "duration = 3",
+                  "duration = 0",
+                  {"sim.duration", "must be > 0 s", "got 0"}},
+        ValueCase{"NegativeDesiredSpeed",
+                  "desired_speed = 13.9",
+                  "desired_speed = -1",
+                  {"ego.desired_speed", "must be > 0 m/s", "-1"}}),
     [](const auto& p) { return std::string(p.param.name); });
 
 // --- The command line.
@@ -321,6 +384,16 @@ TEST(CliRunBadInput, EgoDepartsAfterTheEnd) {
   expect_no_run_outputs(t.out());
 }
 
+TEST(CliRunBadInput, EgoRouteWithNoEdges) {
+  Tiny t;
+  std::string routes = ego_routes();
+  routes.replace(routes.find("edges=\"east\""), 12, "edges=\"\"");
+  t.dir.write("ego.rou.xml", routes);
+  const Result r = run(sh(t.ini) + " --out " + sh(t.out()));
+  expect_error(r, 2, {"scenario.ini", "SUMO rejected", "route 'r'", "is empty"});
+  expect_no_run_outputs(t.out());
+}
+
 TEST(CliRunBadInput, SumocfgEgoNeverAppears) {
   const Scratch d;
   const std::string cfg = std::string(SWARMDRIVE_SOURCE_DIR) + "/scenarios/multilane.sumocfg";
@@ -363,6 +436,126 @@ TEST(CliRunBadInput, ExistingRunFolderNeedsOverwrite) {
   EXPECT_EQ(over.code, 0) << over.err;
   EXPECT_TRUE(over.err.empty()) << over.err;
   EXPECT_TRUE(fs::exists(fs::path(t.out()) / "summary.json"));
+}
+
+// --- Snapshots (`swarmdrive plan`): bad ones exit 2 naming the file and field; a valid one the
+// planner cannot drive out of (ego inside an obstacle or off the area) plans a fallback with a
+// warning in the plan's "warnings" and exits 0.
+
+json free_road() {
+  return json::parse(slurp(std::string(SWARMDRIVE_TEST_DATA) + "/free_road.json"));
+}
+
+Result plan(const std::string& snapshot) {
+  return swarmdrive::test::run_swarmdrive("plan " + sh(snapshot) +
+                                          " --planner.particles 20 --planner.iterations 5");
+}
+
+struct SnapshotCase {
+  const char* name;
+  std::function<void(json&)> edit;
+  std::vector<std::string> parts;
+};
+
+class CliPlanBadSnapshot : public ::testing::TestWithParam<SnapshotCase> {};
+
+TEST_P(CliPlanBadSnapshot, ExitsTwoNamingFileAndField) {
+  const SnapshotCase& c = GetParam();
+  const Scratch d;
+  json j = free_road();
+  c.edit(j);
+  const std::string path = d.write("snapshot.json", j.dump());
+  const Result r = plan(path);
+  expect_error(r, 2, {path + ": "});
+  for (const std::string& p : c.parts)
+    EXPECT_NE(r.err.find(p), std::string::npos) << p << " / " << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, CliPlanBadSnapshot,
+    ::testing::Values(
+        SnapshotCase{"MissingField",
+                     [](json& j) { j["ego"].erase("speed_mps"); },
+                     {"/ego/speed_mps", "missing required key"}},
+        SnapshotCase{"UnknownField",
+                     [](json& j) { j["ego"]["sped_mps"] = 3.0; },
+                     {"/ego/sped_mps", "unknown key"}},
+        SnapshotCase{"WrongType",
+                     [](json& j) { j["ego"]["speed_mps"] = "fast"; },
+                     {"/ego/speed_mps", "expected a number, got string"}},
+        SnapshotCase{"SelfIntersectingArea",
+                     [](json& j) {
+                       j["area"]["rings"][0] = {{-10, -2}, {120, 2}, {120, -2}, {-10, 2}};
+                     },
+                     {"area.rings[0]", "self-intersects"}},
+        SnapshotCase{"DegenerateObstacle",
+                     [](json& j) {
+                       j["obstacles"][0]["shape"] = {{0, 0}, {1, 0}, {2, 0}};
+                     },
+                     {"obstacles[0].shape", "zero area"}},
+        SnapshotCase{"ObstacleWithTwoVertices",
+                     [](json& j) {
+                       j["obstacles"][1]["shape"] = {{0, 0}, {1, 0}};
+                     },
+                     {"obstacles[1].shape", "needs >= 3 vertices, got 2"}},
+        SnapshotCase{"NoPrediction",
+                     [](json& j) { j["obstacles"][0]["predicted"] = json::array(); },
+                     {"obstacles[0].predicted", "needs at least one pose"}},
+        SnapshotCase{"NegativeLimit",
+                     [](json& j) { j["ego"]["limits"]["max_decel_mps2"] = -4.0; },
+                     {"ego.limits.max_decel_mps2", "must be > 0"}},
+        SnapshotCase{"WrongSchema",
+                     [](json& j) { j["schema"] = "swarmdrive.snapshot/9"; },
+                     {"/schema", "expected \"swarmdrive.snapshot/1\""}},
+        // 40 levels of arrays: the depth limit (a 100000-level one crashed, found by tests/fuzz).
+        SnapshotCase{"DeeplyNested",
+                     [](json& j) {
+                       json deep = json::array();
+                       for (int k = 0; k < 40; ++k) deep = json::array({deep});
+                       j["ego"]["past_poses"] = deep;
+                     },
+                     {"/ego/past_poses/0/0", "nested deeper than 32 levels"}}),
+    [](const auto& p) { return std::string(p.param.name); });
+
+TEST(CliPlanBadSnapshot, NumberTooLargeForADouble) {
+  const Scratch d;
+  std::string text = free_road().dump();
+  text.replace(text.find("\"speed_mps\":10.0"), 16, "\"speed_mps\":1e999");
+  const std::string path = d.write("snapshot.json", text);
+  const Result r = plan(path);
+  expect_error(r, 2, {path + ": ", "malformed JSON", "number overflow"});
+}
+
+TEST(CliPlanBadSnapshot, EgoInsideAnObstacleGivesFallbackAndWarning) {
+  const Scratch d;
+  json j = free_road();
+  j["obstacles"].push_back({{"id", "wall"},
+                            {"shape", {{-6, -3}, {8, -3}, {8, 3}, {-6, 3}}},
+                            {"static", true},
+                            {"predicted", {{0.0, 0.0, 0.0}}}});
+  const std::string path = d.write("snapshot.json", j.dump());
+  const Result r = plan(path);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json out = json::parse(r.out);
+  EXPECT_EQ(out.at("plan").at("status"), "fallback");
+  const auto& w = out.at("plan").at("warnings");
+  EXPECT_NE(std::find(w.begin(), w.end(), "ego starts inside obstacle wall"), w.end()) << w;
+}
+
+TEST(CliPlanBadSnapshot, EgoOutsideTheDrivingAreaGivesFallbackAndWarning) {
+  const Scratch d;
+  json j = free_road();
+  j["ego"]["pose"] = {30.0, 20.0, 0.0};
+  j["ego"]["past_poses"] = json::array();
+  const std::string path = d.write("snapshot.json", j.dump());
+  const Result r = plan(path);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json out = json::parse(r.out);
+  EXPECT_EQ(out.at("plan").at("status"), "fallback");
+  const auto& w = out.at("plan").at("warnings");
+  EXPECT_NE(std::find(w.begin(), w.end(), "ego starts (partly) outside the driving area"), w.end())
+      << w;
 }
 
 // --- Runs that get going.

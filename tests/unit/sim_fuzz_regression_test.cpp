@@ -1,0 +1,149 @@
+// Inputs the scenario fuzzer (tests/fuzz/fuzz_scenario.cpp) found crashing sim::load_scenario,
+// kept in tests/fuzz/regressions/scenario/: each must now give a clear one-line InputError.
+// The files use the fuzzer's layout: the scenario, optionally a line "%%" and "key=value"
+// overrides; they are loaded from a folder with the files the fuzzer's scratch folder holds.
+#include <gtest/gtest.h>
+
+#include <cctype>
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "swarmdrive/common/error.hpp"
+#include "swarmdrive/sim/scenario.hpp"
+#include "test_support.hpp"
+
+namespace swarmdrive::sim {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Regression {
+  const char* file;                ///< in tests/fuzz/regressions/scenario/
+  std::vector<std::string> parts;  ///< every one must be in the message
+};
+
+/// Loads a regression input as the fuzzer does; returns the error message ("" if it loaded, then
+/// `loaded` holds the scenario).
+std::string load_like_the_fuzzer(const std::string& input, Scenario* loaded = nullptr) {
+  const test::ScratchDir dir;
+  for (const char* name : {"net.net.xml", "ego.rou.xml", "extra.add.xml", "traffic.0.rou.xml",
+                           "traffic.300.rou.xml", "traffic.600.rou.xml"}) {
+    dir.write(name, "<xml/>\n");
+  }
+  std::string text = input;
+  std::vector<std::pair<std::string, std::string>> overrides;
+  if (const auto sep = input.find("\n%%\n"); sep != std::string::npos) {
+    text = input.substr(0, sep + 1);
+    std::string rest = input.substr(sep + 4);
+    while (!rest.empty()) {
+      const auto nl = rest.find('\n');
+      const std::string line = rest.substr(0, nl);
+      rest = nl == std::string::npos ? std::string() : rest.substr(nl + 1);
+      if (const auto eq = line.find('='); eq != std::string::npos) {
+        overrides.emplace_back(line.substr(0, eq), line.substr(eq + 1));
+      }
+    }
+  }
+  const bool sumocfg = !text.empty() && text.front() == '<';
+  const std::string path = dir.write(sumocfg ? "fuzz.sumocfg" : "fuzz.ini", text);
+  try {
+    const Scenario s = load_scenario(path, overrides);
+    if (loaded != nullptr) *loaded = s;
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+class ScenarioFuzzRegression : public ::testing::TestWithParam<Regression> {};
+
+TEST_P(ScenarioFuzzRegression, GivesAClearError) {
+  const Regression& r = GetParam();
+  const fs::path file =
+      fs::path(SWARMDRIVE_SOURCE_DIR) / "tests/fuzz/regressions/scenario" / r.file;
+  ASSERT_TRUE(fs::is_regular_file(file)) << file;
+  const std::string message = load_like_the_fuzzer(test::slurp(file));
+  ASSERT_FALSE(message.empty()) << r.file << " loaded without an error";
+  EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+  for (const std::string& p : r.parts) {
+    EXPECT_NE(message.find(p), std::string::npos) << p << " / " << message;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Inputs, ScenarioFuzzRegression,
+    ::testing::Values(
+        // frozen_horizon = 1e300: Options::frozen_controls() converted 3.3e300 steps to int (UB).
+        Regression{
+            "frozen_horizon_1e300.ini",
+            {"fuzz.ini: planner.frozen_horizon", "must be shorter than the trajectory", "1e+300"}},
+        // An override with an empty key ("=" after %%): boost's find_nothrow() threw
+        // ambiguous_option (it matches every key), uncaught: std::terminate. As found, and
+        // minimised.
+        Regression{"override_with_empty_key_found.ini", {"command line: unknown key ''"}},
+        Regression{"override_with_empty_key.ini", {"command line: unknown key ''"}}),
+    [](const auto& p) {
+      std::string name = p.param.file;
+      for (char& ch : name) {
+        if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+      }
+      return name;
+    });
+
+// The same frozen-horizon overflow reached through a command-line override and through a tiny Δt.
+TEST(ScenarioFuzzRegression, FrozenHorizonOverflowFromOverridesAndDt) {
+  const fs::path ini =
+      fs::path(SWARMDRIVE_SOURCE_DIR) / "tests/fuzz/corpus/scenario/suburban_main.ini";
+  const std::string text = test::slurp(ini);
+  const std::string big = load_like_the_fuzzer(text + "\n%%\nplanner.frozen_horizon=1e300\n");
+  EXPECT_NE(big.find("command line: planner.frozen_horizon: must be shorter"), std::string::npos)
+      << big;
+  const std::string tiny_dt = load_like_the_fuzzer(text + "\n%%\nplanner.dt=1e-300\n");
+  EXPECT_NE(tiny_dt.find("planner.frozen_horizon: must be shorter"), std::string::npos) << tiny_dt;
+}
+
+// A .sumocfg whose <seed value="1(/> lost its closing quote: the value runs to the next quote,
+// lines later, and the error message quoted it whole, over several lines.
+TEST(ScenarioFuzzRegression, SumocfgValueOverSeveralLinesGivesAOneLineError) {
+  const fs::path file = fs::path(SWARMDRIVE_SOURCE_DIR) /
+                        "tests/fuzz/regressions/scenario/sumocfg_multiline_value.sumocfg";
+  ASSERT_TRUE(fs::is_regular_file(file)) << file;
+  const std::string message = load_like_the_fuzzer(test::slurp(file));
+  EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+  EXPECT_NE(message.find("fuzz.sumocfg: <seed value>: expected an integer, got '1(/>\\n"),
+            std::string::npos)
+      << message;
+}
+
+// A .sumocfg with a 150 kB attribute: the std::regex that read its values recursed per character
+// and overflowed the stack (segfault of `swarmdrive run` from about 100 kB on). The scanner that
+// replaced it reads the values of well-formed elements and leaves the malformed one to SUMO.
+TEST(ScenarioFuzzRegression, SumocfgWithAHugeAttributeLoads) {
+  const fs::path file = fs::path(SWARMDRIVE_SOURCE_DIR) /
+                        "tests/fuzz/regressions/scenario/sumocfg_long_attribute.sumocfg";
+  ASSERT_TRUE(fs::is_regular_file(file)) << file;
+  Scenario s;
+  const std::string message = load_like_the_fuzzer(test::slurp(file), &s);
+  ASSERT_EQ(message, "");
+  EXPECT_EQ(s.duration_s, 5.0);      // <end value="5"/>
+  EXPECT_EQ(s.step_length_s, 0.05);  // the malformed <step-length> gives no value: the default
+}
+
+// The values of a .sumocfg: double or single quotes, any attribute order, comments skipped,
+// a longer tag name is not the tag.
+TEST(ScenarioFuzzRegression, SumocfgValuesAreReadWithoutRegex) {
+  Scenario s;
+  const std::string cfg =
+      "<configuration>\n  <!-- <end value=\"99\"/> -->\n  <end-time value=\"7\"/>\n"
+      "  <end\n   foo='value=\"1\"' value='12.5'/>\n  <step-length value = \"0.1\" />\n"
+      "  <seed a=\"b\" value=\"42\"/>\n</configuration>\n";
+  ASSERT_EQ(load_like_the_fuzzer(cfg, &s), "");
+  EXPECT_EQ(s.duration_s, 12.5);
+  EXPECT_EQ(s.step_length_s, 0.1);
+  EXPECT_EQ(s.seed, 42);
+}
+
+}  // namespace
+}  // namespace swarmdrive::sim
