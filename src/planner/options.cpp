@@ -1,6 +1,7 @@
 #include "swarmdrive/planner/options.hpp"
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "swarmdrive/common/error.hpp"
@@ -106,8 +107,13 @@ int Options::frozen_controls() const {
   if (!(dt_s > 0.0) || !(frozen_horizon_s > 0.0)) {
     return 0;
   }
-  // Whole steps that cover the frozen horizon; a tiny epsilon keeps 0.3 / 0.3 at one step.
-  return static_cast<int>(std::ceil(frozen_horizon_s / dt_s - 1e-9));
+  // Whole steps that cover the frozen horizon; a tiny epsilon keeps 0.3 / 0.3 at one step. A
+  // ratio beyond int (1e300 s, dt 1e-300 s) would make the cast undefined: saturate, so that
+  // validate() reports it as longer than the trajectory.
+  const double steps = std::ceil(frozen_horizon_s / dt_s - 1e-9);
+  return steps >= static_cast<double>(std::numeric_limits<int>::max())
+             ? std::numeric_limits<int>::max()
+             : static_cast<int>(steps);
 }
 
 }  // namespace swarmdrive::planner

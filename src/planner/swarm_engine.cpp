@@ -46,9 +46,11 @@ std::string PsoOptions::validate() const {
                           : bad("max_iterations", ">= 0", std::to_string(max_iterations)),
       std::isnan(target_fitness) ? bad("target_fitness", "a number", "nan") : std::string(),
       check_nonnegative("time_budget_ms", time_budget_ms),
-      stagnation_iterations >= 0
+      // Its history buffer has stagnation_iterations + 1 entries: bounded, so a typo cannot ask
+      // for gigabytes (2e9 -> 16 GB).
+      stagnation_iterations >= 0 && stagnation_iterations <= 1000000
           ? std::string()
-          : bad("stagnation_iterations", ">= 0", std::to_string(stagnation_iterations)),
+          : bad("stagnation_iterations", "in [0, 1000000]", std::to_string(stagnation_iterations)),
       check_nonnegative("stagnation_tolerance", stagnation_tolerance),
       check_nonnegative("min_diversity", min_diversity),
   };

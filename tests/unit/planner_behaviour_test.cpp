@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "planner_test_scenes.hpp"
 #include "swarmdrive/common/error.hpp"
@@ -279,6 +280,9 @@ TEST(PlannerBehaviour, InvalidOptionsAndSnapshotsAreRejectedWithNames) {
   }
   o = Options{};
   o.frozen_horizon_s = 10.0;
+  EXPECT_THROW(planner::Planner{o}, InputError);
+  o.frozen_horizon_s = 1e300;  // found by the scenario fuzzer: an undefined double -> int cast
+  EXPECT_EQ(o.frozen_controls(), std::numeric_limits<int>::max());
   EXPECT_THROW(planner::Planner{o}, InputError);
   o = Options{};
   o.weights[3] = std::nan("");

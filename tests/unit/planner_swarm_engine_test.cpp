@@ -74,6 +74,7 @@ TEST(PsoOptionsTest, EveryBadFieldIsNamedWithItsValue) {
       {"time_budget_ms", [](PsoOptions& o) { o.time_budget_ms = -5.0; }},
       {"time_budget_ms", [](PsoOptions& o) { o.time_budget_ms = kNaN; }},
       {"stagnation_iterations", [](PsoOptions& o) { o.stagnation_iterations = -3; }},
+      {"stagnation_iterations", [](PsoOptions& o) { o.stagnation_iterations = 2000000000; }},
       {"stagnation_tolerance", [](PsoOptions& o) { o.stagnation_tolerance = -1e-6; }},
       {"min_diversity", [](PsoOptions& o) { o.min_diversity = -0.5; }},
   };

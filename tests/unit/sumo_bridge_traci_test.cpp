@@ -154,35 +154,34 @@ class Xvfb {
     if (std::system("command -v Xvfb >/dev/null 2>&1") != 0) {
       return;
     }
-    // -displayfd: Xvfb picks a free display number and writes it to the pipe once it is ready.
-    int fds[2];
-    if (::pipe(fds) != 0) {
-      return;
+    // A display number no other X server holds (its lock file); Xvfb refuses a taken one, so
+    // parallel tests that race for the same number just try the next.
+    for (int n = 100 + ::getpid() % 400; n < 1000 && pid_ <= 0; n += 7) {
+      const std::string lock = "/tmp/.X" + std::to_string(n) + "-lock";
+      const std::string socket = "/tmp/.X11-unix/X" + std::to_string(n);
+      if (fs::exists(lock) || fs::exists(socket)) {
+        continue;
+      }
+      display_ = ":" + std::to_string(n);
+      pid_ = ::fork();
+      if (pid_ == 0) {
+        ::execlp("Xvfb", "Xvfb", display_.c_str(), "-screen", "0", "1280x1024x24", "-nolisten",
+                 "tcp", static_cast<char*>(nullptr));
+        ::_exit(127);
+      }
+      for (int i = 0; i < 200 && !fs::exists(socket); ++i) {
+        int status = 0;
+        if (::waitpid(pid_, &status, WNOHANG) == pid_) {  // refused (taken) or failed
+          pid_ = -1;
+          break;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(25));
+      }
+      if (pid_ > 0 && !fs::exists(socket)) {
+        stop();
+      }
     }
-    pid_ = ::fork();
-    if (pid_ == 0) {
-      ::close(fds[0]);
-      const std::string fd = std::to_string(fds[1]);
-      ::execlp("Xvfb", "Xvfb", "-displayfd", fd.c_str(), "-screen", "0", "1280x1024x24",
-               "-nolisten", "tcp", static_cast<char*>(nullptr));
-      ::_exit(127);
-    }
-    ::close(fds[1]);
-    char buf[16] = {};
-    const ssize_t n = ::read(fds[0], buf, sizeof buf - 1);  // blocks until ready or exited
-    ::close(fds[0]);
-    if (n <= 0) {
-      stop();
-      return;
-    }
-    display_ = ":" + std::to_string(std::atoi(buf));
-    // Xvfb 21 writes the number before its socket accepts connections: wait for the socket.
-    const std::string socket = "/tmp/.X11-unix/X" + display_.substr(1);
-    for (int i = 0; i < 200 && !fs::exists(socket); ++i) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(25));
-    }
-    if (!fs::exists(socket)) {
-      stop();
+    if (pid_ <= 0) {
       return;
     }
     const char* old = std::getenv("DISPLAY");
