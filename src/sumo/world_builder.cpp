@@ -239,19 +239,30 @@ struct WorldBuilder::Impl {
     return std::make_pair(*link, n);
   }
 
+  /// The piece before `p` on the route. A normal lane is first looked up through the links that
+  /// lead to it; if none does (the ego changed lanes right after a junction, or SUMO mapped it
+  /// onto a lane its link does not lead to), any link into p's edge serves, so that the area
+  /// still covers the junction lane the ego's rear is on.
   std::optional<Piece> previous_piece(const Piece& p) {
+    if (auto q = previous_piece(p, true)) return q;
+    return p.internal ? std::nullopt : previous_piece(p, false);
+  }
+
+  std::optional<Piece> previous_piece(const Piece& p, bool exact_lane) {
     const int ei = p.internal ? p.edge_index : p.edge_index - 1;
     if (ei < 0 || ei + 1 >= static_cast<int>(route.size())) return std::nullopt;
     const std::string& next_edge = route[static_cast<std::size_t>(ei) + 1];
     for (const std::string& l : lanes(route[static_cast<std::size_t>(ei)])) {
       for (const LinkInfo& link : links(l)) {
         if (edge_of(link.to_lane) != next_edge) continue;
-        if (!p.internal && link.to_lane != p.lane) continue;
+        if (!p.internal && exact_lane && link.to_lane != p.lane) continue;
         std::string prev = l;
         LinkInfo prev_link = link;
         std::string cur = link.via_lane;
         for (int hops = 0; hops < 8; ++hops) {
-          if (cur == p.lane || (cur.empty() && link.to_lane == p.lane)) {
+          const bool reached = exact_lane || p.internal ? link.to_lane == p.lane
+                                                        : edge_of(link.to_lane) == next_edge;
+          if (cur == p.lane || (cur.empty() && reached)) {
             Piece q;
             q.lane = prev;
             q.internal = lane_info(prev).internal;

@@ -422,6 +422,27 @@ TEST(SumoWorldBuilder, RedLightGivesTheStopLineAtTheLaneEnd) {
   EXPECT_FALSE(inside(snap.area.rings, {-20.0, 151.62}));  // J01_W1 (westbound)
 }
 
+TEST(SumoWorldBuilder, AreaReachesBackIntoTheJunctionFromALaneNoLinkLeadsTo) {
+  // urban_grid J21: the left turn J11_J21 -> J21_J22 leads only to J21_J22_1 (via :J21_15_0,
+  // :J21_19_0). An ego SUMO has on J21_J22_0 just after the junction (seen in the density
+  // sweep: moveToXY maps a turning ego onto either lane) must still have the junction lane
+  // behind it in the area, or its rear is "outside the driving area".
+  SumoRun run("urban_grid", R"(
+    <route id="r" edges="J11_J21 J21_J22"/>
+    <vehicle id="ego" type="ego_type" route="r" depart="0" departEdge="1" departLane="0"
+             departPos="3" departSpeed="0"/>)");
+  run.steps(2);
+  WorldBuilder wb(run.bridge(), WorldOptions{});
+  const EgoTrack ego = track_of(run.bridge());
+  ASSERT_EQ(run.bridge().vehicle("ego").lane_id, "J21_J22_0");
+  const world::Snapshot snap = wb.build(ego);
+  ASSERT_EQ(world::validate(snap), "");
+  for (const Vec2& p : lane_points(run.bridge(), ":J21_19_0", 0.0, 50.0)) {
+    EXPECT_TRUE(inside(snap.area.rings, p)) << p.transpose();
+  }
+  EXPECT_TRUE(inside(snap.area.rings, {301.62, 158.0}));  // 2.5 m before J21_J22_1 starts
+}
+
 TEST(SumoWorldBuilder, StopSignHoldsUntilAtRestAndTheFoeHasPassed) {
   // Ego standing 1 m before the side street's stop line (held there by moveToXY), a car on the
   // main street 40 m before the junction at 13.9 m/s.
