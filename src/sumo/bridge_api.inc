@@ -598,7 +598,9 @@ ApiBackend::ApiBackend(const Bridge::Options& options) : impl_(std::make_unique<
     impl_->process = std::make_unique<SumoProcess>(process_cmd, cmdline);
     impl_->process->wait_until_listening(kTraciStartTimeoutS);
     try {
-      api::Simulation::init(impl_->process->port(), kTraciConnectRetries);
+      // 127.0.0.1, not libtraci's default "localhost": a minimal Debian root has no
+      // /etc/hosts, and the name then does not resolve (measured: every libtraci test failed).
+      api::Simulation::init(impl_->process->port(), kTraciConnectRetries, "127.0.0.1");
     } catch (const std::exception& e) {
       // SUMO listens before it loads its inputs: a bad input shows as a dropped connection.
       throw SimulationError(impl_->process->failure(e.what()));
