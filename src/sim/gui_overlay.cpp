@@ -15,7 +15,7 @@ constexpr int kFinalLayer = 31;
 constexpr int kChosenLayer = 32;
 const sumo::Rgba kAreaColor{60, 60, 200, 255};
 const sumo::Rgba kInitialColor{255, 140, 0, 255};  ///< orange, as in the paper's figures
-const sumo::Rgba kFinalColor{30, 170, 40, 255};   ///< green
+const sumo::Rgba kFinalColor{30, 170, 40, 255};    ///< green
 const sumo::Rgba kChosenColor{20, 90, 255, 255};   ///< blue
 
 std::vector<geometry::Vec2> points_of(const std::vector<geometry::Pose2>& poses) {

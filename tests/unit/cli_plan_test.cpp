@@ -10,8 +10,8 @@
 #include <random>
 #include <string>
 
-#include "test_support.hpp"
 #include "swarmdrive/planner/cost_terms.hpp"
+#include "test_support.hpp"
 
 namespace {
 
