@@ -1,5 +1,6 @@
 #include "swarmdrive/sim/gui_overlay.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 
@@ -63,13 +64,9 @@ void GuiOverlay::draw_swarm(const std::vector<std::vector<geometry::Pose2>>& swa
   drawn = n;
 }
 
-void GuiOverlay::draw(const world::Snapshot& snapshot, const planner::Plan& plan, int cycle) {
-  if (!tracking_ && bridge_.gui()) {
-    bridge_.gui_track(ego_, options_.zoom_percent);
-    tracking_ = true;
-  }
+void GuiOverlay::draw_area(const std::vector<geometry::Polygon>& area) {
   std::size_t rings = 0;
-  for (const auto& ring : snapshot.area.rings) {
+  for (const auto& ring : area) {
     if (ring.vertices.size() < 3) {
       continue;
     }
@@ -82,6 +79,22 @@ void GuiOverlay::draw(const world::Snapshot& snapshot, const planner::Plan& plan
     bridge_.remove_shape("swarmdrive_area_" + std::to_string(i));
   }
   area_drawn_ = rings;
+  area_ = area;
+}
+
+void GuiOverlay::draw(const world::Snapshot& snapshot, const planner::Plan& plan, int cycle) {
+  if (!tracking_ && bridge_.gui()) {
+    bridge_.gui_track(ego_, options_.zoom_percent);
+    tracking_ = true;
+  }
+  // The world builder keeps the area while its lanes stay the same: resend it only on a change.
+  const bool area_changed =
+      snapshot.area.rings.size() != area_.size() ||
+      !std::equal(area_.begin(), area_.end(), snapshot.area.rings.begin(),
+                  [](const auto& a, const auto& b) { return a.vertices == b.vertices; });
+  if (area_changed) {
+    draw_area(snapshot.area.rings);
+  }
   draw_swarm(plan.initial_swarm, "swarmdrive_initial_", kInitialColor, kInitialLayer,
              initial_drawn_);
   draw_swarm(plan.final_swarm, "swarmdrive_final_", kFinalColor, kFinalLayer, final_drawn_);

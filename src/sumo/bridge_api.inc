@@ -6,6 +6,7 @@
 /// in docs/sumo_bridge.md.
 // NOLINTBEGIN(misc-definitions-in-headers)
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -474,7 +475,8 @@ struct Impl {
   };
   std::unordered_map<std::string, TypeDims> person_types;  ///< per vType id (persons)
   std::unordered_map<std::string, LaneInfo> lanes;         ///< static lane geometry
-  std::unordered_set<std::string> drawn_shapes;            ///< polygons added by draw_shape
+  /// Polygons added by draw_shape and their colours (r, g, b, a): setColor only on a change.
+  std::unordered_map<std::string, std::array<int, 4>> drawn_shapes;
 #if SWARMDRIVE_BRIDGE_LIBTRACI
   std::unique_ptr<SumoProcess> process;  ///< the SUMO served over TraCI
 #endif
@@ -997,13 +999,17 @@ void ApiBackend::draw_shape(const std::string& id, const std::vector<Vec2>& poin
     shape.value.push_back(q);
   }
   const tc::TraCIColor c(color.r, color.g, color.b, color.a);
-  auto& drawn = impl_->drawn_shapes;
+  const std::array<int, 4> rgba{color.r, color.g, color.b, color.a};
+  auto [it, added] = impl_->drawn_shapes.try_emplace(id, rgba);
   guarded("Polygon::add/setShape", id, [&] {
-    if (drawn.insert(id).second) {
+    if (added) {
       api::Polygon::add(id, shape, c, fill, "swarmdrive", layer, line_width_m);
-    } else {
-      api::Polygon::setShape(id, shape);
+      return;
+    }
+    api::Polygon::setShape(id, shape);
+    if (it->second != rgba) {
       api::Polygon::setColor(id, c);
+      it->second = rgba;
     }
   });
 }

@@ -27,6 +27,8 @@ class GuiOverlay {
   int screenshots() const { return screenshots_; }  ///< requested so far
 
  private:
+  /// The driving area's outline, one closed polyline per ring (stale rings removed).
+  void draw_area(const std::vector<geometry::Polygon>& area);
   void draw_swarm(const std::vector<std::vector<geometry::Pose2>>& swarm, const char* prefix,
                   const sumo::Rgba& color, int layer, std::size_t& drawn);
 
@@ -34,6 +36,7 @@ class GuiOverlay {
   std::string ego_;
   GuiOverlayOptions options_;
   bool tracking_ = false;
+  std::vector<geometry::Polygon> area_;  ///< the rings drawn last (redrawn only when they change)
   std::size_t initial_drawn_ = 0, final_drawn_ = 0, area_drawn_ = 0;
   int screenshots_ = 0;
 };
