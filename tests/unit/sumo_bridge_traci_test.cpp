@@ -15,6 +15,7 @@
 
 #include "swarmdrive/common/error.hpp"
 #include "swarmdrive/sumo/bridge.hpp"
+#include "test_support.hpp"
 
 namespace swarmdrive::sumo {
 namespace {
@@ -27,20 +28,8 @@ std::string net_path(const std::string& name) {
 
 class SumoBridgeTraci : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("swarmdrive_traci_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
   std::string write(const std::string& name, const std::string& text) const {
-    const fs::path p = dir_ / name;
-    std::ofstream(p) << text;
-    return p.string();
+    return dir_.write(name, text);
   }
   /// Three cars with SUMO's stochastic driver (sigma 0.5) and a lane change: enough for any
   /// difference between the backends to show in the positions.
@@ -67,7 +56,7 @@ class SumoBridgeTraci : public ::testing::Test {
               "--no-step-log"};
     return o;
   }
-  fs::path dir_;
+  const test::ScratchDir dir_;  ///< this test's scratch folder (removed at the end)
 };
 
 struct Trace {
@@ -143,7 +132,7 @@ TEST_F(SumoBridgeTraci, DrawShapeNeedsTwoPointsAndGuiCallsNeedTheGui) {
   b.remove_shape("p");
   b.remove_shape("never_drawn");
   EXPECT_FALSE(b.gui());
-  EXPECT_THROW(b.gui_screenshot((dir_ / "x.png").string()), SimulationError);
+  EXPECT_THROW(b.gui_screenshot(dir_.path("x.png")), SimulationError);
   EXPECT_THROW(b.gui_track("a"), SimulationError);
 }
 
@@ -242,7 +231,7 @@ TEST_F(SumoBridgeTraci, SumoGuiDrawsTracksAndTakesScreenshots) {
   b.gui_track("a", 400.0);
   b.draw_shape("swarm_0", {Vec2(0, -1.6), Vec2(30, -1.6), Vec2(60, 0)}, Rgba{255, 140, 0}, false,
                0.2, 30);
-  const fs::path shot = dir_ / "view.png";
+  const fs::path shot = dir_.path("view.png");
   b.gui_screenshot(shot.string());
   b.step();  // the screenshot is taken when this step is drawn
   b.step();
