@@ -21,6 +21,7 @@
 #include <utility>
 #include <vector>
 
+#include "scenario_fuzz_input.hpp"
 #include "swarmdrive/common/error.hpp"
 #include "swarmdrive/sim/scenario.hpp"
 
@@ -33,8 +34,7 @@ const fs::path& scratch_dir() {
     fs::path d =
         fs::temp_directory_path() / ("swarmdrive_fuzz_scenario_" + std::to_string(::getpid()));
     fs::create_directories(d);
-    for (const char* name : {"net.net.xml", "ego.rou.xml", "extra.add.xml", "traffic.0.rou.xml",
-                             "traffic.300.rou.xml", "traffic.600.rou.xml"}) {
+    for (const char* name : swarmdrive::fuzz::kScenarioScratchFiles) {
       std::ofstream(d / name) << "<xml/>\n";
     }
     return d;
@@ -57,23 +57,11 @@ const fs::path& scratch_dir() {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace swarmdrive;
-  const std::string_view input(reinterpret_cast<const char*>(data), size);
-  std::string_view file_text = input;
-  std::vector<std::pair<std::string, std::string>> overrides;
-  if (const auto sep = input.find("\n%%\n"); sep != std::string_view::npos) {
-    file_text = input.substr(0, sep + 1);
-    std::string_view rest = input.substr(sep + 4);
-    while (!rest.empty()) {
-      const auto nl = rest.find('\n');
-      const std::string_view line = rest.substr(0, nl);
-      rest = nl == std::string_view::npos ? std::string_view() : rest.substr(nl + 1);
-      const auto eq = line.find('=');
-      if (eq == std::string_view::npos) continue;
-      overrides.emplace_back(std::string(line.substr(0, eq)), std::string(line.substr(eq + 1)));
-    }
-  }
-  const bool sumocfg = !file_text.empty() && file_text.front() == '<';
-  const fs::path path = scratch_dir() / (sumocfg ? "fuzz.sumocfg" : "fuzz.ini");
+  const fuzz::ScenarioInput in =
+      fuzz::split_scenario_input({reinterpret_cast<const char*>(data), size});
+  const std::string_view file_text = in.file_text;
+  const auto& overrides = in.overrides;
+  const fs::path path = scratch_dir() / (in.sumocfg ? "fuzz.sumocfg" : "fuzz.ini");
   {
     std::ofstream out(path, std::ios::binary | std::ios::trunc);
     out.write(file_text.data(), static_cast<std::streamsize>(file_text.size()));

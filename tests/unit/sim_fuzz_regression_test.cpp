@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "../fuzz/scenario_fuzz_input.hpp"
 #include "swarmdrive/common/error.hpp"
 #include "swarmdrive/sim/scenario.hpp"
 #include "test_support.hpp"
@@ -28,28 +29,14 @@ struct Regression {
 /// `loaded` holds the scenario).
 std::string load_like_the_fuzzer(const std::string& input, Scenario* loaded = nullptr) {
   const test::ScratchDir dir;
-  for (const char* name : {"net.net.xml", "ego.rou.xml", "extra.add.xml", "traffic.0.rou.xml",
-                           "traffic.300.rou.xml", "traffic.600.rou.xml"}) {
+  for (const char* name : fuzz::kScenarioScratchFiles) {
     dir.write(name, "<xml/>\n");
   }
-  std::string text = input;
-  std::vector<std::pair<std::string, std::string>> overrides;
-  if (const auto sep = input.find("\n%%\n"); sep != std::string::npos) {
-    text = input.substr(0, sep + 1);
-    std::string rest = input.substr(sep + 4);
-    while (!rest.empty()) {
-      const auto nl = rest.find('\n');
-      const std::string line = rest.substr(0, nl);
-      rest = nl == std::string::npos ? std::string() : rest.substr(nl + 1);
-      if (const auto eq = line.find('='); eq != std::string::npos) {
-        overrides.emplace_back(line.substr(0, eq), line.substr(eq + 1));
-      }
-    }
-  }
-  const bool sumocfg = !text.empty() && text.front() == '<';
-  const std::string path = dir.write(sumocfg ? "fuzz.sumocfg" : "fuzz.ini", text);
+  const fuzz::ScenarioInput in = fuzz::split_scenario_input(input);
+  const std::string path =
+      dir.write(in.sumocfg ? "fuzz.sumocfg" : "fuzz.ini", std::string(in.file_text));
   try {
-    const Scenario s = load_scenario(path, overrides);
+    const Scenario s = load_scenario(path, in.overrides);
     if (loaded != nullptr) *loaded = s;
   } catch (const InputError& e) {
     return e.what();
