@@ -466,6 +466,9 @@ Summary run_cosimulation(const Scenario& scenario, const RunOptions& options) {
   // --- The loop: snapshot → plan → move → step → check → record.
   int cycle = 0;
   world::Snapshot snapshot;
+  // Whether SUMO lists the ego: known after the departure wait, then read once after every step
+  // (Vehicle::getIDList is the whole vehicle list: not twice per cycle).
+  bool ego_in_sim = true;
   // A SUMO failure mid-run ends the run with what has been recorded so far (exit code 3).
   try {
     while (bridge.time_s() < scenario.duration_s - 1e-9) {
@@ -473,7 +476,7 @@ Summary run_cosimulation(const Scenario& scenario, const RunOptions& options) {
       if (g_signal.load() != 0) {
         return finish("interrupted", "signal " + std::to_string(g_signal.load()));
       }
-      if (!bridge.has_vehicle(ego_id)) {
+      if (!ego_in_sim) {
         return finish("ego_lost", "the ego left the simulation at t = " +
                                       std::to_string(bridge.time_s()) + " s");
       }
@@ -520,7 +523,8 @@ Summary run_cosimulation(const Scenario& scenario, const RunOptions& options) {
       if (ego.planner_drives()) opposite_lane.after_step(bridge, world, ego_id);
       // SUMO's view of the ego after the step ("" lane: off the network).
       std::optional<sumo::VehicleInfo> sumo_ego;
-      if (bridge.has_vehicle(ego_id)) sumo_ego = bridge.vehicle(ego_id);
+      ego_in_sim = bridge.has_vehicle(ego_id);
+      if (ego_in_sim) sumo_ego = bridge.vehicle(ego_id);
       if (ego.planner_drives()) {
         if (sumo_ego && neighbour_lanes.update(bridge, *sumo_ego, ego.planned().shape().width_m)) {
           sumo_ego = bridge.vehicle(ego_id);  // re-inserted onto the neighbour lane

@@ -306,6 +306,41 @@ TEST(ScenarioRun, TimeBudgetCutsPlanningShortAndIsCounted) {
   EXPECT_LE(max_iterations, 1) << "cut short after the first PSO iteration";
 }
 
+TEST(ScenarioRun, EgoThatLeavesTheSimulationEndsTheRunAsEgoLost) {
+  // SUMO's own driver (baseline) ends the ego's trip at arrivalPos 300 m, 100 m after departure:
+  // exit 3, outcome ego_lost, and every cycle up to then is in cycles.csv.
+  const fs::path dir = fs::temp_directory_path() / "swarmdrive_it_ego_lost";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "r.rou.xml")
+      << "<routes><vType id=\"t\" sigma=\"0\" speedFactor=\"1\"/><route id=\"r\" edges=\"east\"/>"
+         "<vehicle id=\"ego\" type=\"t\" route=\"r\" depart=\"0\" departPos=\"200\" "
+         "departSpeed=\"10\" arrivalPos=\"300\"/></routes>\n";
+  std::ofstream(dir / "s.sumocfg")
+      << "<configuration><input><net-file value=\"" << SWARMDRIVE_SOURCE_DIR
+      << "/sumo_nets/straight_test/straight_test.net.xml\"/>"
+         "<route-files value=\"r.rou.xml\"/></input></configuration>\n";
+  const fs::path out = dir / "out";
+  const std::string cmd = std::string("SUMO_HOME=/usr/share/sumo ") + SWARMDRIVE_BINARY +
+                          " run --sumocfg " + (dir / "s.sumocfg").string() +
+                          " --ego ego --driver sumo --duration 30 --out " + out.string() +
+                          " > /dev/null 2>&1";
+  const int status = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 3);
+  std::ifstream js(out / "summary.json");
+  ASSERT_TRUE(js);
+  const nlohmann::json s = nlohmann::json::parse(js);
+  EXPECT_EQ(s.at("outcome"), "ego_lost");
+  EXPECT_NE(s.at("message").get<std::string>().find("left the simulation"), std::string::npos);
+  EXPECT_LT(s.at("sim_time_s").get<double>(), 15.0);
+  std::ifstream csv(out / "cycles.csv");
+  const auto lines = std::count(std::istreambuf_iterator<char>(csv), {}, '\n');
+  const int rows = static_cast<int>(lines) - 1;  // less the header
+  EXPECT_EQ(rows, s.at("cycles").get<int>());
+  EXPECT_GT(rows, 100);
+}
+
 TEST(ScenarioRun, PlainSumocfgWithPlannerDefaults) {
   const fs::path out = fs::temp_directory_path() / "swarmdrive_it_sumocfg";
   fs::remove_all(out);
