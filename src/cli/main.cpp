@@ -45,7 +45,8 @@ constexpr const char* kUsage =
     "                       [--repeat N] [--out PLAN.json] [--swarms] [--config FILE.ini]\n"
     "       swarmdrive run SCENARIO.ini|FILE.sumocfg [options]   (swarmdrive run --help)\n"
     "       swarmdrive sweep SWEEP.ini [--jobs N] [--out DIR] [--timeout S] [--dry-run]\n"
-    "                        [--report-only]   (swarmdrive sweep --help)\n";
+    "                        [--report-only] [--backend local|slurm [--slurm.<key> VALUE ...]\n"
+    "                        [--no-wait] [--collect]]   (swarmdrive sweep --help)\n";
 
 constexpr const char* kCommands =
     "commands:\n"

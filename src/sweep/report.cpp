@@ -203,6 +203,7 @@ std::string report_markdown(const Table& jobs, const ReportHeader& h) {
   // The jobs that did not run, with where to look.
   const int c_job = jobs.column("job");
   const int c_exit = jobs.column("exit_code");
+  const int c_slurm = jobs.column("slurm_state");  // Slurm backend only
   bool any = false;
   for (const auto& row : jobs.rows) {
     if (row[c_status] == "ok") continue;
@@ -210,7 +211,8 @@ std::string report_markdown(const Table& jobs, const ReportHeader& h) {
       md << "\n## Jobs that did not run\n\n| job | status | exit code | log "
             "|\n|---|---|---:|---|\n";
     any = true;
-    md << "| " << row[c_job] << " | " << row[c_status] << " | "
+    md << "| " << row[c_job] << " | " << row[c_status]
+       << (c_slurm >= 0 && !row[c_slurm].empty() ? " (Slurm " + row[c_slurm] + ")" : "") << " | "
        << (c_exit >= 0 && !row[c_exit].empty() ? row[c_exit] : "—") << " | `logs/" << row[c_job]
        << ".log` |\n";
   }

@@ -149,18 +149,19 @@ const std::vector<std::string>& metric_columns() {
   return c;
 }
 
-std::vector<std::string> jobs_csv_header(const Grid& grid) {
+std::vector<std::string> jobs_csv_header(const Grid& grid, bool slurm_state) {
   std::vector<std::string> h = {"job", "scenario", "driver", "density", "seed"};
   h.insert(h.end(), grid.varied_keys.begin(), grid.varied_keys.end());
   h.emplace_back("status");
   h.emplace_back("exit_code");
+  if (slurm_state) h.emplace_back("slurm_state");
   h.insert(h.end(), metric_columns().begin(), metric_columns().end());
   h.emplace_back("dir");
   return h;
 }
 
 std::string jobs_csv(const Grid& grid, const std::vector<JobResult>& results,
-                     const std::vector<std::string>& dirs) {
+                     const std::vector<std::string>& dirs, bool slurm_state) {
   std::string out;
   const auto line = [&out](const std::vector<std::string>& fields) {
     for (std::size_t i = 0; i < fields.size(); ++i) {
@@ -169,7 +170,7 @@ std::string jobs_csv(const Grid& grid, const std::vector<JobResult>& results,
     }
     out += '\n';
   };
-  line(jobs_csv_header(grid));
+  line(jobs_csv_header(grid, slurm_state));
   for (std::size_t i = 0; i < grid.jobs.size(); ++i) {
     const Job& job = grid.jobs[i];
     const JobResult& r = results[i];
@@ -177,6 +178,7 @@ std::string jobs_csv(const Grid& grid, const std::vector<JobResult>& results,
     f.insert(f.end(), job.varied.begin(), job.varied.end());
     f.emplace_back(to_string(r.status));
     f.push_back(r.exit_code ? std::to_string(*r.exit_code) : std::string());
+    if (slurm_state) f.push_back(r.slurm_state);
     for (const Metric& m : metrics()) {
       std::string v;
       if (r.summary.is_object() && r.summary.contains(m.key)) {

@@ -18,6 +18,7 @@
 
 #include "swarmdrive/common/error.hpp"
 #include "swarmdrive/sweep/progress.hpp"
+#include "swarmdrive/sweep/slurm.hpp"  // shell_quote
 #include "swarmdrive/sweep/text.hpp"
 
 namespace swarmdrive::sweep {
@@ -52,16 +53,6 @@ nlohmann::json read_json(const std::string& path) {
   } catch (const nlohmann::json::exception&) {
     return nullptr;
   }
-}
-
-std::string shell_quote(const std::string& s) {
-  if (!s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
-                                        "0123456789_-+=./,:@") == std::string::npos) {
-    return s;
-  }
-  std::string q = "'";
-  for (const char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-  return q + "'";
 }
 
 /// Signals the sweep reacts to; blocked while it runs and taken with sigtimedwait.

@@ -21,7 +21,7 @@ constexpr long kMaxRange = 100000;  ///< values one "A..B" may expand to
 
 /// Sections a sweep file may have besides the scenario keys' own ("sim", "planner.weight").
 const std::set<std::string>& own_sections() {
-  static const std::set<std::string> s = {"sweep", "density"};
+  static const std::set<std::string> s = {"sweep", "density", "slurm"};
   return s;
 }
 
@@ -213,6 +213,8 @@ SweepFile parse_sweep_file(const std::string& path, const KeyCatalog& catalog) {
         throw InputError(path + ": unknown key '" + key +
                          "' (expected scenarios, density, seed, driver, timeout, kill_grace)");
       }
+    } else if (key.rfind("slurm.", 0) == 0) {
+      set_slurm_option(s.slurm, key.substr(6), value, where);
     } else if (key.rfind("density.", 0) == 0) {
       density_entries.emplace_back(key.substr(8), value);
     } else if (catalog.keys.count(key) != 0) {

@@ -30,6 +30,7 @@ struct JobResult {
   double wall_s = -1.0;    ///< wall-clock time of the process (s), measured by the sweep; < 0: none
   nlohmann::json summary;  ///< the job's summary.json if complete, else null
   bool skipped = false;    ///< finished in an earlier sweep: not run again
+  std::string slurm_state;  ///< Slurm backend: the array task's state ("" unknown, or local)
 };
 
 /// The job's summary.json if it is complete (parses as an object with an "outcome"), else null.
@@ -54,8 +55,9 @@ std::optional<JobResult> resumable_result(const nlohmann::json& record,
                                           const std::string& job_dir);
 
 /// The header of jobs.csv for a grid: job, scenario, driver, density, seed, the varied keys,
-/// status, exit_code and the metric columns (metric_columns()), dir.
-std::vector<std::string> jobs_csv_header(const Grid& grid);
+/// status, exit_code, [slurm_state,] the metric columns (metric_columns()), dir. `slurm_state`:
+/// the Slurm backend's column of the array tasks' states.
+std::vector<std::string> jobs_csv_header(const Grid& grid, bool slurm_state = false);
 
 /// The metric columns of jobs.csv, after exit_code and before dir (outcome ... wall_s).
 const std::vector<std::string>& metric_columns();
@@ -63,7 +65,7 @@ const std::vector<std::string>& metric_columns();
 /// jobs.csv: the header and one row per job, in grid order. `dirs` are the job folders relative to
 /// the sweep's output folder.
 std::string jobs_csv(const Grid& grid, const std::vector<JobResult>& results,
-                     const std::vector<std::string>& dirs);
+                     const std::vector<std::string>& dirs, bool slurm_state = false);
 
 /// A CSV file read back: the header and the rows (each padded or cut to the header's length).
 struct Table {

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "swarmdrive/sweep/slurm.hpp"
+
 namespace swarmdrive::sweep {
 
 /// The drivers `swarmdrive run --driver` knows.
@@ -50,6 +52,9 @@ struct SweepFile {
   std::vector<KeyValues> keys;
   double timeout_s = 0.0;      ///< [sweep] timeout: per-job wall-clock limit (s; 0: none)
   double kill_grace_s = 10.0;  ///< [sweep] kill_grace: SIGTERM → SIGKILL delay (s, > 0)
+  /// [slurm] partition, time, max_parallel, extra, setup, poll, wait_timeout: defaults of the
+  /// --slurm.* options (which take precedence)
+  SlurmOptions slurm;
 };
 
 /// Reads and checks a sweep file. Throws InputError "<path>: <key>: <what was expected>".
