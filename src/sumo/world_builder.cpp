@@ -39,6 +39,10 @@ constexpr double kOnLane_m = 3.0;             ///< farther from its lane: consta
 constexpr double kFollowGap_m = 2.0;          ///< followers predicted to stop this far behind
 constexpr double kFollowLateral_m = 0.3;      ///< ... when laterally overlapping the ego + this
 constexpr double kFollowAlignedCos = 0.866;   ///< ... and heading within 30° of the ego
+/// A vehicle heading more than 120° away from its lane's direction drives it the wrong way
+/// (SUMO's overtaking through the opposite lane).
+constexpr double kAgainstLaneCos = -0.5;
+constexpr double kSeesAhead_m = 60.0;  ///< a vehicle's lanes this far ahead can hold the ego
 constexpr int kMaxChainPieces = 60;
 
 using Clock = std::chrono::steady_clock;
@@ -460,9 +464,27 @@ struct WorldBuilder::Impl {
 
   // --- obstacles
 
-  /// The vehicle's lane and the lanes of its route after it, long enough for the prediction.
-  Polyline route_path(const VehicleInfo& v, double needed_m) {
+  /// SUMO's sublane model is on (option lateral-resolution > 0); read once.
+  bool sublanes() {
+    if (!sublanes_on) {
+      double res = 0.0;
+      try {
+        res = std::stod(bridge.option("lateral-resolution"));
+      } catch (const std::exception&) {
+        res = 0.0;  // unknown: lane-based
+      }
+      sublanes_on = res > 0.0;
+    }
+    return *sublanes_on;
+  }
+  std::optional<bool> sublanes_on;
+
+  /// The vehicle's lane and the lanes of its route after it, long enough for the prediction
+  /// (their ids appended to `lanes_out` if given).
+  Polyline route_path(const VehicleInfo& v, double needed_m,
+                      std::vector<std::string>* lanes_out = nullptr) {
     Polyline path(polyline(v.lane_id).points());
+    if (lanes_out != nullptr) lanes_out->push_back(v.lane_id);
     const LaneInfo& first = lane_info(v.lane_id);
     int ei = std::max(0, v.route_index);
     const int n = static_cast<int>(v.route.size());
@@ -481,6 +503,7 @@ struct WorldBuilder::Impl {
       cur = link->via_lane.empty() ? link->to_lane : link->via_lane;
       if (link->via_lane.empty()) ++ei;
       path.append(polyline(cur).points());
+      if (lanes_out != nullptr) lanes_out->push_back(cur);
     }
     return path;
   }
@@ -506,7 +529,35 @@ struct WorldBuilder::Impl {
     return std::max(s_c, p.s_m - kFollowGap_m - 0.5 * v.length_m);
   }
 
-  world::Obstacle vehicle_obstacle(const VehicleInfo& v, const EgoBody& ego) {
+  /// Whether SUMO shows the ego (on `lane_id`, rear bumper at `rear`) to a vehicle whose lanes
+  /// ahead are `path_lanes`: the ego's lane is one of them, or a junction-internal lane leading
+  /// into one, or the ego's rear still lies on one (SUMO's partial lane occupation).
+  bool sees_ego(const std::vector<std::string>& path_lanes, const std::string& lane_id,
+                const Vec2& rear) {
+    const auto on_path = [&](const std::string& l) {
+      return std::find(path_lanes.begin(), path_lanes.end(), l) != path_lanes.end();
+    };
+    if (on_path(lane_id)) return true;
+    for (const std::string& l : path_lanes) {
+      const Polyline& pl = polyline(l);
+      if (!pl.valid()) continue;
+      const auto proj = pl.project(rear);
+      if (proj.s_m >= 0.0 && proj.s_m <= pl.length() &&
+          std::abs(proj.d_m) < 0.5 * lane_info(l).width_m) {
+        return true;
+      }
+    }
+    if (!lane_info(lane_id).internal) return false;
+    for (const LinkInfo& link : links(lane_id)) {
+      if (on_path(link.to_lane) || (!link.via_lane.empty() && on_path(link.via_lane))) return true;
+    }
+    return false;
+  }
+
+  /// `ego_lane`: the lane SUMO has the ego on ("" off the network); `sublanes`: SUMO's sublane
+  /// model is on (then vehicles in a neighbouring lane may see an ego straddling into theirs).
+  world::Obstacle vehicle_obstacle(const VehicleInfo& v, const EgoBody& ego,
+                                   const std::string& ego_lane, bool sublanes) {
     world::Obstacle o;
     o.id = v.id;
     o.shape = geometry::oriented_box({0.0, 0.0, 0.0}, v.length_m, v.width_m);
@@ -525,21 +576,49 @@ struct WorldBuilder::Impl {
     Polyline path;
     double s0 = 0.0;
     double d = 0.0;
+    bool against_lane = false;  // SUMO's opposite-direction overtaking: on a lane of the other way
+    std::vector<std::string> path_lanes;
     if (!v.is_person && !v.lane_id.empty() && !v.route.empty()) {
-      path = route_path(v, v.lane_pos_m + horizon_m + v.length_m);
-      if (path.valid()) {
-        const auto proj = path.project(c, v.lane_pos_m - v.length_m - 10.0, v.lane_pos_m + 10.0);
-        if (proj.distance_m < kOnLane_m) {
-          s0 = proj.s_m;
-          d = proj.d_m;
-        } else {
-          path = Polyline();
+      const Polyline& own = polyline(v.lane_id);
+      if (own.valid()) {
+        const auto here = own.project(c);
+        against_lane = here.distance_m < kOnLane_m &&
+                       std::cos(own.segment_yaw(here.segment) - v.front.yaw_rad) < kAgainstLaneCos;
+      }
+      if (against_lane) {
+        // It drives up its lane the wrong way (overtaking): along the lane reversed, then straight
+        // on (pose_at extrapolates). Its route edges are not where it is.
+        std::vector<Vec2> reversed = own.points();
+        std::reverse(reversed.begin(), reversed.end());
+        path = Polyline(reversed);
+        const auto proj = path.project(c);
+        s0 = proj.s_m;
+        d = proj.d_m;
+      } else {
+        // At least kSeesAhead_m ahead: also where a slow vehicle's lanes meet the ego's.
+        path = route_path(v, v.lane_pos_m + std::max(horizon_m, kSeesAhead_m) + v.length_m,
+                          &path_lanes);
+        if (path.valid()) {
+          const auto proj = path.project(c, v.lane_pos_m - v.length_m - 10.0, v.lane_pos_m + 10.0);
+          if (proj.distance_m < kOnLane_m) {
+            s0 = proj.s_m;
+            d = proj.d_m;
+          } else {
+            path = Polyline();
+          }
         }
       }
     }
     if (!path.valid()) path = Polyline({c, c + (horizon_m + 10.0) * v.front.heading()});
-    const double cap = v.speed_mps > 0.0 ? follow_cap(path, s0, d, v, ego, horizon_m + v.length_m)
-                                         : std::numeric_limits<double>::infinity();
+    // Whether SUMO's car following sees the ego ahead (sees_ego). Without sublanes SUMO knows
+    // only the lane it maps the ego onto; with them a straddling ego is also seen from the
+    // neighbour lane (sim::NeighbourLaneVisibility), so every vehicle counts. A vehicle that
+    // drives the wrong way up its lane overtakes by its own rules and does not follow the ego.
+    o.reacts_to_ego = !against_lane && (sublanes || ego_lane.empty() ||
+                                        sees_ego(path_lanes, ego_lane, ego.rear_bumper));
+    const double cap = v.speed_mps > 0.0 && o.reacts_to_ego
+                           ? follow_cap(path, s0, d, v, ego, horizon_m + v.length_m)
+                           : std::numeric_limits<double>::infinity();
     o.predicted.reserve(static_cast<std::size_t>(options.prediction_steps) + 1);
     for (int k = 0; k <= options.prediction_steps; ++k) {
       const double s = std::min(s0 + v.speed_mps * k * options.prediction_dt_s, cap);
@@ -798,7 +877,7 @@ struct WorldBuilder::Impl {
     snap.obstacles.reserve(neighbours.size() + 8);
     for (const VehicleInfo& v : neighbours) {
       neighbour_speed[v.id] = v.speed_mps;
-      snap.obstacles.push_back(vehicle_obstacle(v, body));
+      snap.obstacles.push_back(vehicle_obstacle(v, body, info.lane_id, sublanes()));
     }
     for (const world::Obstacle& o : shape_obstacles()) snap.obstacles.push_back(o);
     stats.obstacles_ms = ms_since(t_obs);

@@ -211,7 +211,9 @@ EgoState parse_ego(const json& j, const std::string& path) {
 }
 
 Obstacle parse_obstacle(const json& j, const std::string& path) {
-  const Object o(j, path, {"id", "shape", "static", "predicted", "prediction_dt_s", "speed_mps"});
+  const Object o(
+      j, path,
+      {"id", "shape", "static", "predicted", "prediction_dt_s", "speed_mps", "reacts_to_ego"});
   Obstacle ob;
   ob.id = get_string(o.need("id", "a string"), o.at("id"));
   ob.shape = get_polygon(o.need("shape", "an array of [x, y] points"), o.at("shape"));
@@ -219,6 +221,8 @@ Obstacle parse_obstacle(const json& j, const std::string& path) {
   ob.predicted = get_poses(o.need("predicted", "an array of [x, y, yaw]"), o.at("predicted"));
   o.number("prediction_dt_s", ob.prediction_dt_s);
   o.number("speed_mps", ob.speed_mps);
+  if (const json* v = o.find("reacts_to_ego"))
+    ob.reacts_to_ego = get_bool(*v, o.at("reacts_to_ego"));
   return ob;
 }
 
@@ -406,6 +410,8 @@ nlohmann::json to_json(const Snapshot& s) {
                          {"predicted", poses_json(o.predicted)},
                          {"prediction_dt_s", o.prediction_dt_s},
                          {"speed_mps", o.speed_mps}});
+    // Written only when it differs from the default: older snapshots and readers stay valid.
+    if (!o.reacts_to_ego) obstacles.back()["reacts_to_ego"] = false;
   }
   json rings = json::array();
   for (const Polygon& r : s.area.rings) rings.push_back(points_json(r.vertices));

@@ -139,6 +139,10 @@ TEST(SumoWorldBuilder, FollowersArePredictedToStopBehindTheEgo) {
   EXPECT_GT(follower->predicted[1].x, follower->predicted[0].x);  // it still moves at first
   // The car in the other lane keeps its speed past the ego.
   EXPECT_NEAR(neighbour->predicted.back().x - neighbour->predicted.front().x, 10.0 * 7.5, 0.5);
+  // Lane-based SUMO (no sublanes): the follower sees the ego on its lane, the car in east_0
+  // does not (the planner may leave out only the first as a follower).
+  EXPECT_TRUE(follower->reacts_to_ego);
+  EXPECT_FALSE(neighbour->reacts_to_ego);
 }
 
 TEST(SumoWorldBuilder, AreaHoldsTheRouteLanesAndNotTheOppositeLane) {

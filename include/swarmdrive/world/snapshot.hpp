@@ -51,6 +51,10 @@ struct Obstacle {
   std::vector<Pose2> predicted;
   double prediction_dt_s = 0.3;
   double speed_mps = 0.0;  ///< informational (clearance scaling uses the ego speed)
+  /// Whether it reacts to the ego as a follower would (keeps its distance behind it). False for
+  /// road users that cannot see the ego, e.g. a SUMO car on a lane SUMO does not have the ego on,
+  /// or one overtaking through the opposite lane: they are never left out as followers.
+  bool reacts_to_ego = true;
 };
 
 /// The lane-level guide: a polyline (m) with the lane direction along it. Orientation cost,
