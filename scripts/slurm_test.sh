@@ -46,8 +46,20 @@ done
 # --- a fresh one-node cluster ---------------------------------------------------------------
 dir=$(mktemp -d /tmp/swarmdrive_slurm.XXXXXX)
 
+# Step daemons (slurmstepd) already running belong to someone else; any other at the end is ours.
+stepd_before=" $(pgrep -x slurmstepd | tr '\n' ' ' || true) "
+
 cleanup() {
   local rc=$?
+  # Cancel what is still queued or running, so no job outlives the cluster.
+  if [[ -n ${SLURM_CONF:-} ]] && [[ -f $dir/slurmctld.pid ]] &&
+    kill -0 "$(cat "$dir/slurmctld.pid")" 2>/dev/null; then
+    timeout 10 scancel --user="$(id -un)" 2>/dev/null || true
+    for _ in $(seq 50); do
+      [[ -z $(timeout 5 squeue -h 2>/dev/null) ]] && break
+      sleep 0.2
+    done
+  fi
   for f in slurmd slurmctld munged; do
     local pid
     pid=$(cat "$dir/$f.pid" 2>/dev/null || true)
@@ -56,6 +68,10 @@ cleanup() {
       for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
       kill -9 "$pid" 2>/dev/null || true
     fi
+  done
+  local stepd
+  for stepd in $(pgrep -x slurmstepd); do
+    [[ $stepd_before == *" $stepd "* ]] || kill -9 "$stepd" 2>/dev/null || true
   done
   if ((rc != 0)); then
     for f in slurmctld slurmd munged; do
