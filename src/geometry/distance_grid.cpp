@@ -91,7 +91,8 @@ DistanceGrid::DistanceGrid(const std::vector<Polygon>& rings, const Options& opt
       const bool a_low = a.y() < b.y() || (a.y() == b.y() && a.x() < b.x());
       const Vec2& l = a_low ? a : b;
       const Vec2& h = a_low ? b : a;
-      edges_.push_back({l.x(), l.y(), h.x(), h.y(), 1.0 / (h - l).squaredNorm()});
+      edges_.push_back(
+          {l.x(), l.y(), h.x(), h.y(), h.x() - l.x(), h.y() - l.y(), 1.0 / (h - l).squaredNorm()});
     }
   }
   if (edges_.size() >= kLeftBit) {
@@ -117,6 +118,12 @@ DistanceGrid::DistanceGrid(const std::vector<Polygon>& rings, const Options& opt
   }
   cells_x_ = static_cast<int>(nx);
   cells_y_ = static_cast<int>(ny);
+  cells_x_d_ = cells_x_;
+  cells_y_d_ = cells_y_;
+  centre_xs_.resize(static_cast<std::size_t>(cells_x_));
+  centre_ys_.resize(static_cast<std::size_t>(cells_y_));
+  for (int i = 0; i < cells_x_; ++i) centre_xs_[static_cast<std::size_t>(i)] = centre_x(i);
+  for (int j = 0; j < cells_y_; ++j) centre_ys_[static_cast<std::size_t>(j)] = centre_y(j);
 
   // Tolerances, far above the rounding error of the coordinates involved.
   const double scale =
@@ -232,9 +239,11 @@ void DistanceGrid::build_centre_flags() {
 }
 
 DistanceGrid::Query DistanceGrid::query(const Vec2& p) const {
-  const double fx = (p.x() - origin_.x()) * inv_cell_size_;
-  const double fy = (p.y() - origin_.y()) * inv_cell_size_;
-  if (!(fx >= 0.0 && fx < cells_x_ && fy >= 0.0 && fy < cells_y_)) {
+  const double px = p.x();
+  const double py = p.y();
+  const double fx = (px - origin_.x()) * inv_cell_size_;
+  const double fy = (py - origin_.y()) * inv_cell_size_;
+  if (!(fx >= 0.0 && fx < cells_x_d_ && fy >= 0.0 && fy < cells_y_d_)) {
     return {false, options_.max_distance_m};  // also NaN
   }
   const int i = static_cast<int>(fx);
@@ -245,12 +254,14 @@ DistanceGrid::Query DistanceGrid::query(const Vec2& p) const {
   const Entry* const end = cell_entries_.data() + cell_start_[cell + 1];
   if (it == end) return {inside, options_.max_distance_m};
 
-  const double cx = centre_x(i);
-  const double cy = centre_y(j);
-  const double dx = p.x() - cx;
-  const double dy = p.y() - cy;
+  const double cx = centre_xs_[static_cast<std::size_t>(i)];
+  const double cy = centre_ys_[static_cast<std::size_t>(j)];
+  const double dx = px - cx;
+  const double dy = py - cy;
   const double r = std::sqrt(dx * dx + dy * dy);
   double best2 = max_distance2_;
+  // Entries are sorted by their lower bound: those that come within r of the centre c (gap <= 0)
+  // first, the only ones that can cross c→p; then the others, until one cannot beat the best.
   for (; it != end; ++it) {
     const double gap = static_cast<double>(it->min_distance_m) - r;
     const Edge& e = edges_[it->edge_and_side & ~kLeftBit];
@@ -264,19 +275,26 @@ DistanceGrid::Query DistanceGrid::query(const Vec2& p) const {
       const double ob = dx * (e.hi_y - cy) - dy * (e.hi_x - cx);
       if (Side::of_query_line(oa, dx, dy) != Side::of_query_line(ob, dx, dy)) {
         const bool c_left = (it->edge_and_side & kLeftBit) != 0U;
-        if (c_left != Side::of_edge(e, p.x(), p.y())) inside = !inside;
+        if (c_left != Side::of_edge(e, px, py)) inside = !inside;
       }
     }
-    const double ex = e.hi_x - e.lo_x;
-    const double ey = e.hi_y - e.lo_y;
-    const double wx = p.x() - e.lo_x;
-    const double wy = p.y() - e.lo_y;
-    const double t = std::clamp((wx * ex + wy * ey) * e.inv_length2, 0.0, 1.0);
-    const double qx = wx - t * ex;
-    const double qy = wy - t * ey;
+    const double wx = px - e.lo_x;
+    const double wy = py - e.lo_y;
+    const double t = std::clamp((wx * e.dx + wy * e.dy) * e.inv_length2, 0.0, 1.0);
+    const double qx = wx - t * e.dx;
+    const double qy = wy - t * e.dy;
     best2 = std::min(best2, qx * qx + qy * qy);
   }
   return {inside, best2 >= max_distance2_ ? options_.max_distance_m : std::sqrt(best2)};
+}
+
+double DistanceGrid::min_signed_inside_distance(const Vec2* points, int count) const {
+  double best = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < count; ++k) {
+    const Query q = query(points[k]);
+    best = std::min(best, q.inside ? q.distance_m : -q.distance_m);
+  }
+  return best;
 }
 
 }  // namespace swarmdrive::geometry

@@ -277,11 +277,9 @@ Evaluation TrajectoryEvaluator::evaluate(std::span<const Control> controls, Work
 
     // Driving area: every circle inside, cost from the closest one's gap to the edge.
     if (has_area) {
-      double area_gap = std::numeric_limits<double>::infinity();
-      for (int j = 0; j < cc.count; ++j) {
-        area_gap = std::min(
-            area_gap, sc.area.signed_inside_distance(centres[static_cast<std::size_t>(j)]) - r);
-      }
+      // min_j (d_j − r) = (min_j d_j) − r exactly: x ↦ fl(x − r) is monotone, so it maps the
+      // smallest distance to the smallest gap.
+      const double area_gap = sc.area.min_signed_inside_distance(centres.data(), cc.count) - r;
       if (area_gap < opt.area_margin_m) {
         violate(Violation::kDrivingArea, p);
         if (early_exit) {
@@ -313,6 +311,12 @@ Evaluation TrajectoryEvaluator::evaluate(std::span<const Control> controls, Work
     double follow_gap = kFarClearance;
     for (const std::uint32_t o : obs.near(ego_centre)) {
       const auto oi = static_cast<std::size_t>(o);
+      const double d2 = (obs.centre[oi] - ego_centre).squaredNorm();
+      // Beyond the full reach (the bound of `reach` below, squared in the scene with the same
+      // operands): the test below would cull it too; this one costs a single comparison.
+      if (d2 > obs.full_reach2[oi]) {
+        continue;
+      }
       const double ro = obs.radius[oi];
       // In the check mode only what can change a cost or the constraint is needed: the
       // clearance reach, or the leader corridor (|along| + |across| bounds its centre distance).
@@ -321,7 +325,6 @@ Evaluation TrajectoryEvaluator::evaluate(std::span<const Control> controls, Work
           early_exit ? std::min(full_reach,
                                 std::max(clear_reach + ro, along_reach + across_reach + 2.0 * ro))
                      : full_reach;
-      const double d2 = (obs.centre[oi] - ego_centre).squaredNorm();
       if (d2 > reach * reach) {
         continue;
       }
@@ -336,9 +339,16 @@ Evaluation TrajectoryEvaluator::evaluate(std::span<const Control> controls, Work
       if (early_exit && d2 > squared(clear_reach + ro)) {
         continue;
       }
+      // Only the smallest gap matters: skip the obstacle when even the most favourable circle
+      // cannot beat the best. Bounding-circle bound first (one square root): every ego circle
+      // centre is within cover_reach − r of the ego centre and the obstacle within ro of its
+      // centre, so each circle's gap is at least √d2 − ro − cover_reach (the slack covers the
+      // rounding of the obstacle's radius and of these few operations).
+      if (std::sqrt(d2) - ro - cover_reach - kCullSlackM >= step_gap) {
+        continue;
+      }
       if (obs.half[oi].x() >= 0.0) {
-        // Rectangle: only the smallest gap matters, so skip it when even the most favourable
-        // circle (distance from the ego centre minus the cover's reach) cannot beat the best.
+        // Rectangle: the same with the exact distance from the ego centre to the box.
         const double lower =
             box_signed_distance(obs.centre[oi], obs.axis[oi], obs.half[oi], ego_centre) -
             cover_reach;

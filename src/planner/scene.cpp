@@ -167,6 +167,8 @@ ReferencePath make_reference_path(const std::vector<Vec2>& points) {
     ref.s[i] = ref.s[i - 1] + d.norm();
     ref.yaw.push_back(std::atan2(d.y(), d.x()));
     ref.direction.push_back(d / d.norm());
+    const double len2 = d.squaredNorm();
+    ref.segments.push_back({ref.points[i - 1], d, len2, std::sqrt(len2)});
   }
   return ref;
 }
@@ -246,10 +248,16 @@ Scene build_scene(const world::Snapshot& snapshot, const Options& options,
       add_polygon(scene.steps[k], at_step[k], static_cast<int>(o));
     }
   }
-  scene.cull_radius_m = std::hypot(0.5 * scene.shape.length_m, 0.5 * scene.shape.width_m) +
-                        scene.interaction_range_m + options.safety_margin_m;
+  // The ego's bounding radius, with the evaluator's expression (full_reach2 must match it).
+  const double ego_radius = std::hypot(0.5 * scene.shape.length_m, 0.5 * scene.shape.width_m);
+  scene.cull_radius_m = ego_radius + scene.interaction_range_m + options.safety_margin_m;
   for (StepObstacles& step : scene.steps) {
     step.begin.push_back(static_cast<std::uint32_t>(step.vertices.size()));
+    step.full_reach2.resize(step.radius.size());
+    for (std::size_t o = 0; o < step.radius.size(); ++o) {
+      const double full_reach = ego_radius + step.radius[o] + scene.interaction_range_m;
+      step.full_reach2[o] = full_reach * full_reach;
+    }
     build_grid(step, origin, reach, scene.cull_radius_m);
   }
   return scene;

@@ -203,6 +203,42 @@ TEST(GeometryDistanceGrid, MatchesBruteForceOnRandomPolygonsWithHolesAndObstacle
   EXPECT_GT(compared, 100000);
 }
 
+TEST(GeometryDistanceGrid, MinOverPointsEqualsTheMinOfSingleQueriesBitForBit) {
+  // The evaluator's one call per pose for the ego's circles: three points 1.5 m apart along a
+  // random heading, near edges, in the hole, outside the grid.
+  std::mt19937 rng(7);
+  const Vec2 c(test::uniform(rng, -100.0, 100.0), test::uniform(rng, -100.0, 100.0));
+  Rings rings;
+  rings.push_back(test::random_star(rng, c, 60, 20.0, 40.0));
+  rings.push_back(test::random_star(rng, c, 12, 4.0, 8.0));  // hole
+  DistanceGrid::Options o;
+  o.cell_size_m = 2.0;
+  o.max_distance_m = 3.0;
+  o.margin_m = 4.0;
+  const DistanceGrid grid(rings, o);
+  int inside = 0;
+  int outside = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const Vec2 at = c + Vec2(test::uniform(rng, -50.0, 50.0), test::uniform(rng, -50.0, 50.0));
+    const double yaw = test::uniform(rng, -3.2, 3.2);
+    const Vec2 h(std::cos(yaw), std::sin(yaw));
+    const std::array<Vec2, 3> q{at - 1.5 * h, at, at + 1.5 * h};
+    const int count = 1 + k % 3;
+    double want = std::numeric_limits<double>::infinity();
+    for (int j = 0; j < count; ++j) {
+      want = std::min(want, grid.signed_inside_distance(q[static_cast<std::size_t>(j)]));
+    }
+    const double got = grid.min_signed_inside_distance(q.data(), count);
+    ASSERT_EQ(std::signbit(got), std::signbit(want)) << "k " << k;
+    ASSERT_EQ(got, want) << "k " << k;
+    inside += want > 0.0 ? 1 : 0;
+    outside += want < 0.0 ? 1 : 0;
+  }
+  EXPECT_GT(inside, 2000);
+  EXPECT_GT(outside, 2000);
+  EXPECT_EQ(grid.min_signed_inside_distance(nullptr, 0), std::numeric_limits<double>::infinity());
+}
+
 TEST(GeometryDistanceGrid, HoleIsOutsideAndDistancesAreClamped) {
   const Polygon outer{{{0, 0}, {20, 0}, {20, 20}, {0, 20}}};
   const Polygon hole{{{8, 8}, {12, 8}, {12, 12}, {8, 12}}};

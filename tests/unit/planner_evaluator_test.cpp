@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <random>
+#include <string>
 
 #include "planner_test_scenes.hpp"
 #include "swarmdrive/planner/evaluator.hpp"
@@ -219,6 +220,58 @@ TEST(Evaluator, RectangleFastPathMatchesGeneralPolygon) {
     EXPECT_NEAR(e1.min_clearance_m, e2.min_clearance_m, 1e-9);
     EXPECT_NEAR(cost(e1, CostTerm::kObstacle), cost(e2, CostTerm::kObstacle), 1e-9);
   }
+}
+
+TEST(Evaluator, CheckModeCullingIsExactAmongManyObstacles) {
+  // Crowded road (rectangles and general polygons on both sides and in the lane, so every pose
+  // has many candidates and the culling bounds decide often): the check mode's verdict, costs
+  // and total equal the full evaluation's bit for bit.
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> x(0.0, 160.0);
+  std::uniform_real_distribution<double> y(-7.0, 7.0);
+  std::uniform_real_distribution<double> yaw(-0.5, 0.5);
+  std::uniform_real_distribution<double> speed(4.0, 13.0);
+  std::uniform_real_distribution<double> curvature(-0.01, 0.01);
+  int valid = 0;
+  int collided = 0;
+  int with_obstacle_cost = 0;
+  for (int scene_k = 0; scene_k < 16; ++scene_k) {
+    world::Snapshot s = straight_road(-20, 400, -8, 8, 8, 8);
+    for (int o = 0; o < 40; ++o) {
+      world::Obstacle car = parked_car("car" + std::to_string(o), x(rng), y(rng), yaw(rng));
+      if (o % 5 == 0) {  // a general polygon: an extra vertex on one edge
+        const Vec2 a = car.shape.vertices[0];
+        const Vec2 b = car.shape.vertices[1];
+        car.shape.vertices.insert(car.shape.vertices.begin() + 1, 0.5 * (a + b));
+      }
+      if (std::abs(car.predicted.front().y) < 2.5 && car.predicted.front().x < 12.0) {
+        continue;  // not on top of the ego
+      }
+      s.obstacles.push_back(car);
+    }
+    const double v0 = speed(rng);  // constant speed from the start: internally valid
+    Fixture f(s, v0);
+    for (int k = 0; k < 60; ++k) {
+      const auto c = constant(v0, curvature(rng));
+      const auto early = f.eval(c, true);
+      const auto full = f.eval(c, false);
+      ASSERT_EQ(early.violation, full.violation) << "scene " << scene_k << " k " << k;
+      ASSERT_EQ(early.violation_step, full.violation_step);
+      collided += full.violation == Violation::kCollision ? 1 : 0;
+      if (full.violation != Violation::kNone) {
+        continue;
+      }
+      ++valid;
+      with_obstacle_cost += cost(full, CostTerm::kObstacle) > 0.0 ? 1 : 0;
+      for (std::size_t t = 0; t < planner::kNumCostTerms; ++t) {
+        ASSERT_EQ(early.costs[t], full.costs[t]) << "term " << t;
+      }
+      ASSERT_EQ(early.total, full.total);
+    }
+  }
+  EXPECT_GT(valid, 40);
+  EXPECT_GT(collided, 20);
+  EXPECT_GT(with_obstacle_cost, 40);
 }
 
 }  // namespace

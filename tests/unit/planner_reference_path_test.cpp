@@ -2,8 +2,10 @@
 // for points that move along the path, as the planner's poses do.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <utility>
 
 #include "swarmdrive/planner/scene.hpp"
 
@@ -45,6 +47,93 @@ TEST(ReferencePath, HintedSearchMatchesFullSearchAlongThePath) {
       s += advance(rng);
     }
   }
+}
+
+/// The projection as it was before the per-segment operands were precomputed and the redundant
+/// backward walk dropped: Eigen expressions on the points, walk forward then backward.
+ReferencePath::Projection project_reference(const ReferencePath& ref, const Vec2& p, int hint,
+                                            int window = 4) {
+  const int segments = static_cast<int>(ref.points.size()) - 1;
+  auto foot = [&](int i) {
+    const Vec2& a = ref.points[static_cast<std::size_t>(i)];
+    const Vec2 ab = ref.points[static_cast<std::size_t>(i) + 1] - a;
+    const double len2 = ab.squaredNorm();
+    double t = len2 > 0.0 ? (p - a).dot(ab) / len2 : 0.0;
+    if (i > 0) t = std::max(t, 0.0);
+    if (i < segments - 1) t = std::min(t, 1.0);
+    return std::pair<double, double>{t, (p - (a + t * ab)).squaredNorm()};
+  };
+  const int lo = hint >= 0 ? std::max(0, hint - window) : 0;
+  const int hi = hint >= 0 ? std::min(segments - 1, hint + window) : segments - 1;
+  int best_i = lo;
+  auto best = foot(lo);
+  if (hint >= 0) {
+    best_i = std::clamp(hint, lo, hi);
+    best = foot(best_i);
+    for (int dir : {1, -1}) {
+      for (int i = best_i + dir; i >= lo && i <= hi; i += dir) {
+        const auto f = foot(i);
+        if (f.second >= best.second) break;
+        best_i = i;
+        best = f;
+      }
+    }
+  } else {
+    for (int i = lo + 1; i <= hi; ++i) {
+      const auto f = foot(i);
+      if (f.second < best.second) {
+        best_i = i;
+        best = f;
+      }
+    }
+  }
+  const auto k = static_cast<std::size_t>(best_i);
+  const Vec2& a = ref.points[k];
+  const Vec2 ab = ref.points[k + 1] - a;
+  ReferencePath::Projection out;
+  out.segment = best_i;
+  out.s_m = ref.s[k] + best.first * std::sqrt(ab.squaredNorm());
+  out.yaw_rad = ref.yaw[k];
+  const double d = std::sqrt(best.second);
+  out.d_m = geometry::cross(ab, p - a) >= 0.0 ? d : -d;
+  return out;
+}
+
+TEST(ReferencePath, ProjectionEqualsTheReferenceAlgorithmBitForBit) {
+  // Random points near the path (with hints that are right, behind, ahead or far off, so the
+  // walk moves forward, backward or not at all) and far from it (global search).
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> lateral(-6.0, 6.0);
+  std::uniform_int_distribution<int> hint_shift(-6, 6);
+  int moved_back = 0;
+  int moved_ahead = 0;
+  for (int trial = 0; trial < 10; ++trial) {
+    const ReferencePath ref = make_path(rng);
+    ASSERT_EQ(ref.segments.size(), ref.points.size() - 1);
+    const int segments = static_cast<int>(ref.segments.size());
+    std::uniform_int_distribution<int> segment(0, segments - 1);
+    for (int k = 0; k < 400; ++k) {
+      const int at = segment(rng);
+      const Vec2 a = ref.points[static_cast<std::size_t>(at)];
+      const Vec2 p = a +
+                     lateral(rng) * Vec2(-ref.direction[static_cast<std::size_t>(at)].y(),
+                                         ref.direction[static_cast<std::size_t>(at)].x()) +
+                     Vec2(lateral(rng), lateral(rng));
+      const int hint = k % 7 == 0 ? -1 : std::clamp(at + hint_shift(rng), 0, segments - 1);
+      const auto got = ref.project(p, hint);
+      const auto want = project_reference(ref, p, hint);
+      ASSERT_EQ(got.segment, want.segment) << "trial " << trial << " k " << k;
+      ASSERT_EQ(got.s_m, want.s_m);
+      ASSERT_EQ(got.d_m, want.d_m);
+      ASSERT_EQ(got.yaw_rad, want.yaw_rad);
+      if (hint >= 0) {
+        moved_back += got.segment < hint ? 1 : 0;
+        moved_ahead += got.segment > hint ? 1 : 0;
+      }
+    }
+  }
+  EXPECT_GT(moved_back, 100) << "the backward walk is exercised";
+  EXPECT_GT(moved_ahead, 100) << "the forward walk is exercised";
 }
 
 TEST(ReferencePath, SignedOffsetAndExtensionBeyondTheEnds) {

@@ -37,6 +37,10 @@ class DistanceGrid {
     return q.inside ? q.distance_m : -q.distance_m;
   }
 
+  /// min over points[0, count) of signed_inside_distance(points[k]), bit for bit (one call for
+  /// all the ego's circles: the per-query set-up is shared). +infinity for count = 0.
+  double min_signed_inside_distance(const Vec2* points, int count) const;
+
   bool empty() const { return cells_x_ == 0; }
 
  private:
@@ -44,6 +48,7 @@ class DistanceGrid {
   /// is evaluated with the same operands by the scanline and by query().
   struct Edge {
     double lo_x, lo_y, hi_x, hi_y;  ///< m
+    double dx, dy;                  ///< hi − lo (m), the per-query differences computed once
     double inv_length2;             ///< 1 / |hi - lo|², 1/m²
   };
   /// One edge near a cell, sorted per cell by min_distance_m so a query can stop early.
@@ -66,6 +71,10 @@ class DistanceGrid {
   double max_distance2_ = 0.0;  ///< m²
   int cells_x_ = 0;
   int cells_y_ = 0;
+  double cells_x_d_ = 0.0;  ///< cells_x_ and cells_y_ as doubles, for query()'s range test
+  double cells_y_d_ = 0.0;
+  std::vector<double> centre_xs_;  ///< centre_x(i) per column, centre_y(j) per row (m)
+  std::vector<double> centre_ys_;
   std::vector<Edge> edges_;
   std::vector<std::uint32_t> cell_start_;    ///< CSR offsets into cell_entries_, size cells + 1
   std::vector<Entry> cell_entries_;          ///< edges within reach of each cell

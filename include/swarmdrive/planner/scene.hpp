@@ -24,6 +24,10 @@ struct StepObstacles {
   std::vector<Vec2> centre;          ///< bounding-circle centre per polygon
   std::vector<double> radius;        ///< bounding-circle radius per polygon (m)
   std::vector<int> obstacle;         ///< index into Snapshot::obstacles
+  /// (ego bounding radius + radius + Scene::interaction_range_m)² per polygon (m²): the square of
+  /// the evaluator's full reach, with its operands in its order, so a centre distance² above it
+  /// is culled by one comparison with the same result as the evaluator's own reach test.
+  std::vector<double> full_reach2;
   /// Rectangles (the usual vehicle footprint) get an exact closed-form distance: unit axis
   /// (cos, sin) of their length direction and half extents (m); half.x() < 0 marks a general
   /// polygon that uses the vertex loop.
@@ -58,6 +62,15 @@ struct ReferencePath {
   std::vector<double> s;        ///< cumulative arc length at each point
   std::vector<double> yaw;      ///< direction of segment i (size points − 1)
   std::vector<Vec2> direction;  ///< unit vector (cos yaw[i], sin yaw[i]) of segment i
+  /// Segment i's operands of a projection, computed once by make_reference_path with the very
+  /// expressions project() used to evaluate per call (so results are unchanged bit for bit).
+  struct Segment {
+    Vec2 a;          ///< start point points[i] (m)
+    Vec2 delta;      ///< points[i + 1] − points[i] (m)
+    double length2;  ///< |delta|² (m²)
+    double length;   ///< |delta| (m)
+  };
+  std::vector<Segment> segments;  ///< size points − 1
   struct Projection {
     double s_m = 0.0;      ///< arc length of the foot point
     double d_m = 0.0;      ///< signed lateral offset, + = left of the line
