@@ -11,9 +11,10 @@ namespace {
 /// (SUMO's car following does), and its constant-speed prediction would drive it through an ego
 /// that brakes, so it must not constrain the ego. Behind = its front is behind the ego's rear
 /// bumper; in the path = its centre within the ego's half width + 1 m laterally; same way =
-/// heading within 45°. Vehicles behind in a neighbouring lane still count.
+/// heading within 45°. Vehicles behind in a neighbouring lane still count, and so do road users
+/// that do not react to the ego (Obstacle::reacts_to_ego: they cannot see it).
 bool is_follower(const world::EgoState& ego, const world::Obstacle& o) {
-  if (o.is_static || o.predicted.empty()) {
+  if (o.is_static || o.predicted.empty() || !o.reacts_to_ego) {
     return false;
   }
   const geometry::Pose2 rel = geometry::between(ego.pose, o.predicted.front());

@@ -276,3 +276,41 @@ TEST(Evaluator, CheckModeCullingIsExactAmongManyObstacles) {
 
 }  // namespace
 }  // namespace swarmdrive::test
+
+namespace swarmdrive::test {
+namespace {
+
+/// A car 10 m behind the ego in its lane, 2 m/s faster: its constant-speed prediction runs into
+/// an ego holding 10 m/s after about 3.4 s.
+world::Obstacle faster_car_behind(bool reacts_to_ego) {
+  world::Obstacle o;
+  o.id = "behind";
+  o.shape = geometry::oriented_box({0.0, 0.0, 0.0}, 4.5, 1.8);
+  o.speed_mps = 12.0;
+  o.prediction_dt_s = 0.3;
+  for (int k = 0; k <= 25; ++k) o.predicted.push_back({-10.0 + 12.0 * 0.3 * k, 0.0, 0.0});
+  o.reacts_to_ego = reacts_to_ego;
+  return o;
+}
+
+TEST(EvaluatorFollowers, OnlyRoadUsersThatReactToTheEgoAreLeftOut) {
+  for (const bool reacts : {true, false}) {
+    world::Snapshot s = straight_road(-60.0, 200.0, -1.75, 1.75, 10.0, 10.0);
+    s.obstacles.push_back(faster_car_behind(reacts));
+    Fixture f(s);
+    const planner::Evaluation ev = f.eval(constant(10.0), false);
+    if (reacts) {
+      // A follower keeps its distance itself: left out, the trajectory is valid.
+      ASSERT_EQ(f.scene.followers, std::vector<int>{0});
+      EXPECT_EQ(ev.violation, Violation::kNone);
+    } else {
+      // It cannot see the ego (e.g. SUMO has the ego on another lane): it counts.
+      EXPECT_TRUE(f.scene.followers.empty());
+      EXPECT_EQ(ev.violation, Violation::kCollision);
+      EXPECT_GT(ev.violation_step, 8);  // not before ~3.4 s (pose 11)
+    }
+  }
+}
+
+}  // namespace
+}  // namespace swarmdrive::test

@@ -145,9 +145,9 @@ std::vector<Vec2> obstacle_at(const world::Obstacle& o, double t) {
 
 /// The follower rule of docs/cost_terms.md (planner.ignore_followers): a moving road user behind
 /// the ego's rear bumper, in its path (centre within half the ego width + 1 m) and heading its
-/// way (within 45°) does not constrain the ego.
+/// way (within 45°) does not constrain the ego — unless it does not react to the ego.
 bool is_follower(const world::EgoState& ego, const world::Obstacle& o) {
-  if (o.is_static) return false;
+  if (o.is_static || !o.reacts_to_ego) return false;
   const Pose2& p = o.predicted.front();
   const double c = std::cos(ego.pose.yaw_rad);
   const double s = std::sin(ego.pose.yaw_rad);
@@ -533,6 +533,7 @@ world::Snapshot random_snapshot(std::mt19937& rng, Road& road) {
       const bool oncoming = type == 2;
       const double v = uni(rng, 0.0, 15.0) * (oncoming ? -1.0 : 1.0);
       o.speed_mps = std::abs(v);
+      o.reacts_to_ego = uni_int(rng, 0, 3) != 0;
       o.prediction_dt_s = uni_int(rng, 0, 1) ? 0.3 : uni(rng, 0.1, 0.5);
       const int poses = uni_int(rng, 1, 30);
       const double lane_d = uni_int(rng, 0, road.lanes - 1) * road.lane_w;
