@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <numeric>
 
 #include "swarmdrive/common/error.hpp"
@@ -51,8 +52,8 @@ void check_start(const world::Snapshot& snapshot, const Scene& scene,
                  std::vector<std::string>& warnings) {
   const geometry::Polygon ego = geometry::footprint_polygon(scene.shape, snapshot.ego.pose);
   const StepObstacles& now = scene.steps.front();
+  geometry::Polygon poly;  // reused: one allocation, not one per obstacle
   for (int o = 0; o < now.size(); ++o) {
-    geometry::Polygon poly;
     poly.vertices.assign(now.vertices.begin() + now.begin[static_cast<std::size_t>(o)],
                          now.vertices.begin() + now.begin[static_cast<std::size_t>(o) + 1]);
     if (geometry::intersects(ego, poly)) {
@@ -93,7 +94,33 @@ struct Planner::Impl {
   std::vector<Control> previous_history;
   std::vector<std::vector<Control>> previous_swarm;  ///< final positions as full controls
 
-  explicit Impl(const Options& o) : options(o), pool(o.threads) {}
+  /// Storage reused from cycle to cycle, so that a steady state of plan() allocates only what the
+  /// Plan, the Scene and the engine own. Sizes: n = options.controls(), d = dimension (varies
+  /// with the frozen count), N = options.particles, W = pool.size().
+  struct Buffers {
+    std::vector<Control> shifted;                       ///< n, previous controls advanced
+    std::vector<Control> controls;                      ///< n, scratch of the calling thread
+    std::vector<Control> best;                          ///< n, the chosen controls
+    std::vector<std::vector<Control>> worker_controls;  ///< W × n, scratch per pool worker
+    std::vector<std::vector<double>> worker_decision;   ///< W × d, scratch per pool worker
+    Eigen::MatrixXd positions;                          ///< d × N, the initial swarm
+    std::vector<std::uint8_t> survived;                 ///< per previous particle: still valid
+    std::vector<std::size_t> survivors;                 ///< indices of the survivors
+    std::vector<Rng> sample_rngs;                       ///< N, one stream per slot
+    std::vector<std::uint8_t> valid;                    ///< N, slot is valid
+    Workspace final_ws;                                 ///< the full evaluation of the best
+    Buffers(int n, int workers)
+        : shifted(static_cast<std::size_t>(n)),
+          controls(static_cast<std::size_t>(n)),
+          best(static_cast<std::size_t>(n)),
+          worker_controls(static_cast<std::size_t>(workers),
+                          std::vector<Control>(static_cast<std::size_t>(n))),
+          worker_decision(static_cast<std::size_t>(workers)),
+          final_ws(n) {}
+  };
+  Buffers buf;
+
+  explicit Impl(const Options& o) : options(o), pool(o.threads), buf(o.controls(), pool.size()) {}
 
   Plan plan(const world::Snapshot& snapshot, bool keep_swarms);
 };
@@ -108,7 +135,7 @@ struct Continuation {
   double start_time_s = 0.0;  ///< time of the new pose 0
   Pose2 start;
   trajectory::Prefix prefix;
-  std::vector<Control> shifted;  ///< previous controls advanced by `steps` (last one repeated)
+  std::span<Control> shifted;  ///< previous controls advanced by `steps` (last one repeated)
   int frozen = 0;
 };
 
@@ -134,7 +161,8 @@ Plan Planner::Impl::plan(const world::Snapshot& snapshot, bool keep_swarms) {
   // --- Continuity: stay on the previous plan's time grid, keep its controls up to the frozen
   // horizon unchanged (exactly: the same controls, not a resampling), start from its pose.
   Continuation cont;
-  cont.shifted.resize(static_cast<std::size_t>(n));
+  cont.shifted = buf.shifted;
+  std::fill(cont.shifted.begin(), cont.shifted.end(), Control{});
   cont.start_time_s = snapshot.time_s;
   cont.start = snapshot.ego.pose;
   cont.prefix = make_prefix(snapshot.ego, dt);
@@ -181,29 +209,40 @@ Plan Planner::Impl::plan(const world::Snapshot& snapshot, bool keep_swarms) {
   const int particles = opt.particles;
 
   // --- Initial swarm: previous best, surviving previous particles, then heuristic samples.
-  Eigen::MatrixXd positions(d, particles);
-  std::vector<std::uint8_t> from_memory(static_cast<std::size_t>(particles), 0);
+  Eigen::MatrixXd& positions = buf.positions;
+  positions.resize(d, particles);
   int filled = 0;
-  std::vector<Control> controls(static_cast<std::size_t>(n));
-  auto put = [&](std::span<const Control> c, bool memory) {
+  std::vector<Control>& controls = buf.controls;
+  auto put = [&](std::span<const Control> c) {
     problem.to_decision(
         c, std::span<double>(positions.col(filled).data(), static_cast<std::size_t>(d)));
-    from_memory[static_cast<std::size_t>(filled)] = memory ? 1 : 0;
     ++filled;
   };
+  for (std::vector<double>& x : buf.worker_decision) {
+    x.resize(static_cast<std::size_t>(d));
+  }
   Rng rng = make_stream(cycle_seed, 1'000'003ULL);
   if (warm) {
     plan.warm_started = true;
-    put(cont.shifted, true);
-    std::vector<std::size_t> survivors;
-    for (std::size_t k = 0; k < previous_swarm.size(); ++k) {
-      advance(previous_swarm[k], cont.steps, controls);
+    put(cont.shifted);
+    // Which previous particles are still valid, advanced to the new time grid (in parallel: a
+    // whole swarm's worth of evaluations; each only reads its own particle).
+    buf.survived.assign(previous_swarm.size(), 0);
+    const auto check_previous = [&](std::size_t k, int worker) {
+      std::vector<Control>& c = buf.worker_controls[static_cast<std::size_t>(worker)];
+      std::vector<double>& x = buf.worker_decision[static_cast<std::size_t>(worker)];
+      advance(previous_swarm[k], cont.steps, c);
       // Only the free part is taken over; the frozen part is the same for every particle.
-      std::copy(frozen.begin(), frozen.end(), controls.begin());
-      Eigen::VectorXd x(d);
-      problem.to_decision(controls, std::span<double>(x.data(), static_cast<std::size_t>(d)));
+      std::copy(frozen.begin(), frozen.end(), c.begin());
+      problem.to_decision(c, x);
       double f = 0.0;
-      if (problem.evaluate(std::span<const double>(x.data(), static_cast<std::size_t>(d)), 0, &f)) {
+      buf.survived[k] = problem.evaluate(x, worker, &f) ? 1 : 0;
+    };
+    pool.parallel_for(previous_swarm.size(), std::cref(check_previous));
+    std::vector<std::size_t>& survivors = buf.survivors;
+    survivors.clear();
+    for (std::size_t k = 0; k < previous_swarm.size(); ++k) {
+      if (buf.survived[k] != 0) {
         survivors.push_back(k);
       }
     }
@@ -218,18 +257,17 @@ Plan Planner::Impl::plan(const world::Snapshot& snapshot, bool keep_swarms) {
     for (const std::size_t k : survivors) {
       advance(previous_swarm[k], cont.steps, controls);
       std::copy(frozen.begin(), frozen.end(), controls.begin());
-      put(controls, true);
+      put(controls);
     }
   }
   const int memory_count = filled;
-  std::vector<Rng> sample_rngs;
-  sample_rngs.reserve(static_cast<std::size_t>(particles));
+  std::vector<Rng>& sample_rngs = buf.sample_rngs;
+  sample_rngs.clear();
   for (int k = 0; k < particles; ++k) {
     sample_rngs.push_back(make_stream(cycle_seed, static_cast<std::uint64_t>(k)));
   }
-  std::vector<std::vector<Control>> sample_buf(static_cast<std::size_t>(pool.size()),
-                                               std::vector<Control>(static_cast<std::size_t>(n)));
-  std::vector<std::uint8_t> valid(static_cast<std::size_t>(particles), 0);
+  std::vector<std::uint8_t>& valid = buf.valid;
+  valid.assign(static_cast<std::size_t>(particles), 0);
   // Slot k (>= memory_count) gets a fresh sample from its own stream; slot memory_count is the
   // nominal sample on a cold start's first round.
   auto sample_slot = [&](std::size_t k, int worker, bool first_round) {
@@ -237,10 +275,10 @@ Plan Planner::Impl::plan(const world::Snapshot& snapshot, bool keep_swarms) {
     const SampleSpec spec = (first_round && static_cast<int>(k) == memory_count && !warm)
                                 ? sampler.nominal()
                                 : sampler.draw(r);
-    std::vector<Control>& buf = sample_buf[static_cast<std::size_t>(worker)];
-    sampler.generate(spec, r, buf);
-    problem.to_decision(buf, std::span<double>(positions.col(static_cast<Eigen::Index>(k)).data(),
-                                               static_cast<std::size_t>(d)));
+    std::vector<Control>& c = buf.worker_controls[static_cast<std::size_t>(worker)];
+    sampler.generate(spec, r, c);
+    problem.to_decision(c, std::span<double>(positions.col(static_cast<Eigen::Index>(k)).data(),
+                                             static_cast<std::size_t>(d)));
   };
   auto check_slot = [&](std::size_t k, int worker) {
     double f = 0.0;
@@ -251,12 +289,15 @@ Plan Planner::Impl::plan(const world::Snapshot& snapshot, bool keep_swarms) {
             ? 1
             : 0;
   };
-  pool.parallel_for(static_cast<std::size_t>(particles), [&](std::size_t k, int worker) {
+  // The jobs are passed by reference (std::cref): a std::function holding a lambda with this
+  // many captures would allocate on every call.
+  const auto first_round = [&](std::size_t k, int worker) {
     if (static_cast<int>(k) >= memory_count) {
       sample_slot(k, worker, true);
     }
     check_slot(k, worker);
-  });
+  };
+  pool.parallel_for(static_cast<std::size_t>(particles), std::cref(first_round));
   int rounds = 1;
   auto count_valid = [&] { return static_cast<int>(std::count(valid.begin(), valid.end(), 1)); };
   const bool has_budget = opt.pso.time_budget_ms > 0.0;
@@ -266,12 +307,13 @@ Plan Planner::Impl::plan(const world::Snapshot& snapshot, bool keep_swarms) {
       plan.budget_exceeded = true;  // anytime: optimise what was sampled so far
       break;
     }
-    pool.parallel_for(static_cast<std::size_t>(particles), [&](std::size_t k, int worker) {
+    const auto resample = [&](std::size_t k, int worker) {
       if (static_cast<int>(k) >= memory_count && valid[k] == 0) {
         sample_slot(k, worker, false);
         check_slot(k, worker);
       }
-    });
+    };
+    pool.parallel_for(static_cast<std::size_t>(particles), std::cref(resample));
     ++rounds;
   }
   plan.sampling_rounds = rounds;
@@ -294,8 +336,8 @@ Plan Planner::Impl::plan(const world::Snapshot& snapshot, bool keep_swarms) {
   plan.termination = result.termination;
   plan.budget_exceeded = plan.budget_exceeded || result.termination == Termination::kTimeBudget;
 
-  Workspace ws(n);
-  std::vector<Control> best(static_cast<std::size_t>(n));
+  Workspace& ws = buf.final_ws;
+  std::vector<Control>& best = buf.best;
   if (result.found) {
     plan.status = PlanStatus::kOptimised;
     problem.to_controls(
@@ -325,8 +367,10 @@ Plan Planner::Impl::plan(const world::Snapshot& snapshot, bool keep_swarms) {
 
   // --- Remember this cycle for the next one.
   const Swarm& swarm = engine.swarm();
-  previous_swarm.assign(static_cast<std::size_t>(particles),
-                        std::vector<Control>(static_cast<std::size_t>(n)));
+  previous_swarm.resize(static_cast<std::size_t>(particles));  // no allocation once sized
+  for (std::vector<Control>& c : previous_swarm) {
+    c.resize(static_cast<std::size_t>(n));
+  }
   for (int k = 0; k < particles; ++k) {
     problem.to_controls(
         std::span<const double>(swarm.position.col(k).data(), static_cast<std::size_t>(d)),

@@ -35,6 +35,11 @@ std::string check_fraction(const char* field, double v, bool zero_ok) {
 
 }  // namespace
 
+/// The per-particle steps are private and used only in this file: always inlined, so iterate()
+/// pays no call and no re-derivation of the loop invariants per particle (~60 instructions per
+/// particle and iteration otherwise).
+#define SWARMDRIVE_PARTICLE_STEP [[gnu::always_inline]] inline
+
 std::string PsoOptions::validate() const {
   const std::string checks[] = {
       check_nonnegative("w_v", w_v),
@@ -107,7 +112,9 @@ SwarmEngine::SwarmEngine(const Problem& problem, const PsoOptions& options, Thre
   range_norm_ = (upper_ - lower_).norm();
   centroid_.resize(dim_);
   best_history_.assign(static_cast<std::size_t>(options_.stagnation_iterations) + 1, kInf);
+  global_best_copy_.resize(dim_);
   evaluate_job_ = [this](std::size_t i, int worker) { evaluate_particle(i, worker); };
+  iterate_job_ = [this](std::size_t i, int worker) { iterate_particle(i, worker); };
 }
 
 void SwarmEngine::initialise(const Eigen::MatrixXd& positions) {
@@ -133,7 +140,7 @@ void SwarmEngine::initialise(const Eigen::MatrixXd& positions) {
   rngs_.reserve(static_cast<std::size_t>(n));
   const double f = options_.initial_velocity_fraction;
   for (int i = 0; i < n; ++i) {
-    Rng& rng = rngs_.emplace_back(make_stream(options_.seed, static_cast<std::uint64_t>(i)));
+    Rng& rng = rngs_.emplace_back(make_stream(options_.seed, static_cast<std::uint64_t>(i))).rng;
     for (int k = 0; k < dim_; ++k) {
       const double a = f * (upper_[k] - lower_[k]);
       swarm_.velocity(k, i) = f > 0.0 ? uniform(rng, -a, a) : 0.0;
@@ -148,59 +155,71 @@ void SwarmEngine::initialise(const Eigen::MatrixXd& positions) {
   initialised_ = true;
 }
 
-void SwarmEngine::update_velocities() {
-  const int g = swarm_.global_best;
+SWARMDRIVE_PARTICLE_STEP void SwarmEngine::update_velocity(Eigen::Index i, const double* xg,
+                                                           double wg) {
   const double wv = options_.w_v;
-  const double wg = g >= 0 ? options_.w_g : 0.0;
   const double* vm = vmax_.data();
-  for (Eigen::Index i = 0; i < swarm_.position.cols(); ++i) {
-    Rng& rng = rngs_[static_cast<std::size_t>(i)];
-    const double wp = swarm_.best_fitness[i] < kInf ? options_.w_p : 0.0;
-    const double* x = swarm_.position.col(i).data();
-    const double* xp = swarm_.best_position.col(i).data();
-    const double* xg = swarm_.best_position.col(g >= 0 ? g : i).data();
-    double* v = swarm_.velocity.col(i).data();
-    if (options_.per_particle_draws) {
-      double u1 = 0.0;
-      double u2 = 0.0;
-      uniform01_pair(rng, &u1, &u2);  // one draw per particle and iteration
-      const double cp = wp * u1;
-      const double cg = wg * u2;
-      for (int k = 0; k < dim_; ++k) {
-        const double nv = wv * v[k] + cp * (xp[k] - x[k]) + cg * (xg[k] - x[k]);
-        const double low = nv < -vm[k] ? -vm[k] : nv;
-        v[k] = low > vm[k] ? vm[k] : low;
-      }
-      continue;
-    }
-    for (int k = 0; k < dim_; ++k) {  // one fused scalar pass: the draws dominate the cost
-      double u1 = 0.0;
-      double u2 = 0.0;
-      uniform01_pair(rng, &u1, &u2);  // one 64-bit draw per dimension, always
-      const double nv = wv * v[k] + wp * u1 * (xp[k] - x[k]) + wg * u2 * (xg[k] - x[k]);
-      const double low = nv < -vm[k] ? -vm[k] : nv;  // branch-free clamp
+  Rng& rng = rngs_[static_cast<std::size_t>(i)].rng;
+  const double wp = swarm_.best_fitness[i] < kInf ? options_.w_p : 0.0;
+  const double* x = swarm_.position.col(i).data();
+  const double* xp = swarm_.best_position.col(i).data();
+  if (xg == nullptr) {
+    xg = xp;  // no x_g (wg = 0): any finite vector gives a zero social term
+  }
+  double* v = swarm_.velocity.col(i).data();
+  if (options_.per_particle_draws) {
+    double u1 = 0.0;
+    double u2 = 0.0;
+    uniform01_pair(rng, &u1, &u2);  // one draw per particle and iteration
+    const double cp = wp * u1;
+    const double cg = wg * u2;
+    for (int k = 0; k < dim_; ++k) {
+      const double nv = wv * v[k] + cp * (xp[k] - x[k]) + cg * (xg[k] - x[k]);
+      const double low = nv < -vm[k] ? -vm[k] : nv;
       v[k] = low > vm[k] ? vm[k] : low;
     }
+    return;
+  }
+  for (int k = 0; k < dim_; ++k) {  // one fused scalar pass: the draws dominate the cost
+    double u1 = 0.0;
+    double u2 = 0.0;
+    uniform01_pair(rng, &u1, &u2);  // one 64-bit draw per dimension, always
+    const double nv = wv * v[k] + wp * u1 * (xp[k] - x[k]) + wg * u2 * (xg[k] - x[k]);
+    const double low = nv < -vm[k] ? -vm[k] : nv;  // branch-free clamp
+    v[k] = low > vm[k] ? vm[k] : low;
+  }
+}
+
+void SwarmEngine::update_velocities() {
+  const int g = swarm_.global_best;
+  const double* xg = g >= 0 ? swarm_.best_position.col(g).data() : nullptr;
+  const double wg = g >= 0 ? options_.w_g : 0.0;
+  for (Eigen::Index i = 0; i < swarm_.position.cols(); ++i) {
+    update_velocity(i, xg, wg);
+  }
+}
+
+SWARMDRIVE_PARTICLE_STEP void SwarmEngine::update_position(Eigen::Index i) {
+  const double* lo = lower_.data();
+  const double* hi = upper_.data();
+  double* x = swarm_.position.col(i).data();
+  double* v = swarm_.velocity.col(i).data();
+  for (int k = 0; k < dim_; ++k) {  // branch-free selects: vectorised by the compiler
+    const double moved = x[k] + v[k];
+    const double above = moved < lo[k] ? lo[k] : moved;
+    const double clamped = above > hi[k] ? hi[k] : above;
+    v[k] = clamped == moved ? v[k] : 0.0;  // absorbing wall
+    x[k] = clamped;
   }
 }
 
 void SwarmEngine::update_positions() {
-  const double* lo = lower_.data();
-  const double* hi = upper_.data();
   for (Eigen::Index i = 0; i < swarm_.position.cols(); ++i) {
-    double* x = swarm_.position.col(i).data();
-    double* v = swarm_.velocity.col(i).data();
-    for (int k = 0; k < dim_; ++k) {  // branch-free selects: vectorised by the compiler
-      const double moved = x[k] + v[k];
-      const double above = moved < lo[k] ? lo[k] : moved;
-      const double clamped = above > hi[k] ? hi[k] : above;
-      v[k] = clamped == moved ? v[k] : 0.0;  // absorbing wall
-      x[k] = clamped;
-    }
+    update_position(i);
   }
 }
 
-void SwarmEngine::evaluate_particle(std::size_t i, int worker) {
+SWARMDRIVE_PARTICLE_STEP void SwarmEngine::evaluate_particle(std::size_t i, int worker) {
   const auto col = static_cast<Eigen::Index>(i);
   double f = kInf;
   const bool ok = problem_.evaluate(
@@ -216,18 +235,50 @@ void SwarmEngine::evaluate() {
   evaluations_ += static_cast<int>(swarm_.position.cols());
 }
 
-void SwarmEngine::update_memory() {
+SWARMDRIVE_PARTICLE_STEP void SwarmEngine::update_personal_best(Eigen::Index i) {
+  if (swarm_.valid[static_cast<std::size_t>(i)] && swarm_.fitness[i] < swarm_.best_fitness[i]) {
+    swarm_.best_fitness[i] = swarm_.fitness[i];
+    swarm_.best_position.col(i) = swarm_.position.col(i);
+  }
+}
+
+void SwarmEngine::update_global_best() {
   int best = -1;
   for (Eigen::Index i = 0; i < swarm_.position.cols(); ++i) {
-    if (swarm_.valid[static_cast<std::size_t>(i)] && swarm_.fitness[i] < swarm_.best_fitness[i]) {
-      swarm_.best_fitness[i] = swarm_.fitness[i];
-      swarm_.best_position.col(i) = swarm_.position.col(i);
-    }
     if (swarm_.best_fitness[i] < (best >= 0 ? swarm_.best_fitness[best] : kInf)) {
       best = static_cast<int>(i);  // strict <: ties keep the lowest index
     }
   }
   swarm_.global_best = best;
+}
+
+void SwarmEngine::update_memory() {
+  for (Eigen::Index i = 0; i < swarm_.position.cols(); ++i) {
+    update_personal_best(i);
+  }
+  update_global_best();
+}
+
+void SwarmEngine::iterate_particle(std::size_t i, int worker) {
+  const auto col = static_cast<Eigen::Index>(i);
+  update_velocity(col, iteration_xg_, iteration_wg_);
+  update_position(col);
+  evaluate_particle(i, worker);
+  update_personal_best(col);
+}
+
+void SwarmEngine::iterate() {
+  // x_g is read by every particle's velocity update while its owner may replace its personal
+  // best in the same batch: the batch reads a copy taken before it.
+  const int g = swarm_.global_best;
+  if (g >= 0) {
+    global_best_copy_ = swarm_.best_position.col(g);
+  }
+  iteration_xg_ = g >= 0 ? global_best_copy_.data() : nullptr;
+  iteration_wg_ = g >= 0 ? options_.w_g : 0.0;
+  pool_.parallel_for(static_cast<std::size_t>(swarm_.position.cols()), iterate_job_);
+  evaluations_ += static_cast<int>(swarm_.position.cols());
+  update_global_best();
 }
 
 double SwarmEngine::diversity() const {
@@ -300,10 +351,7 @@ PsoResult SwarmEngine::run() {
   best_history_[0] = global_best_fitness();
   Termination reason = Termination::kMaxIterations;
   while (!check_termination(iteration, start, &reason)) {
-    update_velocities();
-    update_positions();
-    evaluate();
-    update_memory();
+    iterate();
     ++iteration;
     best_history_[static_cast<std::size_t>(iteration) % ring] = global_best_fitness();
   }

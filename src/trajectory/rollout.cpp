@@ -60,6 +60,31 @@ class RolloutCursor {
   Pose2 pose_;
 };
 
+/// Two doubles in one SSE2 register (GCC/Clang vector extension): element-wise + and *.
+using Pair = double __attribute__((vector_size(16)));
+
+/// sincos_small(x) bit for bit, with its sin and cos polynomials evaluated side by side in the two
+/// lanes of one vector: each lane does exactly sincos_small's operations in its order (a − b is
+/// a + (−b) in IEEE arithmetic), so the values are identical (tested) in about half the
+/// instructions. cos has one term more: its first Horner step runs alone.
+inline SinCos sincos_small_paired(double x) {
+  if (!(x <= kSinCosSmallRange && x >= -kSinCosSmallRange)) {
+    return sincos_small(x);  // libm beyond the polynomial range (and NaN)
+  }
+  const double x2 = x * x;
+  const double c1 = 1.0 / 20922789888000.0 * x2 - 1.0 / 87178291200.0;  // 1/16!·x² − 1/14!
+  const Pair xx = {x2, x2};
+  Pair v = {-1.0 / 1307674368000.0, c1};                     // {−1/15!, …}
+  v = v * xx + Pair{1.0 / 6227020800.0, 1.0 / 479001600.0};  // {1/13!, 1/12!}
+  v = v * xx + Pair{-1.0 / 39916800.0, -1.0 / 3628800.0};    // {−1/11!, −1/10!}
+  v = v * xx + Pair{1.0 / 362880.0, 1.0 / 40320.0};          // {1/9!, 1/8!}
+  v = v * xx + Pair{-1.0 / 5040.0, -1.0 / 720.0};            // {−1/7!, −1/6!}
+  v = v * xx + Pair{1.0 / 120.0, 1.0 / 24.0};                // {1/5!, 1/4!}
+  v = v * xx + Pair{-1.0 / 6.0, -0.5};                       // {−1/3!, −1/2!}
+  const double tail = x2 * v[0];                             // sinc − 1
+  return {x + x * tail, 1.0 + x2 * v[1], 1.0 + tail};
+}
+
 /// The prefix control of a step with arc length s (m) on exact curvature κ (1/m): chord
 /// l = 2·sin(κs/2)/κ = s·sinc(κs/2), control curvature θ/l = κ/sinc(κs/2).
 Control control_from_arc(double arc_m, double curvature_1pm) {
@@ -102,7 +127,7 @@ void rollout(const Pose2& start, std::span<const Control> controls, std::span<Po
     const double s = headings[i].y();
     const double theta = turn_rad(controls[i]);
     const double half = 0.5 * theta;
-    const SinCos q = sincos_small(half);
+    const SinCos q = sincos_small_paired(half);
     const double dx = controls[i].l_m * q.cos;
     const double dy = controls[i].l_m * q.sin;
     poses[i + 1] = {p.x + c * dx - s * dy, p.y + s * dx + c * dy,
@@ -110,7 +135,11 @@ void rollout(const Pose2& start, std::span<const Control> controls, std::span<Po
     // cos θ = 1 − 2·sin²(θ/2) and sin θ = 2·sin(θ/2)·cos(θ/2), accurate for small θ.
     const double cos_t = 1.0 - 2.0 * q.sin * q.sin;
     const double sin_t = 2.0 * q.sin * q.cos;
-    headings[i + 1] = geometry::Vec2(c * cos_t - s * sin_t, s * cos_t + c * sin_t);
+    // (c·cos − s·sin, s·cos + c·sin) as one vector expression: the same roundings per lane (−s is
+    // exact). Written in scalars, GCC 12's SLP vectoriser turns it into a fused vfmaddsub under
+    // -march with FMA even with -ffp-contract=off, which changes the last bit.
+    const Pair h = Pair{c, s} * Pair{cos_t, cos_t} + Pair{-s, c} * Pair{sin_t, sin_t};
+    headings[i + 1] = geometry::Vec2(h[0], h[1]);
     half_turn_sinc[i] = q.sinc;
   }
 }

@@ -5,7 +5,8 @@
 // (velocity + position + memory + the parallel_for dispatch), i.e. what the planner pays on
 // top of its evaluator.
 //   BM_EngineRun:   initialise() + run() (51 evaluations per particle)
-//   BM_EngineSteps: one iteration's steps separately (label says which)
+//   BM_EngineSteps: one iteration's steps separately (label says which); step 4 is iterate(),
+//     the fused iteration run() uses (all four steps per particle in one pool batch)
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Core>
@@ -88,7 +89,7 @@ void BM_EngineSteps(benchmark::State& state) {
   engine.initialise(initial_positions());
   const int step = static_cast<int>(state.range(2));
   static const char* const kNames[] = {"update_velocities", "update_positions", "evaluate",
-                                       "update_memory"};
+                                       "update_memory", "iterate"};
   for (auto _ : state) {
     switch (step) {
       case 0:
@@ -100,8 +101,11 @@ void BM_EngineSteps(benchmark::State& state) {
       case 2:
         engine.evaluate();
         break;
-      default:
+      case 3:
         engine.update_memory();
+        break;
+      default:
+        engine.iterate();
         break;
     }
     benchmark::ClobberMemory();
@@ -119,7 +123,13 @@ BENCHMARK(BM_EngineRun)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EngineSteps)
     ->ArgNames({"per_particle", "threads", "step"})
-    ->ArgsProduct({{0, 1}, {1}, {0, 1, 2, 3}})
+    ->ArgsProduct({{0, 1}, {1}, {0, 1, 2, 3, 4}})
+    ->UseRealTime()
+    ->Unit(benchmark::kNanosecond);
+
+BENCHMARK(BM_EngineSteps)  // iterate() on the pool: the engine's dispatch cost per iteration
+    ->ArgNames({"per_particle", "threads", "step"})
+    ->ArgsProduct({{1}, {2}, {4}})
     ->UseRealTime()
     ->Unit(benchmark::kNanosecond);
 

@@ -5,8 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 #include <cstdlib>
 #include <new>
+#include <thread>
 #include <vector>
 
 #include "planner_swarm_test_problems.hpp"
@@ -157,6 +159,26 @@ TEST(SwarmAllocTest, RunDoesNotAllocate) {
       EXPECT_EQ(result.iterations, 50);
       EXPECT_EQ(result.best_position.size(), 48);
     }
+  }
+}
+
+TEST(SwarmAllocTest, IterateDoesNotAllocate) {
+  // run()'s fused iteration, on the pool path (guided chunks, spinning and sleeping workers).
+  const testing::ConstrainedSphere problem(48);
+  for (const int threads : {1, 2, 3}) {
+    ThreadPool pool(threads);
+    SwarmEngine engine(problem, PsoOptions{}, pool);
+    engine.initialise(testing::uniform_positions(problem, 60, 4));
+    const auto [news, mallocs] = allocations([&] {
+      for (int t = 0; t < 30; ++t) {
+        engine.iterate();
+        if (t % 10 == 0) {  // let the workers fall asleep: the wake-up path must not allocate
+          std::this_thread::sleep_for(std::chrono::milliseconds(2));
+        }
+      }
+    });
+    EXPECT_EQ(news, 0) << threads << " threads";
+    EXPECT_EQ(mallocs, 0) << threads << " threads";
   }
 }
 

@@ -1,6 +1,9 @@
 #pragma once
 /// Generational particle swarm optimisation (pagmo's pso_gen order): update every velocity, then
 /// every position, then evaluate the whole swarm in one parallel batch, then update memories.
+/// run() fuses the four steps per particle into one pool task (see iterate()): with x_g held
+/// fixed for the batch that is the same generational update, bit for bit, with one barrier per
+/// iteration and the updates shared by the workers.
 /// Paper eqs. updateParticleVelocity / updateParticlePosition:
 ///   v_{t+1} = w_v·v_t + w_p·u₁∘(x_p − x_t) + w_g·u₂∘(x_g − x_t),   x_{t+1} = x_t + v_{t+1},
 /// with u₁, u₂ ~ U(0,1) drawn per dimension (∘: element-wise) from each particle's own random
@@ -131,11 +134,25 @@ class SwarmEngine {
   /// Personal bests of the valid particles, then the global best (lowest best_fitness, ties to
   /// the lowest index).
   void update_memory();
+  /// One whole iteration, as run() does it: the four steps above fused per particle (velocity,
+  /// position, evaluation, personal best of particle i in one pool task, against x_g as it was
+  /// before the batch), then the global best. The same arithmetic in the same order as the four
+  /// steps called one after the other, so the swarm is bit for bit the same; one parallel batch
+  /// per iteration, with the per-particle updates spread over the workers too. Needs initialise().
+  void iterate();
   /// Mean Euclidean distance of the positions to their centroid, divided by ||ub − lb||.
   double diversity() const;
 
  private:
+  /// Velocity of particle i against x_g = xg (d values; nullptr: no x_g, with wg = 0).
+  void update_velocity(Eigen::Index i, const double* xg, double wg);
+  void update_position(Eigen::Index i);
   void evaluate_particle(std::size_t i, int worker);
+  void update_personal_best(Eigen::Index i);
+  /// Lowest best_fitness, ties to the lowest index (−1: none valid yet).
+  void update_global_best();
+  /// The pool task of iterate() for particle i.
+  void iterate_particle(std::size_t i, int worker);
   double global_best_fitness() const;
   bool stagnated(int iteration) const;
   bool check_termination(int iteration, std::chrono::steady_clock::time_point start,
@@ -148,13 +165,22 @@ class SwarmEngine {
   Eigen::VectorXd lower_, upper_, vmax_;
   double range_norm_ = 0.0;  ///< ||ub − lb||
   Swarm swarm_;
-  std::vector<Rng> rngs_;
+  /// A particle's stream on a cache line of its own (64 bytes): particles updated at the same time
+  /// on different workers do not write the same line.
+  struct alignas(64) ParticleRng {
+    Rng rng;
+  };
+  std::vector<ParticleRng> rngs_;
   int valid_initial_ = 0;
   int evaluations_ = 0;
   bool initialised_ = false;
-  mutable Eigen::VectorXd centroid_;  ///< d scratch of diversity()
-  std::vector<double> best_history_;  ///< ring of global bests, stagnation_iterations + 1
+  mutable Eigen::VectorXd centroid_;      ///< d scratch of diversity()
+  std::vector<double> best_history_;      ///< ring of global bests, stagnation_iterations + 1
+  Eigen::VectorXd global_best_copy_;      ///< d, x_g as it was before the batch of iterate()
+  const double* iteration_xg_ = nullptr;  ///< x_g of the current iterate() batch, or nullptr
+  double iteration_wg_ = 0.0;             ///< w_g of the current batch (0 without x_g)
   std::function<void(std::size_t, int)> evaluate_job_;  ///< built once: no allocation per batch
+  std::function<void(std::size_t, int)> iterate_job_;   ///< built once: no allocation per batch
   PsoResult result_;                                    ///< preallocated, moved out by run()
 };
 
