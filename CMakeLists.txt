@@ -9,13 +9,43 @@ option(SWARMDRIVE_BUILD_TESTS "Build the GoogleTest unit and integration tests" 
 option(SWARMDRIVE_BUILD_BENCH "Build the Google Benchmark suite (tests/bench)" ON)
 option(SWARMDRIVE_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(SWARMDRIVE_BUILD_FUZZ "Build the libFuzzer targets (tests/fuzz; clang only)" OFF)
-# AVX2/FMA code (the binary then needs an x86-64-v3 CPU: Haswell, Zen or newer). About 16 % fewer
-# instructions per plan; -ffp-contract=off keeps every result bit-identical to the default build
-# (GCC would otherwise fuse a·b + c into FMA, which rounds differently).
-option(SWARMDRIVE_X86_64_V3 "Build for x86-64-v3 (AVX2, FMA) without FMA contraction" OFF)
-if(SWARMDRIVE_X86_64_V3)
-  add_compile_options(-march=x86-64-v3 -ffp-contract=off)
+# AVX2/FMA code (x86-64-v3: Haswell, Zen or newer). About 16 % fewer instructions and ~9 % less
+# wall time per plan; -ffp-contract=off keeps every result bit-identical to a build without it
+# (GCC would otherwise fuse a·b + c into FMA, which rounds differently). AUTO (the default): on
+# when the compiler accepts the flag and the CPU of the machine that builds has every x86-64-v3
+# feature (swarmdrive is built where it runs); ON/OFF force it (OFF for a binary that must run on
+# older CPUs).
+set(SWARMDRIVE_X86_64_V3 AUTO CACHE STRING "Build for x86-64-v3 (AVX2, FMA) without FMA contraction: AUTO, ON or OFF")
+set_property(CACHE SWARMDRIVE_X86_64_V3 PROPERTY STRINGS AUTO ON OFF)
+set(swarmdrive_v3_flags -march=x86-64-v3 -ffp-contract=off)
+if(SWARMDRIVE_X86_64_V3 STREQUAL "AUTO")
+  include(CheckCXXSourceRuns)
+  set(CMAKE_REQUIRED_FLAGS "-march=x86-64-v3 -ffp-contract=off")
+  check_cxx_source_runs([[
+    int main() {
+    #if defined(__clang__)
+      return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") &&
+             __builtin_cpu_supports("bmi") && __builtin_cpu_supports("bmi2") &&
+             __builtin_cpu_supports("f16c") ? 0 : 1;
+    #else
+      return __builtin_cpu_supports("x86-64-v3") ? 0 : 1;
+    #endif
+    }]] SWARMDRIVE_HOST_IS_X86_64_V3)
+  unset(CMAKE_REQUIRED_FLAGS)
+  if(SWARMDRIVE_HOST_IS_X86_64_V3)
+    set(swarmdrive_use_v3 ON)
+  else()
+    set(swarmdrive_use_v3 OFF)
+  endif()
+elseif(SWARMDRIVE_X86_64_V3)
+  set(swarmdrive_use_v3 ON)
+else()
+  set(swarmdrive_use_v3 OFF)
 endif()
+if(swarmdrive_use_v3)
+  add_compile_options(${swarmdrive_v3_flags})
+endif()
+message(STATUS "swarmdrive: x86-64-v3 code generation ${swarmdrive_use_v3} (SWARMDRIVE_X86_64_V3=${SWARMDRIVE_X86_64_V3})")
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

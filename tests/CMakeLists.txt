@@ -57,3 +57,14 @@ add_test(NAME scripts_plot_real_run COMMAND /usr/bin/python3
          ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_plot_real_run.py --swarmdrive $<TARGET_FILE:swarmdrive>)
 set_tests_properties(scripts_plot_real_run PROPERTIES LABELS scripts TIMEOUT 600
                      ENVIRONMENT SUMO_HOME=/usr/share/sumo)
+
+# x86-64-v3 builds must not fuse multiply-adds in the core (results bit-identical to a build
+# without AVX2/FMA); the SUMO side and the tests are not checked.
+if(swarmdrive_use_v3)
+  add_test(NAME scripts_no_fused_multiply_add
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/no_fused_multiply_add.sh
+                   $<TARGET_FILE:swarmdrive_common> $<TARGET_FILE:swarmdrive_geometry>
+                   $<TARGET_FILE:swarmdrive_trajectory> $<TARGET_FILE:swarmdrive_world>
+                   $<TARGET_FILE:swarmdrive_planner>)
+  set_tests_properties(scripts_no_fused_multiply_add PROPERTIES LABELS scripts TIMEOUT 120)
+endif()

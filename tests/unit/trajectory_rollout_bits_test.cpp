@@ -14,7 +14,13 @@
 namespace swarmdrive::trajectory {
 namespace {
 
-/// The rollout of rollout.hpp written out with sincos_small, one step after the other.
+/// The rollout of rollout.hpp written out with sincos_small, one step after the other. Not
+/// SLP-vectorised: GCC 12 with -march=x86-64-v3 fuses the heading update into vfmaddsub even
+/// under -ffp-contract=off, which would make the reference itself round differently (the
+/// library is checked for fused instructions by scripts_no_fused_multiply_add).
+#if defined(__GNUC__) && !defined(__clang__)
+[[gnu::optimize("no-tree-slp-vectorize")]]
+#endif
 void reference_rollout(const Pose2& start, const std::vector<Control>& cs,
                        std::vector<Pose2>& poses, std::vector<geometry::Vec2>& headings,
                        std::vector<double>& sincs) {
