@@ -82,14 +82,19 @@ std::optional<Status> status_from_string(const std::string& s) {
   return std::nullopt;
 }
 
-nlohmann::json read_summary(const std::string& job_dir) {
-  std::ifstream in(fs::path(job_dir) / "summary.json", std::ios::binary);
+nlohmann::json read_json_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
   if (!in) return nullptr;
   try {
-    nlohmann::json j = nlohmann::json::parse(in);
-    if (j.is_object() && j.contains("outcome") && j["outcome"].is_string()) return j;
+    return nlohmann::json::parse(in);
   } catch (const nlohmann::json::exception&) {
+    return nullptr;
   }
+}
+
+nlohmann::json read_summary(const std::string& job_dir) {
+  nlohmann::json j = read_json_file((fs::path(job_dir) / "summary.json").string());
+  if (j.is_object() && j.contains("outcome") && j["outcome"].is_string()) return j;
   return nullptr;
 }
 

@@ -45,16 +45,6 @@ double seconds(Clock::duration d) {
   return std::chrono::duration<double>(d).count();
 }
 
-nlohmann::json read_json(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return nullptr;
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception&) {
-    return nullptr;
-  }
-}
-
 /// Signals the sweep reacts to; blocked while it runs and taken with sigtimedwait.
 sigset_t sweep_signals() {
   sigset_t set;
@@ -143,8 +133,8 @@ std::vector<JobResult> resume_state(const Grid& grid, const RunnerOptions& optio
   for (std::size_t i = 0; i < grid.jobs.size(); ++i) {
     const Job& job = grid.jobs[i];
     const std::string dir = job_dir(options.out_dir, job);
-    if (auto r = resumable_result(read_json(record_path(options.out_dir, job)), job.run_args(dir),
-                                  dir)) {
+    if (auto r = resumable_result(read_json_file(record_path(options.out_dir, job)),
+                                  job.run_args(dir), dir)) {
       results[i] = std::move(*r);
     }
   }

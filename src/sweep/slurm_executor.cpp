@@ -25,16 +25,6 @@ namespace {
 constexpr double kCommandTimeoutS = 120.0;  ///< a Slurm command that hangs longer has failed
 constexpr double kCancelWaitS = 60.0;       ///< after scancel, beyond kill_grace_s
 
-nlohmann::json read_json(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return nullptr;
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception&) {
-    return nullptr;
-  }
-}
-
 /// The states `scontrol show job` knows; `gone`: the controller does not know the job (any
 /// more). False if scontrol failed otherwise.
 bool poll_scontrol(const std::string& job_id, TaskStates& states, bool& gone, std::string& why) {
@@ -211,7 +201,7 @@ void save_states(const std::string& out_dir, const std::string& job_id, const Ta
 }
 
 TaskStates saved_states(const std::string& out_dir, const std::string& job_id) {
-  const nlohmann::json j = read_json(states_path(out_dir));
+  const nlohmann::json j = read_json_file(states_path(out_dir));
   TaskStates states;
   try {
     if (!j.is_object() || j.value("job_id", "") != job_id) return states;
@@ -313,7 +303,7 @@ std::vector<JobResult> collect_results(const Grid& grid, const std::string& out_
   for (std::size_t i = 0; i < grid.jobs.size(); ++i) {
     const Job& job = grid.jobs[i];
     const std::string dir = job_dir(out_dir, job);
-    results[i] = recorded_result(read_json(record_path(out_dir, job)), job.run_args(dir), dir);
+    results[i] = recorded_result(read_json_file(record_path(out_dir, job)), job.run_args(dir), dir);
     const auto t = task_of.find(job.name);
     if (t == task_of.end()) continue;
     const auto s = states.find(t->second);

@@ -33,6 +33,8 @@ struct JobResult {
   std::string slurm_state;  ///< Slurm backend: the array task's state ("" unknown, or local)
 };
 
+/// The JSON in the file at `path`, or null if it is missing or does not parse.
+nlohmann::json read_json_file(const std::string& path);
 /// The job's summary.json if it is complete (parses as an object with an "outcome"), else null.
 nlohmann::json read_summary(const std::string& job_dir);
 
