@@ -16,38 +16,19 @@
 namespace swarmdrive::sumo {
 namespace {
 
+using test::find_obstacle;
+using test::kParkedEbE1;
 using test::SumoRun;
-
-EgoTrack track_of(Bridge& bridge, const std::string& id) {
-  const VehicleInfo v = bridge.vehicle(id);
-  EgoTrack t;
-  t.id = id;
-  const double front_len = t.shape.length_m - t.shape.rear_overhang_m;
-  const Vec2 rear = v.front.position() - front_len * v.front.heading();
-  t.rear_axle = {rear.x(), rear.y(), v.front.yaw_rad};
-  t.speed_mps = v.speed_mps;
-  return t;
-}
-
-const world::Obstacle* find_obstacle(const world::Snapshot& s, const std::string& id) {
-  for (const auto& o : s.obstacles) {
-    if (o.id == id) return &o;
-  }
-  return nullptr;
-}
+using test::track_of;
 
 TEST(SumoOvertakerPrediction, CarOvertakingThroughTheOppositeLaneIsPredictedForwards) {
   // The ego stands on eb_e2 (x ≈ 120); an eastbound car reaches the parked car on eb_e1 and
   // overtakes it through wb_e1_0 (side_street_junction pairs the two lanes).
   SumoRun run("side_street_junction", R"(
     <route id="r_ego" edges="eb_e2"/>
-    <vehicle id="ego" type="ego_type" route="r_ego" depart="0" departPos="20" departSpeed="0"/>
-    <vehicle id="parked_eb_e1_00" type="parked_car" depart="0" departLane="0" departPos="32.50"
-             departPosLat="-0.60" departSpeed="0">
-      <route edges="eb_e1"/>
-      <stop lane="eb_e1_0" startPos="28.00" endPos="32.50" posLat="-0.60" duration="1000000"
-            parking="false"/>
-    </vehicle>
+    <vehicle id="ego" type="ego_type" route="r_ego" depart="0" departPos="20" departSpeed="0"/>)" +
+                                          kParkedEbE1 +
+                                          R"(
     <vehicle id="overtaker" type="car" depart="0" departPos="200" departSpeed="10">
       <route edges="eb_w eb_e1 eb_e2"/>
     </vehicle>)");

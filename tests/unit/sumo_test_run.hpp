@@ -11,6 +11,8 @@
 #include <vector>
 
 #include "swarmdrive/sumo/bridge.hpp"
+#include "swarmdrive/sumo/world_builder.hpp"
+#include "swarmdrive/world/snapshot.hpp"
 
 namespace swarmdrive::sumo::test {
 
@@ -30,17 +32,41 @@ inline const char* kTypes = R"(
          latAlignment="arbitrary"/>
 )";
 
-/// side_street_junction: the ego on eb_e1 → eb_e2 and the scenario's parked car blocking its lane
-/// around the corner (0.6 m towards the kerb), as a routes body for SumoRun.
-inline const char* kSideStreetParkedCar = R"(
-    <route id="r" edges="eb_e1 eb_e2"/>
-    <vehicle id="ego" type="ego_type" route="r" depart="0" departPos="8" departSpeed="0"/>
+/// side_street_junction: the scenario's parked car blocking eb_e1 around the corner (0.6 m
+/// towards the kerb), as part of a routes body for SumoRun.
+inline const std::string kParkedEbE1 = R"(
     <vehicle id="parked_eb_e1_00" type="parked_car" depart="0" departLane="0" departPos="32.50"
              departPosLat="-0.60" departSpeed="0">
       <route edges="eb_e1"/>
       <stop lane="eb_e1_0" startPos="28.00" endPos="32.50" posLat="-0.60" duration="1000000"
             parking="false"/>
     </vehicle>)";
+
+/// side_street_junction: the ego on eb_e1 → eb_e2 and the parked car (kParkedEbE1).
+inline const std::string kSideStreetParkedCar = R"(
+    <route id="r" edges="eb_e1 eb_e2"/>
+    <vehicle id="ego" type="ego_type" route="r" depart="0" departPos="8" departSpeed="0"/>)" +
+                                                kParkedEbE1;
+
+/// The ego as the co-simulation would track it, from SUMO's front-bumper pose.
+inline EgoTrack track_of(Bridge& bridge, const std::string& id = "ego") {
+  const VehicleInfo v = bridge.vehicle(id);
+  EgoTrack t;
+  t.id = id;
+  const double front_len = t.shape.length_m - t.shape.rear_overhang_m;
+  const Vec2 rear = v.front.position() - front_len * v.front.heading();
+  t.rear_axle = {rear.x(), rear.y(), v.front.yaw_rad};
+  t.speed_mps = v.speed_mps;
+  return t;
+}
+
+/// The obstacle with this id in a snapshot, or nullptr.
+inline const world::Obstacle* find_obstacle(const world::Snapshot& s, const std::string& id) {
+  for (const auto& o : s.obstacles) {
+    if (o.id == id) return &o;
+  }
+  return nullptr;
+}
 
 /// A SUMO run of `net_name` with the given <routes> body, in a temp dir of its own.
 class SumoRun {

@@ -24,23 +24,13 @@ namespace swarmdrive::sumo {
 namespace {
 
 namespace fs = std::filesystem;
+using test::find_obstacle;
 using test::kSideStreetParkedCar;
 using test::kSource;
 using test::kTypes;
 using test::net;
 using test::SumoRun;
-
-/// The ego as the co-simulation would track it, from SUMO's front-bumper pose.
-EgoTrack track_of(Bridge& bridge, const std::string& id = "ego") {
-  const VehicleInfo v = bridge.vehicle(id);
-  EgoTrack t;
-  t.id = id;
-  const double front_len = t.shape.length_m - t.shape.rear_overhang_m;
-  const Vec2 rear = v.front.position() - front_len * v.front.heading();
-  t.rear_axle = {rear.x(), rear.y(), v.front.yaw_rad};
-  t.speed_mps = v.speed_mps;
-  return t;
-}
+using test::track_of;
 
 bool inside(const std::vector<Polygon>& rings, const Vec2& p) {
   bool in = false;
@@ -61,13 +51,6 @@ std::vector<Vec2> lane_points(Bridge& bridge, const std::string& lane_id, double
 /// The point at arc length s_m (m) of a polyline.
 Vec2 point_on(const std::vector<Vec2>& line, double s_m) {
   return Polyline(line).point_at(s_m);
-}
-
-const world::Obstacle* find_obstacle(const world::Snapshot& s, const std::string& id) {
-  for (const auto& o : s.obstacles) {
-    if (o.id == id) return &o;
-  }
-  return nullptr;
 }
 
 TEST(SumoWorldBuilder, PredictionFollowsTheCurvedLane) {
