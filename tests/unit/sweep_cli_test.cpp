@@ -2,7 +2,6 @@
 // naming the file and key), jobs.csv and report.md of real tiny sweeps, resuming, and faults of
 // jobs (crash, hang, failure) and of the sweep (SIGINT) with a fake job program
 // (SWARMDRIVE_SWEEP_CHILD).
-#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -242,15 +241,8 @@ TEST(SweepCli, SigintStopsRunningJobsRecordsThemInterruptedAndResumeRunsThemAgai
       s.write("sweeps/int.ini", "[sweep]\nscenarios = ../tiny.ini\nseed = 8, 3, 1, 6\n");
   const std::string out = s.path("out");
 
-  const pid_t pid = ::fork();
+  const pid_t pid = spawn_swarmdrive_quiet({"sweep", file, "--out", out, "--jobs", "2"});
   ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    const int null_fd = ::open("/dev/null", O_WRONLY);
-    ::dup2(null_fd, 2);
-    ::execl(SWARMDRIVE_BINARY, SWARMDRIVE_BINARY, "sweep", file.c_str(), "--out", out.c_str(),
-            "--jobs", "2", static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
   // Wait (bounded) until both running jobs have set up their SIGTERM handling.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   while (!(fs::exists(out + "/tiny/swarmdrive/d0_s8/started") &&

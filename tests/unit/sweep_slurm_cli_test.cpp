@@ -3,7 +3,6 @@
 // prints the states it recorded; sacct has no accounting; scancel cancels): submission,
 // waiting, the records the tasks write, Slurm states in jobs.csv, resume, --no-wait and
 // --collect, interrupts, a missing sbatch and bad options (docs/sweeps.md).
-#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -217,15 +216,9 @@ TEST(SweepSlurmCli, InterruptWhileWaitingCancelsTheArrayAndExits130) {
   const std::string file =
       s.write("sweeps/t.ini", "[sweep]\nscenarios = ../tiny.ini\nseed = 1, 6\n");
   const std::string out = s.path("out");
-  const pid_t pid = ::fork();
+  const pid_t pid = spawn_swarmdrive_quiet(
+      {"sweep", file, "--out", out, "--backend", "slurm", "--slurm.poll", "0.1"});
   ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    const int null_fd = ::open("/dev/null", O_WRONLY);
-    ::dup2(null_fd, 2);
-    ::execl(SWARMDRIVE_BINARY, SWARMDRIVE_BINARY, "sweep", file.c_str(), "--out", out.c_str(),
-            "--backend", "slurm", "--slurm.poll", "0.1", static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   // Waiting: the first poll has written the tasks' states into jobs.csv.
   while (slurp(out + "/jobs.csv").find("PENDING") == std::string::npos &&

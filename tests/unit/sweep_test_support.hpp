@@ -1,11 +1,14 @@
 #pragma once
 // Helpers of the sweep CLI tests (sweep_cli_test.cpp, sweep_slurm_cli_test.cpp): a tiny scenario,
 // a fake `swarmdrive run` (the SWARMDRIVE_SWEEP_CHILD hook), jobs.csv cells, environment variables.
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "swarmdrive/sweep/results.hpp"
 #include "test_support.hpp"
@@ -16,6 +19,22 @@ namespace fs = std::filesystem;
 using swarmdrive::sweep::parse_table;
 using swarmdrive::sweep::Table;
 using Scratch = swarmdrive::test::ScratchDir;
+
+/// Starts `swarmdrive ARGS...` as a child process with its stderr discarded (for tests that
+/// signal a running sweep); the caller waits for it. Returns the child's pid (< 0: fork failed).
+inline pid_t spawn_swarmdrive_quiet(const std::vector<std::string>& args) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int null_fd = ::open("/dev/null", O_WRONLY);
+    ::dup2(null_fd, 2);
+    std::vector<char*> argv{const_cast<char*>(SWARMDRIVE_BINARY)};
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(SWARMDRIVE_BINARY, argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
 
 /// A tiny, fast scenario in `s`: the straight test net, the ego alone, 2 s, a small swarm.
 inline std::string tiny_scenario(const Scratch& s) {
