@@ -20,7 +20,7 @@ set_property(CACHE SWARMDRIVE_X86_64_V3 PROPERTY STRINGS AUTO ON OFF)
 set(swarmdrive_v3_flags -march=x86-64-v3 -ffp-contract=off)
 if(SWARMDRIVE_X86_64_V3 STREQUAL "AUTO")
   include(CheckCXXSourceRuns)
-  set(CMAKE_REQUIRED_FLAGS "-march=x86-64-v3 -ffp-contract=off")
+  list(JOIN swarmdrive_v3_flags " " CMAKE_REQUIRED_FLAGS)
   check_cxx_source_runs([[
     int main() {
     #if defined(__clang__)
