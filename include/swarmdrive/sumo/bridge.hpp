@@ -62,6 +62,11 @@ class Bridge {
   /// Results of that subscription for the current step (the ego itself excluded).
   std::vector<VehicleInfo> neighbours(const std::string& ego) const;
   std::vector<CollisionInfo> collisions() const;  ///< SUMO's own collision list of the step
+  /// SUMO's best lanes of the vehicle's current edge (Vehicle::getBestLanes), rightmost first.
+  std::vector<BestLane> best_lanes(const std::string& id) const;
+  /// The vehicle's vType maxSpeed, its speedFactor and its allowed speed on its current lane.
+  /// Call before take_over for the ego (take_over raises both caps).
+  SpeedProfile speed_profile(const std::string& id) const;
 
   // --- Network (lane geometry is static: cached after the first query)
   const LaneInfo& lane(const std::string& lane_id) const;
@@ -100,6 +105,9 @@ class Bridge {
   /// starts to overlap a neighbour lane so SUMO's sublane model sees it there.
   void move_ego_to_lane(const std::string& ego, const std::string& lane_id, double pos_m);
   void set_route(const std::string& ego, const std::vector<std::string>& edges);
+  /// Ends the vehicle's trip as an arrival (Vehicle::remove with REMOVE_ARRIVED): SUMO writes
+  /// its tripinfo as for a vehicle that reached its arrivalPos.
+  void arrive(const std::string& id);
 
   // --- Drawing (sumo-gui; headless SUMO keeps the polygons too, they just are not seen)
   /// Adds polygon `id` (first call) or replaces its points and colour (Polygon::add/setShape).

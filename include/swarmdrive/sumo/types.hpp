@@ -52,6 +52,27 @@ struct LaneInfo {
   std::vector<std::string> allowed;  ///< vClasses allowed (empty: all)
 };
 
+/// One lane of the vehicle's current edge as SUMO's lane-change model sees it along the route
+/// (Vehicle::getBestLanes: libsumo::TraCIBestLanesData).
+struct BestLane {
+  std::string lane_id;
+  double length_m = 0.0;      ///< how far one can drive from this lane along the route (m)
+  double occupation_m = 0.0;  ///< summed length of the vehicles on that stretch (m)
+  /// Lane changes from this lane to the nearest best lane (+: to the left, −: to the right).
+  int best_lane_offset = 0;
+  bool allows_continuation = true;          ///< the lane is a way on along the route
+  std::vector<std::string> continuation;  ///< the lanes that follow on the route, in order
+};
+
+/// What SUMO would let the vehicle drive, read before Bridge::take_over changes it.
+struct SpeedProfile {
+  double max_speed_mps = 0.0;  ///< its vType's maxSpeed (m/s)
+  double speed_factor = 1.0;   ///< its own speedFactor (drawn from the vType's distribution) (-)
+  /// SUMO's allowed speed on its current lane for this vehicle (vClass speed restrictions
+  /// included; Vehicle::getAllowedSpeed) (m/s).
+  double allowed_speed_mps = 0.0;
+};
+
 /// A SUMO shape (Polygon) from an additional file, e.g. a construction site.
 struct ShapeInfo {
   std::string id;
