@@ -405,11 +405,11 @@ Summary run_cosimulation(const Scenario& scenario, const RunOptions& options) {
   }
   // A start that fails is SUMO rejecting the scenario's files (malformed XML, unknown edges,
   // ...): invalid input, named by SUMO's message ("In file ...") and the scenario.
-  std::optional<sumo::Bridge> started;
+  std::unique_ptr<sumo::Bridge> started;
   {
     StartupStderr startup_stderr;
     try {
-      started.emplace(bridge_options);
+      started = sumo::open_bridge(bridge_options);
     } catch (const SimulationError& e) {
       const std::string log = (fs::path(options.out_dir) / "sumo.log").string();
       startup_stderr.finish(log);

@@ -1,13 +1,116 @@
-/// sumo::detail::Backend over libtraci: TraCI to a `sumo` or `sumo-gui` process that the Bridge
-/// starts (libsumo's in-process sumo-gui aborts in Simulation::close() with SUMO 1.15).
-#define SWARMDRIVE_BRIDGE_LIBTRACI 1
-#define SWARMDRIVE_BRIDGE_NS libtraci_backend
-#include "bridge_api.inc"
+/// sumo::Bridge over libtraci: TraCI to a `sumo` or `sumo-gui` process that the Bridge starts
+/// (libsumo's in-process sumo-gui aborts in Simulation::close() with SUMO 1.15).
+#include <libsumo/libtraci.h>
+
+#include <csignal>
+#include <cstdlib>
+
+#include "bridge_api.hpp"
+#include "bridge_sumo_process.hpp"
 
 namespace swarmdrive::sumo::detail {
 
-std::unique_ptr<Backend> make_libtraci_backend(const Bridge::Options& options) {
-  return std::make_unique<libtraci_backend::ApiBackend>(options);
+namespace {
+
+/// libtraci: connection attempts (1 s apart) once SUMO listens on its port.
+constexpr int kTraciConnectRetries = 3;
+/// libtraci: longest wait for SUMO to load its inputs and listen (s); a big city net takes tens.
+constexpr double kTraciStartTimeoutS = 600.0;
+
+/// SIGPIPE ignored while the Bridge is open, the previous disposition restored after: a SUMO
+/// process that died (bad input, window closed) turns libtraci's next write into SIGPIPE, which
+/// would kill this process; ignored, the write fails and libtraci throws.
+class ScopedIgnoreSigpipe {
+ public:
+  ScopedIgnoreSigpipe() {
+    struct sigaction ignore {};
+    ignore.sa_handler = SIG_IGN;
+    sigemptyset(&ignore.sa_mask);
+    saved_ = ::sigaction(SIGPIPE, &ignore, &previous_) == 0;
+  }
+  ~ScopedIgnoreSigpipe() {
+    if (saved_) {
+      ::sigaction(SIGPIPE, &previous_, nullptr);
+    }
+  }
+  ScopedIgnoreSigpipe(const ScopedIgnoreSigpipe&) = delete;
+  ScopedIgnoreSigpipe& operator=(const ScopedIgnoreSigpipe&) = delete;
+
+ private:
+  struct sigaction previous_ {};
+  bool saved_ = false;
+};
+
+/// A SUMO process (SumoProcess) and libtraci's connection to it; closed on destruction.
+class LibtraciSession {
+ public:
+  explicit LibtraciSession(const Bridge::Options& options) {
+    const StartCommand c = start_command(options);
+    try {
+      if (options.gui) {
+        const char* display = std::getenv("DISPLAY");
+        if (display == nullptr || *display == '\0') {
+          throw InputError(
+              "sumo: --gui needs a display and DISPLAY is not set (headless: run under "
+              "`xvfb-run -a`); command line: " +
+              c.cmdline);
+        }
+      }
+      std::vector<std::string> process_cmd = c.cmd;
+      if (options.gui) {
+        // sumo-gui answers TraCI only once its simulation runs (--start); --quit-on-end closes
+        // the window when the Bridge closes the simulation.
+        for (const char* flag : {"--start", "--quit-on-end"}) {
+          if (std::find(c.cmd.begin(), c.cmd.end(), flag) == c.cmd.end()) {
+            process_cmd.emplace_back(flag);
+          }
+        }
+      }
+      process_ = std::make_unique<SumoProcess>(process_cmd, c.cmdline, sumo_home_for_schemas());
+      process_->wait_until_listening(kTraciStartTimeoutS);
+      try {
+        // 127.0.0.1, not libtraci's default "localhost": a minimal Debian root has no
+        // /etc/hosts, and the name then does not resolve (measured: every libtraci test failed).
+        libtraci::Simulation::init(process_->port(), kTraciConnectRetries, "127.0.0.1");
+      } catch (const std::exception& e) {
+        // SUMO listens before it loads its inputs: a bad input shows as a dropped connection.
+        throw SimulationError(process_->failure(e.what()));
+      }
+    } catch (...) {
+      // A failed start holds no connection, and closing it then crashes (1.15, measured).
+      rethrow_start_failure(c.cmdline);
+    }
+  }
+  ~LibtraciSession() {
+    try {
+      libtraci::Simulation::close();
+    } catch (...) {
+      // closing a simulation that failed mid-step may throw again; nothing left to do
+    }
+  }
+  LibtraciSession(const LibtraciSession&) = delete;
+  LibtraciSession& operator=(const LibtraciSession&) = delete;
+
+ private:
+  ScopedIgnoreSigpipe sigpipe_;           ///< restored after the process ended
+  std::unique_ptr<SumoProcess> process_;  ///< the SUMO served over TraCI
+};
+
+struct Libtraci {
+  using Simulation = libtraci::Simulation;
+  using Vehicle = libtraci::Vehicle;
+  using VehicleType = libtraci::VehicleType;
+  using Lane = libtraci::Lane;
+  using Edge = libtraci::Edge;
+  using Polygon = libtraci::Polygon;
+  using GUI = libtraci::GUI;
+  using Session = LibtraciSession;
+};
+
+}  // namespace
+
+std::unique_ptr<Bridge> make_libtraci_bridge(const Bridge::Options& options) {
+  return std::make_unique<ApiBridge<Libtraci>>(options);
 }
 
 }  // namespace swarmdrive::sumo::detail

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <string>
 
 #include "swarmdrive/sim/ego_placement.hpp"
@@ -53,7 +54,8 @@ Outcome drift(bool sublanes) {
   if (sublanes) {
     o.args.insert(o.args.end(), {"--lateral-resolution", "0.8"});
   }
-  sumo::Bridge b(o);
+  const std::unique_ptr<sumo::Bridge> b_owner = sumo::open_bridge(o);
+  sumo::Bridge& b = *b_owner;
   b.step();
   b.take_over("ego");
   NeighbourLaneVisibility visibility(sublanes);

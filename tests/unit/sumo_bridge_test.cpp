@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <numbers>
 #include <set>
 #include <string>
@@ -132,7 +133,8 @@ TEST(SumoBridgeConversion, KnownAnglesAndRoundTrip) {
 // ---------------------------------------------------------------- network
 
 TEST_F(SumoBridge, LaneGeometryEdgeLanesAndDeadEnds) {
-  Bridge b(options("straight_test", ""));
+  const std::unique_ptr<Bridge> b_owner = open_bridge(options("straight_test", ""));
+  Bridge& b = *b_owner;
   const LaneInfo& l = b.lane("east_1");
   EXPECT_EQ(l.id, "east_1");
   EXPECT_EQ(l.edge_id, "east");
@@ -171,8 +173,10 @@ TEST_F(SumoBridge, LaneGeometryEdgeLanesAndDeadEnds) {
 }
 
 TEST_F(SumoBridge, CurveLaneGeometryAndHeadingConversion) {
-  Bridge b(options("curve_test", routes(kCarType + "<route id=\"r\" edges=\"curve\"/>\n" +
-                                        vehicle_xml("mid_arc", "car", "r", 0, 123.56, 0.0))));
+  const std::unique_ptr<Bridge> b_owner = open_bridge(
+      options("curve_test", routes(kCarType + "<route id=\"r\" edges=\"curve\"/>\n" +
+                                   vehicle_xml("mid_arc", "car", "r", 0, 123.56, 0.0))));
+  Bridge& b = *b_owner;
   const LaneInfo& l = b.lane("curve_0");
   EXPECT_NEAR(l.length_m, 247.12, 0.01);
   EXPECT_NEAR(l.shape.front().x(), 0.0, 1e-6);
@@ -190,7 +194,8 @@ TEST_F(SumoBridge, CurveLaneGeometryAndHeadingConversion) {
 }
 
 TEST_F(SumoBridge, JunctionLinksAndInternalLanes) {
-  Bridge b(options("side_street_junction", ""));
+  const std::unique_ptr<Bridge> b_owner = open_bridge(options("side_street_junction", ""));
+  Bridge& b = *b_owner;
   const auto side = b.links("side_in_0");
   ASSERT_EQ(side.size(), 2u);
   EXPECT_EQ(side[0].to_lane, "eb_e1_0");
@@ -223,7 +228,8 @@ TEST_F(SumoBridge, JunctionLinksAndInternalLanes) {
 }
 
 TEST_F(SumoBridge, ParkingLanePermissions) {
-  Bridge b(options("suburban_main", ""));
+  const std::unique_ptr<Bridge> b_owner = open_bridge(options("suburban_main", ""));
+  Bridge& b = *b_owner;
   EXPECT_EQ(b.lane("eb1_0").allowed, (std::vector<std::string>{"custom1"}));
   EXPECT_NEAR(b.lane("eb1_0").width_m, 2.2, 1e-9);
   const auto& driving = b.lane("eb1_1").allowed;  // disallow="pedestrian custom1"
@@ -245,7 +251,8 @@ TEST_F(SumoBridge, FoesApproachingStopJunction) {
                                vehicle_xml("east_near", "car", "eb", 0, 200.0, 0.0) +
                                vehicle_xml("east_far", "car", "eb", 0, 50.0, 0.0) +
                                vehicle_xml("west_near", "car", "wb", 0, 60.0, 0.0));
-  Bridge b(options("side_street_junction", r));
+  const std::unique_ptr<Bridge> b_owner = open_bridge(options("side_street_junction", r));
+  Bridge& b = *b_owner;
   b.step();
   const auto dist_to_stop_line = [&](const std::string& id) {
     const VehicleInfo v = b.vehicle(id);
@@ -284,7 +291,8 @@ TEST_F(SumoBridge, NeighboursWithinRadiusParkedAndPersons) {
       "arrivalPos=\"300\"/></person>\n"
       "<person id=\"ped_far\" depart=\"0\" departPos=\"300\"><walk edges=\"east\" "
       "arrivalPos=\"390\"/></person>\n");
-  Bridge b(options("straight_test", r));
+  const std::unique_ptr<Bridge> b_owner = open_bridge(options("straight_test", r));
+  Bridge& b = *b_owner;
   b.step();            // t = 0.05: departed
   b.take_over("ego");  // else it changes to east_0 (keep right) in the next step
   b.step();            // t = 0.10: stops reached
@@ -364,7 +372,9 @@ TEST_F(SumoBridge, TakeOverPlacesEgoExactlyAndSumoReportsImpliedSpeed) {
       vehicle_xml("ego", "ego_type", "e", 1, 20.0, 10.0) +
       vehicle_xml("ego_ctl", "ego_type", "e", 0, 20.0, 10.0) +
       vehicle_xml("car_ctl", "car", "w", 0, 300.0, 10.0));  // x = 100, westbound
-  Bridge b(options("straight_test", r, {"--no-warnings"}));
+  const std::unique_ptr<Bridge> b_owner =
+      open_bridge(options("straight_test", r, {"--no-warnings"}));
+  Bridge& b = *b_owner;
   b.step();
   b.take_over("ego");
   double x = b.vehicle("ego").front.x;
@@ -411,7 +421,9 @@ TEST_F(SumoBridge, FollowerBrakesForMovedEgoAsForSumoLeader) {
              vehicle_xml("f", "car", "e", 1, 40.0, 13.89) +
              vehicle_xml("lead", "slow", "e", 0, 100.0, 5.0) +
              vehicle_xml("f_ref", "car", "e", 0, 40.0, 13.89));
-  Bridge b(options("straight_test", r, {"--collision.action", "warn"}));
+  const std::unique_ptr<Bridge> b_owner =
+      open_bridge(options("straight_test", r, {"--collision.action", "warn"}));
+  Bridge& b = *b_owner;
   b.step();
   b.take_over("ego");
   double x = b.vehicle("ego").front.x;
@@ -450,7 +462,8 @@ TEST_F(SumoBridge, FollowerSeesBrakingEgoExactlyAsTheSumoDrivenCar) {
   constexpr int kSteps = 120;
   std::vector<VehicleInfo> ego_run1, f_run1;
   {
-    Bridge b(options("straight_test", file(true)));
+    const std::unique_ptr<Bridge> b_owner = open_bridge(options("straight_test", file(true)));
+    Bridge& b = *b_owner;
     for (int k = 0; k < kSteps; ++k) {
       b.step();
       ego_run1.push_back(b.vehicle("ego"));
@@ -458,7 +471,8 @@ TEST_F(SumoBridge, FollowerSeesBrakingEgoExactlyAsTheSumoDrivenCar) {
     }
   }
   EXPECT_LT(ego_run1.back().speed_mps, 1e-6) << "stopped";
-  Bridge b(options("straight_test", file(false)));
+  const std::unique_ptr<Bridge> b_owner = open_bridge(options("straight_test", file(false)));
+  Bridge& b = *b_owner;
   b.step();  // departure step: SUMO's own, identical to run 1
   b.take_over("ego");
   double max_dev = 0.0;
@@ -524,8 +538,10 @@ std::string straddle_routes() {
 }
 
 TEST_F(SumoBridge, NeighbourLaneSeesStraddlingEgoWithSublanesAfterReinsertion) {
-  Bridge b(options("straight_test", routes(straddle_routes()),
-                   {"--lateral-resolution", "0.8", "--collision.action", "warn"}));
+  const std::unique_ptr<Bridge> b_owner =
+      open_bridge(options("straight_test", routes(straddle_routes()),
+                          {"--lateral-resolution", "0.8", "--collision.action", "warn"}));
+  Bridge& b = *b_owner;
   const StraddleResult r = run_straddle(b);
   // n brakes for the re-inserted ego and stays behind it ...
   EXPECT_LT(r.min_speed_n, 8.0);
@@ -538,7 +554,9 @@ TEST_F(SumoBridge, NeighbourLaneSeesStraddlingEgoWithSublanesAfterReinsertion) {
 }
 
 TEST_F(SumoBridge, NeighbourLaneIgnoresStraddlingEgoWithoutSublanes) {
-  Bridge b(options("straight_test", routes(straddle_routes()), {"--collision.action", "warn"}));
+  const std::unique_ptr<Bridge> b_owner = open_bridge(
+      options("straight_test", routes(straddle_routes()), {"--collision.action", "warn"}));
+  Bridge& b = *b_owner;
   const StraddleResult r = run_straddle(b);
   EXPECT_NEAR(r.min_speed_n, 13.89, 1e-6) << "re-insertion does not help without sublanes";
   EXPECT_NEAR(r.min_speed_n2, 13.89, 1e-6);
@@ -549,7 +567,9 @@ TEST_F(SumoBridge, NeighbourLaneIgnoresStraddlingEgoWithoutSublanes) {
 TEST_F(SumoBridge, StraddleVisibilityEndsWhenEgoReturnsToItsLane) {
   // After a re-insertion the neighbour-lane car brakes; once the ego is back on its lane centre
   // (no further re-insertion) it accelerates again and drives past: no stale registration.
-  Bridge b(options("straight_test", routes(straddle_routes()), {"--lateral-resolution", "0.8"}));
+  const std::unique_ptr<Bridge> b_owner = open_bridge(
+      options("straight_test", routes(straddle_routes()), {"--lateral-resolution", "0.8"}));
+  Bridge& b = *b_owner;
   b.step();
   b.take_over("ego");
   double x = b.vehicle("ego").front.x;
@@ -591,7 +611,9 @@ class SumoBridgeJunction : public SumoBridge {
 };
 
 TEST_F(SumoBridgeJunction, KeepRoute2RemapsEgoOffInternalLaneAndRewritesRoute) {
-  Bridge b(options("side_street_junction", junction_routes(), {"--no-warnings"}));
+  const std::unique_ptr<Bridge> b_owner =
+      open_bridge(options("side_street_junction", junction_routes(), {"--no-warnings"}));
+  Bridge& b = *b_owner;
   b.step();
   b.take_over("ego");
   const Pose2 on = pose_off_right_turn(b, 0.0);
@@ -611,7 +633,9 @@ TEST_F(SumoBridgeJunction, KeepRoute2RemapsEgoOffInternalLaneAndRewritesRoute) {
 }
 
 TEST_F(SumoBridgeJunction, KeepRoute3KeepsRouteUntilOffTheNetwork) {
-  Bridge b(options("side_street_junction", junction_routes(), {"--no-warnings"}));
+  const std::unique_ptr<Bridge> b_owner =
+      open_bridge(options("side_street_junction", junction_routes(), {"--no-warnings"}));
+  Bridge& b = *b_owner;
   b.step();
   b.take_over("ego");
   for (double d : {0.0, 1.0, 2.0, -2.0}) {
@@ -640,7 +664,9 @@ TEST_F(SumoBridgeJunction, KeepRoute3KeepsRouteUntilOffTheNetwork) {
 TEST_F(SumoBridge, EgoLeavesNetworkBeyondHalfLaneWidthPlusHalfVehicleWidth) {
   const std::string r = routes(kEgoType + kCarType + "<route id=\"e\" edges=\"east\"/>\n" +
                                vehicle_xml("ego", "ego_type", "e", 0, 50.0, 0.0));
-  Bridge b(options("straight_test", r, {"--no-warnings"}));
+  const std::unique_ptr<Bridge> b_owner =
+      open_bridge(options("straight_test", r, {"--no-warnings"}));
+  Bridge& b = *b_owner;
   b.step();
   b.take_over("ego");
   // east_0: centre y = -5.25, 3.5 m wide, ego 1.8 m wide: threshold (3.5 + 1.8) / 2 = 2.65 m.
@@ -669,7 +695,9 @@ TEST_F(SumoBridge, EgoLeavesNetworkBeyondHalfLaneWidthPlusHalfVehicleWidth) {
 TEST_F(SumoBridge, EgoMovedPastRouteEndLeavesNetworkAndNeverArrives) {
   const std::string r = routes(kEgoType + "<route id=\"e\" edges=\"east\"/>\n" +
                                vehicle_xml("ego", "ego_type", "e", 0, 390.0, 0.0));
-  Bridge b(options("straight_test", r, {"--no-warnings"}));
+  const std::unique_ptr<Bridge> b_owner =
+      open_bridge(options("straight_test", r, {"--no-warnings"}));
+  Bridge& b = *b_owner;
   b.step();
   b.take_over("ego");
   for (double x = 392.0; x <= 410.0; x += 2.0) {
@@ -714,7 +742,9 @@ class SumoBridgeCollision : public SumoBridge {
 };
 
 TEST_F(SumoBridgeCollision, WarnActionReportsEveryStepFromMinGapOn) {
-  Bridge b(options("straight_test", ram_routes(), {"--collision.action", "warn"}));
+  const std::unique_ptr<Bridge> b_owner =
+      open_bridge(options("straight_test", ram_routes(), {"--collision.action", "warn"}));
+  Bridge& b = *b_owner;
   std::vector<CollisionInfo> seen;
   const double first_gap = ram(b, seen);
   // Default collision.mingap-factor: contact = gap below the collider's minGap (ego: 2 m).
@@ -730,8 +760,10 @@ TEST_F(SumoBridgeCollision, WarnActionReportsEveryStepFromMinGapOn) {
 }
 
 TEST_F(SumoBridgeCollision, MinGapFactorZeroReportsOnlyRealContact) {
-  Bridge b(options("straight_test", ram_routes(),
-                   {"--collision.action", "warn", "--collision.mingap-factor", "0"}));
+  const std::unique_ptr<Bridge> b_owner =
+      open_bridge(options("straight_test", ram_routes(),
+                          {"--collision.action", "warn", "--collision.mingap-factor", "0"}));
+  Bridge& b = *b_owner;
   std::vector<CollisionInfo> seen;
   const double first_gap = ram(b, seen);
   EXPECT_LT(first_gap, 0.0);
@@ -739,7 +771,8 @@ TEST_F(SumoBridgeCollision, MinGapFactorZeroReportsOnlyRealContact) {
 }
 
 TEST_F(SumoBridgeCollision, DefaultTeleportActionNeverReportsRemoteControlledEgo) {
-  Bridge b(options("straight_test", ram_routes()));  // --collision.action teleport (default)
+  const std::unique_ptr<Bridge> b_owner = open_bridge(options("straight_test", ram_routes()));
+  Bridge& b = *b_owner;  // --collision.action teleport (default)
   std::vector<CollisionInfo> seen;
   const double first_gap = ram(b, seen);
   EXPECT_TRUE(std::isnan(first_gap)) << "overlap of 2.5 m, yet no collision";
@@ -753,7 +786,9 @@ TEST_F(SumoBridge, JamTeleportAndArrivalAreReported) {
       routes(kCarType + "<route id=\"r\" edges=\"curve\"/>\n" +
              vehicle_xml("blk", "car", "r", 0, 100.0, 0.0, stop_xml("curve_0", 100.0)) +
              vehicle_xml("f", "car", "r", 0, 92.0, 0.0));
-  Bridge b(options("curve_test", r, {"--time-to-teleport", "2", "--no-warnings"}));
+  const std::unique_ptr<Bridge> b_owner =
+      open_bridge(options("curve_test", r, {"--time-to-teleport", "2", "--no-warnings"}));
+  Bridge& b = *b_owner;
   double teleport_t = -1.0;
   bool arrived = false;
   while (b.time_s() < 10.0 && teleport_t < 0.0) {
@@ -788,7 +823,8 @@ TEST_F(SumoBridge, MissingFilesAreInputErrorsNamingTheFile) {
            {"-c", missing},
            {"-n", net_path("straight_test"), "-a", missing}}) {
     try {
-      Bridge b({args});
+      const std::unique_ptr<Bridge> b_owner = open_bridge({args});
+      Bridge& b = *b_owner;
       ADD_FAILURE() << "no exception";
     } catch (const InputError& e) {
       EXPECT_NE(std::string(e.what()).find(missing), std::string::npos) << e.what();
@@ -800,7 +836,7 @@ TEST_F(SumoBridge, MissingFilesAreInputErrorsNamingTheFile) {
   const std::string saved_display = display != nullptr ? display : "";
   ::unsetenv("DISPLAY");
   try {
-    Bridge b{gui};
+    const std::unique_ptr<Bridge> b = open_bridge(gui);
     ADD_FAILURE() << "no exception";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("DISPLAY"), std::string::npos) << e.what();
@@ -808,14 +844,16 @@ TEST_F(SumoBridge, MissingFilesAreInputErrorsNamingTheFile) {
   if (display != nullptr) {
     ::setenv("DISPLAY", saved_display.c_str(), 1);
   }
-  Bridge ok(options("straight_test", ""));  // none of the above left SUMO or the guard open
+  const std::unique_ptr<Bridge> ok_owner = open_bridge(options("straight_test", ""));
+  Bridge& ok = *ok_owner;  // none of the above left SUMO or the guard open
   EXPECT_NEAR(ok.step_length_s(), 0.05, 1e-12);
 }
 
 TEST_F(SumoBridge, FailedStartsNameSumoErrorAndLeaveNoHalfOpenSimulation) {
   const std::string bad_net = write("bad.net.xml", "<net><garbage");
   try {
-    Bridge b({{"-n", bad_net}});
+    const std::unique_ptr<Bridge> b_owner = open_bridge({{"-n", bad_net}});
+    Bridge& b = *b_owner;
     ADD_FAILURE() << "no exception";
   } catch (const SimulationError& e) {
     const std::string what = e.what();
@@ -829,25 +867,32 @@ TEST_F(SumoBridge, FailedStartsNameSumoErrorAndLeaveNoHalfOpenSimulation) {
             "<routes><vehicle id=\"v\" depart=\"0\"><route edges=\"nowhere\"/>"
             "</vehicle></routes>");
   try {
-    Bridge b({{"-n", net_path("straight_test"), "-r", bad_routes}});
+    const std::unique_ptr<Bridge> b_owner =
+        open_bridge({{"-n", net_path("straight_test"), "-r", bad_routes}});
+    Bridge& b = *b_owner;
     ADD_FAILURE() << "no exception";
   } catch (const SimulationError& e) {
     EXPECT_NE(std::string(e.what()).find("nowhere"), std::string::npos) << e.what();
   }
   try {
-    Bridge b({{"-n", net_path("straight_test"), "--no-such-option"}});
+    const std::unique_ptr<Bridge> b_owner =
+        open_bridge({{"-n", net_path("straight_test"), "--no-such-option"}});
+    Bridge& b = *b_owner;
     ADD_FAILURE() << "no exception";
   } catch (const SimulationError& e) {
     EXPECT_NE(std::string(e.what()).find("no-such-option"), std::string::npos) << e.what();
   }
-  Bridge ok(options("straight_test", routes(kCarType + "<route id=\"e\" edges=\"east\"/>\n" +
-                                            vehicle_xml("v", "car", "e", 0, 10.0, 0.0))));
+  const std::unique_ptr<Bridge> ok_owner =
+      open_bridge(options("straight_test", routes(kCarType + "<route id=\"e\" edges=\"east\"/>\n" +
+                                                  vehicle_xml("v", "car", "e", 0, 10.0, 0.0))));
+  Bridge& ok = *ok_owner;
   ok.step();
   EXPECT_TRUE(ok.has_vehicle("v"));
 }
 
 TEST_F(SumoBridge, UnknownIdsAreSimulationErrorsNamingTheId) {
-  Bridge b(options("straight_test", ""));
+  const std::unique_ptr<Bridge> b_owner = open_bridge(options("straight_test", ""));
+  Bridge& b = *b_owner;
   b.step();
   const auto expect_named = [](auto&& f, const std::string& prefix) {
     try {
@@ -879,8 +924,9 @@ TEST_F(SumoBridge, OneBridgePerProcessAndCloseThenRestart) {
                                vehicle_xml("v", "car", "e", 0, 10.0, 10.0));
   double x_first = 0.0;
   {
-    Bridge a(options("straight_test", r));
-    EXPECT_THROW(Bridge{options("straight_test", r)}, SimulationError);
+    const std::unique_ptr<Bridge> a_owner = open_bridge(options("straight_test", r));
+    Bridge& a = *a_owner;
+    EXPECT_THROW(open_bridge(options("straight_test", r)), SimulationError);
     for (int k = 0; k < 20; ++k) {
       a.step();
     }
@@ -889,7 +935,8 @@ TEST_F(SumoBridge, OneBridgePerProcessAndCloseThenRestart) {
     a.subscribe_neighbours("v", 30.0);
   }
   // libsumo 1.15: close() then start() again in one process works; the new run starts afresh.
-  Bridge b(options("straight_test", r));
+  const std::unique_ptr<Bridge> b_owner = open_bridge(options("straight_test", r));
+  Bridge& b = *b_owner;
   EXPECT_NEAR(b.time_s(), 0.0, 1e-9);
   EXPECT_FALSE(b.has_vehicle("v"));
   for (int k = 0; k < 20; ++k) {

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <string>
 #include <thread>
 #include <vector>
@@ -80,13 +81,15 @@ Trace drive(Bridge& b, int steps) {
 TEST_F(SumoBridgeTraci, LibtraciRunsTheSameSimulationAsLibsumo) {
   Trace in_process, over_traci;
   {
-    Bridge b(options());
+    const std::unique_ptr<Bridge> b_owner = open_bridge(options());
+    Bridge& b = *b_owner;
     in_process = drive(b, 200);
   }
   {
     Bridge::Options o = options();
     o.libtraci = true;
-    Bridge b(o);
+    const std::unique_ptr<Bridge> b_owner = open_bridge(o);
+    Bridge& b = *b_owner;
     EXPECT_NEAR(b.step_length_s(), 0.05, 1e-12);
     over_traci = drive(b, 200);
     EXPECT_NEAR(b.time_s(), 10.0, 1e-9);
@@ -108,7 +111,8 @@ TEST_F(SumoBridgeTraci, FailedStartQuotesSumoAndReturnsAtOnce) {
   o.libtraci = true;
   const auto t0 = std::chrono::steady_clock::now();
   try {
-    Bridge b(o);
+    const std::unique_ptr<Bridge> b_owner = open_bridge(o);
+    Bridge& b = *b_owner;
     ADD_FAILURE() << "no exception";
   } catch (const SimulationError& e) {
     const std::string what = e.what();
@@ -119,13 +123,15 @@ TEST_F(SumoBridgeTraci, FailedStartQuotesSumoAndReturnsAtOnce) {
   EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(5));
   Bridge::Options ok = options();
   ok.libtraci = true;
-  Bridge b(ok);  // the failed start left nothing open
+  const std::unique_ptr<Bridge> b_owner = open_bridge(ok);
+  Bridge& b = *b_owner;  // the failed start left nothing open
   b.step();
   EXPECT_NEAR(b.time_s(), 0.05, 1e-9);
 }
 
 TEST_F(SumoBridgeTraci, DrawShapeNeedsTwoPointsAndGuiCallsNeedTheGui) {
-  Bridge b(options());
+  const std::unique_ptr<Bridge> b_owner = open_bridge(options());
+  Bridge& b = *b_owner;
   EXPECT_THROW(b.draw_shape("p", {Vec2(0, 0)}, Rgba{255, 0, 0}), InputError);
   b.draw_shape("p", {Vec2(0, 0), Vec2(10, 0)}, Rgba{255, 0, 0});
   b.draw_shape("p", {Vec2(0, 0), Vec2(10, 5), Vec2(20, 5)}, Rgba{0, 255, 0});  // replaced
@@ -225,7 +231,8 @@ TEST_F(SumoBridgeTraci, SumoGuiDrawsTracksAndTakesScreenshots) {
   Bridge::Options o = options();
   o.gui = true;
   o.args.insert(o.args.end(), {"--window-size", "800,600", "--delay", "0"});
-  Bridge b(o);
+  const std::unique_ptr<Bridge> b_owner = open_bridge(o);
+  Bridge& b = *b_owner;
   EXPECT_TRUE(b.gui());
   b.step();
   b.gui_track("a", 400.0);

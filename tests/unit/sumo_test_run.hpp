@@ -83,7 +83,7 @@ class SumoRun {
         "-n",   net(net_name),   "-r",           routes.string(), "--step-length",
         "0.05", "--no-step-log", "--no-warnings"};
     args.insert(args.end(), extra.begin(), extra.end());
-    bridge_ = std::make_unique<Bridge>(Bridge::Options{args, false});
+    bridge_ = open_bridge(Bridge::Options{args, false});
   }
   ~SumoRun() {
     bridge_.reset();

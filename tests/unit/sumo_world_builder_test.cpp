@@ -267,9 +267,11 @@ TEST(SumoWorldBuilder, OppositeLaneFoundByNameWithoutNeighInTheNet) {
     </routes>)";
   }
   {
-    Bridge bridge(Bridge::Options{{"-n", (dir / "straight.net.xml").string(), "-r",
-                                   (dir / "r.rou.xml").string(), "--no-step-log"},
-                                  false});
+    const std::unique_ptr<Bridge> bridge_owner =
+        open_bridge(Bridge::Options{{"-n", (dir / "straight.net.xml").string(), "-r",
+                                     (dir / "r.rou.xml").string(), "--no-step-log"},
+                                    false});
+    Bridge& bridge = *bridge_owner;
     bridge.step();
     WorldBuilder wb(bridge, WorldOptions{});
     EXPECT_EQ(wb.opposite_lane("east_1"), "west_0");
@@ -481,7 +483,8 @@ TEST(SumoWorldBuilder, ParkedCarsInSuburbanMainAreStaticObstacles) {
                                       "--no-step-log",
                                       "--lateral-resolution",
                                       "0.8"};
-  Bridge bridge(Bridge::Options{args, false});
+  const std::unique_ptr<Bridge> bridge_owner = open_bridge(Bridge::Options{args, false});
+  Bridge& bridge = *bridge_owner;
   for (int i = 0; i < 3; ++i) bridge.step();
   WorldBuilder wb(bridge, WorldOptions{});
   const EgoTrack ego = track_of(bridge);
@@ -524,7 +527,8 @@ DriveStats drive(const std::string& net_name, const std::string& rou, int max_st
   std::vector<std::string> args{"-n",   net(net_name),   "-r",           rou, "--step-length",
                                 "0.05", "--no-step-log", "--no-warnings"};
   args.insert(args.end(), extra.begin(), extra.end());
-  Bridge bridge(Bridge::Options{args, false});
+  const std::unique_ptr<Bridge> bridge_owner = open_bridge(Bridge::Options{args, false});
+  Bridge& bridge = *bridge_owner;
   bridge.step();
   WorldBuilder wb(bridge, WorldOptions{});
   DriveStats out;

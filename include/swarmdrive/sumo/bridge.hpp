@@ -1,21 +1,18 @@
 #pragma once
-/// sumo::Bridge: the one place that talks to SUMO: libsumo in process (headless, the default) or
-/// libtraci to a `sumo`/`sumo-gui` process it starts (Options::gui, Options::libtraci). Converts
-/// SUMO's conventions (position = front bumper, angle in degrees from north, clockwise) to ours and
-/// every TraCIException into swarmdrive::SimulationError with context. One Bridge per process
-/// (libsumo allows one simulation).
+/// sumo::Bridge: the one place that talks to SUMO, as an interface; open_bridge() starts SUMO and
+/// returns its implementation: libsumo in process (headless, the default) or libtraci to a
+/// `sumo`/`sumo-gui` process it starts (Options::gui, Options::libtraci). Both are one class
+/// template over the API (src/sumo/bridge_api.hpp). Converts SUMO's conventions (position = front
+/// bumper, angle in degrees from north, clockwise) to ours and every TraCIException into
+/// swarmdrive::SimulationError with context. One Bridge per process (libsumo allows one
+/// simulation); closing it leaves the process as it was (environment, signal dispositions).
 #include <memory>
-#include <optional>
 #include <string>
 #include <vector>
 
 #include "swarmdrive/sumo/types.hpp"
 
 namespace swarmdrive::sumo {
-
-namespace detail {
-class Backend;
-}
 
 /// SUMO angle (deg, 0 = north, clockwise) → yaw (rad, 0 = east, counter-clockwise).
 double yaw_from_sumo_angle(double angle_deg);
@@ -32,36 +29,36 @@ class Bridge {
     bool libtraci = false;  ///< talk TraCI to a `sumo` process even without gui (tests)
   };
 
-  /// Starts SUMO. Throws swarmdrive::SimulationError (SUMO's message + the command line) if it
-  /// fails, or swarmdrive::InputError for files that do not exist.
-  explicit Bridge(const Options& options);
-  ~Bridge();  ///< closes SUMO
+  virtual ~Bridge();  ///< closes SUMO
   Bridge(const Bridge&) = delete;
   Bridge& operator=(const Bridge&) = delete;
 
+  /// SUMO's version as libsumo reports it (needs no running simulation).
   static std::string sumo_version();
 
   // --- Time
-  double time_s() const;
-  double step_length_s() const;
-  void step();                        ///< one SUMO step
-  int min_expected_vehicles() const;  ///< Simulation::getMinExpectedNumber
+  virtual double time_s() const = 0;
+  virtual double step_length_s() const = 0;
+  virtual void step() = 0;                        ///< one SUMO step
+  virtual int min_expected_vehicles() const = 0;  ///< Simulation::getMinExpectedNumber
 
   // --- Vehicles
   /// Listed by SUMO (Vehicle::getIDList). An ego moved off every lane stays listed, with
   /// vehicle(id).lane_id == "" (docs/sumo_bridge.md).
   bool has_vehicle(const std::string& id) const;
   /// Vehicle::getIDList: vehicles in the network (not: not yet departed, teleporting, arrived).
-  std::vector<std::string> vehicle_ids() const;
-  std::vector<std::string> arrived_ids() const;   ///< arrived during the last step
-  std::vector<std::string> teleport_ids() const;  ///< started teleporting in the last step
-  VehicleInfo vehicle(const std::string& id) const;
+  virtual std::vector<std::string> vehicle_ids() const = 0;
+  virtual std::vector<std::string> arrived_ids() const = 0;  ///< arrived during the last step
+  virtual std::vector<std::string> teleport_ids()
+      const = 0;  ///< started teleporting in the last step
+  virtual VehicleInfo vehicle(const std::string& id) const = 0;
   /// Subscribes to vehicles and persons within radius_m of `ego` (one context subscription per
   /// domain, on the ego; replaces a previous one). Call once the ego has departed.
-  void subscribe_neighbours(const std::string& ego, double radius_m);
+  virtual void subscribe_neighbours(const std::string& ego, double radius_m) = 0;
   /// Results of that subscription for the current step (the ego itself excluded).
-  std::vector<VehicleInfo> neighbours(const std::string& ego) const;
-  std::vector<CollisionInfo> collisions() const;  ///< SUMO's own collision list of the step
+  virtual std::vector<VehicleInfo> neighbours(const std::string& ego) const = 0;
+  virtual std::vector<CollisionInfo> collisions()
+      const = 0;  ///< SUMO's own collision list of the step
   /// SUMO's best lanes of the vehicle's current edge (Vehicle::getBestLanes), rightmost first.
   std::vector<BestLane> best_lanes(const std::string& id) const;
   /// The vehicle's vType maxSpeed, its speedFactor and its allowed speed on its current lane.
@@ -69,10 +66,11 @@ class Bridge {
   SpeedProfile speed_profile(const std::string& id) const;
 
   // --- Network (lane geometry is static: cached after the first query)
-  const LaneInfo& lane(const std::string& lane_id) const;
-  std::vector<std::string> edge_lanes(const std::string& edge_id) const;  ///< rightmost first
+  virtual const LaneInfo& lane(const std::string& lane_id) const = 0;
+  virtual std::vector<std::string> edge_lanes(
+      const std::string& edge_id) const = 0;  ///< rightmost first
   /// Links leaving a lane with their current signal states.
-  std::vector<LinkInfo> links(const std::string& lane_id) const;
+  virtual std::vector<LinkInfo> links(const std::string& lane_id) const = 0;
   /// Vehicles approaching a junction-internal lane's foes: ids and distances of vehicles on the
   /// lanes that conflict with `internal_lane` within `range_m` (Lane::getFoes + positions).
   /// Foes = Lane::getInternalFoes(internal_lane) (every geometric conflict, with or without
@@ -80,31 +78,32 @@ class Bridge {
   /// lane(s) (distance 0, in the junction) and on its incoming lane (distance = lane length −
   /// front-bumper lane position, i.e. to the stop line). Only the one incoming lane is searched.
   /// Sorted by distance (m); every vehicle, the ego included if it is there.
-  std::vector<std::pair<std::string, double>> foes_approaching(const std::string& internal_lane,
-                                                               double range_m) const;
+  virtual std::vector<std::pair<std::string, double>> foes_approaching(
+      const std::string& internal_lane, double range_m) const = 0;
   /// Polygons whose type is in `types` (none when `types` is empty).
-  std::vector<ShapeInfo> shapes(const std::vector<std::string>& types) const;
+  virtual std::vector<ShapeInfo> shapes(const std::vector<std::string>& types) const = 0;
   /// The value of a SUMO option of the running simulation, e.g. option("lateral-resolution").
-  std::string option(const std::string& name) const;
+  virtual std::string option(const std::string& name) const = 0;
 
   // --- The ego
   static constexpr double kTakeOverSpeedFactor = 3.0;    ///< take_over: speed factor (-)
   static constexpr double kTakeOverMaxSpeedMps = 100.0;  ///< take_over: vehicle max speed (m/s)
   /// Takes the vehicle over: SUMO's speed and lane-change control off (speed mode 0, lane change
   /// mode 0), its speed factor raised so SUMO does not clip the speed derived from the moves.
-  void take_over(const std::string& ego);
+  virtual void take_over(const std::string& ego) = 0;
   /// Places the ego exactly (Vehicle::moveToXY) with its front-bumper pose; keep_route as in
   /// SUMO (3: keep the route, 2: may leave it). Also sets its speed for SUMO's followers.
   /// The pose is applied by the next step(); SUMO then reports the speed |Δp|/Δt (take_over
   /// lifts its caps). speed_mps (m/s) is the speed at `front`: the next move_ego hands it to
   /// SUMO (Vehicle::setPreviousSpeed) while followers still see this pose, exactly as for a SUMO
   /// car (docs/sumo_bridge.md).
-  void move_ego(const std::string& ego, const Pose2& front, double speed_mps, int keep_route,
-                const std::string& edge_hint = "", int lane_hint = -1);
+  virtual void move_ego(const std::string& ego, const Pose2& front, double speed_mps,
+                        int keep_route, const std::string& edge_hint = "", int lane_hint = -1) = 0;
   /// Re-inserts the ego onto `lane_id` at `pos_m` (Vehicle::moveTo), e.g. when its footprint
   /// starts to overlap a neighbour lane so SUMO's sublane model sees it there.
-  void move_ego_to_lane(const std::string& ego, const std::string& lane_id, double pos_m);
-  void set_route(const std::string& ego, const std::vector<std::string>& edges);
+  virtual void move_ego_to_lane(const std::string& ego, const std::string& lane_id,
+                                double pos_m) = 0;
+  virtual void set_route(const std::string& ego, const std::vector<std::string>& edges) = 0;
   /// Ends the vehicle's trip as an arrival (Vehicle::remove with REMOVE_ARRIVED): SUMO writes
   /// its tripinfo as for a vehicle that reached its arrivalPos.
   void arrive(const std::string& id);
@@ -113,19 +112,28 @@ class Bridge {
   /// Adds polygon `id` (first call) or replaces its points and colour (Polygon::add/setShape).
   /// fill = false draws the open polyline `points` with line_width_m (m); layer: SUMO's
   /// drawing order (higher on top; roads are at 0, vehicles above ~10).
-  void draw_shape(const std::string& id, const std::vector<Vec2>& points, const Rgba& color,
-                  bool fill = false, double line_width_m = 0.1, int layer = 20);
-  void remove_shape(const std::string& id);  ///< no-op for an id never drawn
+  virtual void draw_shape(const std::string& id, const std::vector<Vec2>& points, const Rgba& color,
+                          bool fill = false, double line_width_m = 0.1, int layer = 20) = 0;
+  virtual void remove_shape(const std::string& id) = 0;  ///< no-op for an id never drawn
   /// sumo-gui only: the view follows the vehicle; zoom_percent > 0 also sets SUMO's zoom (%).
-  void gui_track(const std::string& vehicle_id, double zoom_percent = 0.0);
+  virtual void gui_track(const std::string& vehicle_id, double zoom_percent = 0.0) = 0;
   /// sumo-gui only: saves the view to `file` (PNG by its extension) when the next step is drawn
   /// (GUI::screenshot); width/height −1: the window's size.
-  void gui_screenshot(const std::string& file, int width_px = -1, int height_px = -1);
+  virtual void gui_screenshot(const std::string& file, int width_px = -1, int height_px = -1) = 0;
   bool gui() const { return gui_; }
 
+ protected:
+  /// Takes the one-Bridge-per-process guard (SimulationError if a Bridge is open); the
+  /// destructor releases it after the implementation closed SUMO.
+  explicit Bridge(bool gui);
+
  private:
-  std::unique_ptr<detail::Backend> impl_;
   bool gui_ = false;
 };
+
+/// Starts SUMO: libtraci when options.gui or options.libtraci, else libsumo. Throws
+/// swarmdrive::SimulationError (SUMO's message + the command line) if it fails, or
+/// swarmdrive::InputError for files that do not exist.
+std::unique_ptr<Bridge> open_bridge(const Bridge::Options& options);
 
 }  // namespace swarmdrive::sumo

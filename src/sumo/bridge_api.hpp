@@ -1,0 +1,532 @@
+#pragma once
+/// detail::ApiBridge<Api>: sumo::Bridge over one SUMO client API, libsumo (in process) or
+/// libtraci (TraCI to a sumo/sumo-gui process). `Api` is a traits struct naming that API's
+/// classes (Simulation, Vehicle, VehicleType, Lane, Edge, Polygon, GUI) and a `Session`: the RAII
+/// start and close of SUMO, the only code that differs between the two (bridge_libsumo.cpp,
+/// bridge_libtraci.cpp, which instantiate this template). Include after <libsumo/libsumo.h> or
+/// <libsumo/libtraci.h>. Facts about SUMO 1.15 this code relies on are measured in
+/// tests/unit/sumo_bridge_test.cpp and listed in docs/sumo_bridge.md.
+#ifndef LIBSUMO_NAMESPACE
+#error "include <libsumo/libsumo.h> or <libsumo/libtraci.h> before bridge_api.hpp"
+#endif
+
+#include <algorithm>
+#include <array>
+#include <cstdlib>
+#include <memory>
+#include <string>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+#include "bridge_support.hpp"
+#include "swarmdrive/common/error.hpp"
+#include "swarmdrive/sumo/bridge.hpp"
+
+namespace swarmdrive::sumo::detail {
+
+std::unique_ptr<Bridge> make_libsumo_bridge(const Bridge::Options& options);
+std::unique_ptr<Bridge> make_libtraci_bridge(const Bridge::Options& options);
+
+namespace tc = libsumo;  // TraCI constants and result types (shared by libsumo and libtraci)
+
+template <class T>
+const T* result_as(const tc::TraCIResults& vars, int var) {
+  const auto it = vars.find(var);
+  return it == vars.end() ? nullptr : dynamic_cast<const T*>(it->second.get());
+}
+
+inline double result_double(const tc::TraCIResults& vars, int var, double fallback) {
+  const auto* r = result_as<tc::TraCIDouble>(vars, var);
+  return r != nullptr && r->value != tc::INVALID_DOUBLE_VALUE ? r->value : fallback;
+}
+
+inline int result_int(const tc::TraCIResults& vars, int var, int fallback) {
+  const auto* r = result_as<tc::TraCIInt>(vars, var);
+  return r != nullptr && r->value != tc::INVALID_INT_VALUE ? r->value : fallback;
+}
+
+inline std::string result_string(const tc::TraCIResults& vars, int var) {
+  const auto* r = result_as<tc::TraCIString>(vars, var);
+  return r != nullptr ? r->value : std::string();
+}
+
+/// SUMO reports INVALID_DOUBLE_VALUE (-2^30) for lane quantities of vehicles off the lanes.
+inline double valid_or(double v, double fallback) {
+  return v == tc::INVALID_DOUBLE_VALUE ? fallback : v;
+}
+
+/// sumo-gui's default view.
+inline constexpr const char* kGuiView = "View #0";
+
+// Variables of the vehicle context subscription (all of VehicleInfo; VAR_ROUTE_ID only to see
+// when a cached route went stale). VAR_STOPSTATE doubles as the "this entry is a vehicle" mark.
+inline const std::vector<int> kVehicleVars = {
+    tc::VAR_POSITION,         tc::VAR_ANGLE,    tc::VAR_SPEED,        tc::VAR_ACCELERATION,
+    tc::VAR_LENGTH,           tc::VAR_WIDTH,    tc::VAR_LANE_ID,      tc::VAR_LANEPOSITION,
+    tc::VAR_LANEPOSITION_LAT, tc::VAR_TYPE,     tc::VAR_VEHICLECLASS, tc::VAR_ROUTE_INDEX,
+    tc::VAR_ROUTE_ID,         tc::VAR_STOPSTATE};
+// Persons: no type-delegated variables (length, width, vClass) — libsumo 1.15 files their results
+// under the *type id* instead of the person id (measured); those come from VehicleType instead.
+inline const std::vector<int> kPersonVars = {tc::VAR_POSITION, tc::VAR_ANGLE,
+                                             tc::VAR_SPEED,    tc::VAR_TYPE,
+                                             tc::VAR_LANE_ID,  tc::VAR_LANEPOSITION};
+
+template <class Api>
+class ApiBridge final : public Bridge {
+  using Simulation = typename Api::Simulation;
+  using Vehicle = typename Api::Vehicle;
+  using VehicleType = typename Api::VehicleType;
+  using Lane = typename Api::Lane;
+  using Edge = typename Api::Edge;
+  using Polygon = typename Api::Polygon;
+  using GUI = typename Api::GUI;
+
+ public:
+  /// Starts SUMO (Api::Session); closes it on destruction.
+  explicit ApiBridge(const Options& options) : Bridge(options.gui), session_(options) {}
+
+  double time_s() const override {
+    return guarded("Simulation::getTime", "", [] { return Simulation::getTime(); });
+  }
+
+  double step_length_s() const override {
+    return guarded("Simulation::getDeltaT", "", [] { return Simulation::getDeltaT(); });
+  }
+
+  void step() override {
+    guarded("Simulation::step", "", [] { Simulation::step(); });
+    last_arrived_ =
+        guarded("Simulation::getArrivedIDList", "", [] { return Simulation::getArrivedIDList(); });
+    last_teleported_ = guarded("Simulation::getStartingTeleportIDList", "",
+                               [] { return Simulation::getStartingTeleportIDList(); });
+    for (auto& [id, m] : moves_) {
+      if (m.pending) {
+        m.applied_speed_mps = m.pending_speed_mps;
+        m.has_applied = true;
+        m.pending = false;
+      }
+    }
+    for (const auto& id : last_arrived_) {
+      routes_.erase(id);
+      moves_.erase(id);
+    }
+  }
+
+  int min_expected_vehicles() const override {
+    return guarded("Simulation::getMinExpectedNumber", "",
+                   [] { return Simulation::getMinExpectedNumber(); });
+  }
+
+  std::vector<std::string> vehicle_ids() const override {
+    return guarded("Vehicle::getIDList", "", [] { return Vehicle::getIDList(); });
+  }
+  std::vector<std::string> arrived_ids() const override { return last_arrived_; }
+  std::vector<std::string> teleport_ids() const override { return last_teleported_; }
+
+  VehicleInfo vehicle(const std::string& id) const override {
+    using V = Vehicle;
+    VehicleInfo v;
+    v.id = id;
+    guarded("Vehicle::get*", id, [&] {
+      v.type_id = V::getTypeID(id);
+      v.vclass = V::getVehicleClass(id);
+      const auto p = V::getPosition(id);
+      v.front = {p.x, p.y, yaw_from_sumo_angle(V::getAngle(id))};
+      v.speed_mps = V::getSpeed(id);
+      v.accel_mps2 = V::getAcceleration(id);
+      v.length_m = V::getLength(id);
+      v.width_m = V::getWidth(id);
+      v.lane_id = V::getLaneID(id);
+      v.lane_pos_m = v.lane_id.empty() ? 0.0 : valid_or(V::getLanePosition(id), 0.0);
+      v.lateral_offset_m = v.lane_id.empty() ? 0.0 : valid_or(V::getLateralLanePosition(id), 0.0);
+      v.route_index = V::getRouteIndex(id);
+      v.route = V::getRoute(id);
+      v.stopped = (V::getStopState(id) & 1) != 0;
+    });
+    return v;
+  }
+
+  void subscribe_neighbours(const std::string& ego, double radius_m) override {
+    if (!(radius_m > 0.0)) {
+      throw InputError("sumo: subscribe_neighbours: radius must be > 0 m, got " +
+                       std::to_string(radius_m));
+    }
+    guarded("Vehicle::subscribeContext", ego, [&] {
+      if (!subscribed_ego_.empty()) {
+        Vehicle::unsubscribeContext(subscribed_ego_, tc::CMD_GET_VEHICLE_VARIABLE, radius_m_);
+        Vehicle::unsubscribeContext(subscribed_ego_, tc::CMD_GET_PERSON_VARIABLE, radius_m_);
+        subscribed_ego_.clear();
+      }
+      Vehicle::subscribeContext(ego, tc::CMD_GET_VEHICLE_VARIABLE, radius_m, kVehicleVars);
+      Vehicle::subscribeContext(ego, tc::CMD_GET_PERSON_VARIABLE, radius_m, kPersonVars);
+    });
+    subscribed_ego_ = ego;
+    radius_m_ = radius_m;
+  }
+
+  std::vector<VehicleInfo> neighbours(const std::string& ego) const override {
+    if (ego != subscribed_ego_) {
+      throw SimulationError("sumo: neighbours(" + ego + "): no context subscription on '" + ego +
+                            "' (call subscribe_neighbours first)");
+    }
+    // Both context subscriptions (vehicles, persons) land in the ego's one result map.
+    const auto results = guarded("Vehicle::getContextSubscriptionResults", ego,
+                                 [&] { return Vehicle::getContextSubscriptionResults(ego); });
+    std::vector<VehicleInfo> out;
+    out.reserve(results.size());
+    for (const auto& [id, vars] : results) {
+      if (id == ego) {
+        continue;
+      }
+      if (const auto* pos = result_as<tc::TraCIPosition>(vars, tc::VAR_POSITION)) {
+        out.push_back(neighbour(id, vars, *pos));
+      }
+    }
+    return out;
+  }
+
+  std::vector<CollisionInfo> collisions() const override {
+    const auto cs =
+        guarded("Simulation::getCollisions", "", [] { return Simulation::getCollisions(); });
+    std::vector<CollisionInfo> out;
+    out.reserve(cs.size());
+    for (const auto& c : cs) {
+      out.push_back({c.collider, c.victim, c.type, c.lane});
+    }
+    return out;
+  }
+
+  const LaneInfo& lane(const std::string& lane_id) const override {
+    auto it = lanes_.find(lane_id);
+    if (it != lanes_.end()) {
+      return it->second;
+    }
+    LaneInfo l;
+    l.id = lane_id;
+    guarded("Lane::get*", lane_id, [&] {
+      l.edge_id = Lane::getEdgeID(lane_id);
+      for (const auto& p : Lane::getShape(lane_id).value) {
+        l.shape.emplace_back(p.x, p.y);
+      }
+      l.width_m = Lane::getWidth(lane_id);
+      l.length_m = Lane::getLength(lane_id);
+      l.max_speed_mps = Lane::getMaxSpeed(lane_id);
+      l.allowed = Lane::getAllowed(lane_id);  // libsumo: empty when every class is allowed
+    });
+    l.internal = !lane_id.empty() && lane_id.front() == ':';
+    // Lane ids are "<edge id>_<index>" for normal and internal lanes alike.
+    const auto us = lane_id.rfind('_');
+    l.index = us == std::string::npos ? 0 : std::atoi(lane_id.c_str() + us + 1);
+    return lanes_.emplace(lane_id, std::move(l)).first->second;
+  }
+
+  std::vector<std::string> edge_lanes(const std::string& edge_id) const override {
+    const int n =
+        guarded("Edge::getLaneNumber", edge_id, [&] { return Edge::getLaneNumber(edge_id); });
+    std::vector<std::string> ids;
+    ids.reserve(static_cast<std::size_t>(std::max(n, 0)));
+    for (int i = 0; i < n; ++i) {
+      ids.push_back(edge_id + "_" + std::to_string(i));
+    }
+    return ids;
+  }
+
+  std::vector<LinkInfo> links(const std::string& lane_id) const override {
+    const auto cs = guarded("Lane::getLinks", lane_id, [&] { return Lane::getLinks(lane_id); });
+    std::vector<LinkInfo> out;
+    out.reserve(cs.size());
+    for (const auto& c : cs) {
+      out.push_back({c.approachedLane, c.approachedInternal,
+                     c.state.empty() ? '?' : c.state.front(), c.direction, c.length});
+    }
+    return out;
+  }
+
+  std::vector<std::pair<std::string, double>> foes_approaching(const std::string& internal_lane,
+                                                               double range_m) const override;
+
+  std::vector<ShapeInfo> shapes(const std::vector<std::string>& types) const override {
+    std::vector<ShapeInfo> out;
+    if (types.empty()) {
+      return out;
+    }
+    const auto ids = guarded("Polygon::getIDList", "", [] { return Polygon::getIDList(); });
+    for (const auto& id : ids) {
+      guarded("Polygon::get*", id, [&] {
+        std::string type = Polygon::getType(id);
+        if (std::find(types.begin(), types.end(), type) == types.end()) {
+          return;
+        }
+        ShapeInfo s{id, std::move(type), {}};
+        for (const auto& p : Polygon::getShape(id).value) {
+          s.outline.emplace_back(p.x, p.y);
+        }
+        out.push_back(std::move(s));
+      });
+    }
+    return out;
+  }
+
+  std::string option(const std::string& name) const override {
+    return guarded("Simulation::getOption", name, [&] { return Simulation::getOption(name); });
+  }
+
+  void take_over(const std::string& ego) override {
+    guarded("Vehicle::setSpeedMode", ego, [&] { Vehicle::setSpeedMode(ego, 0); });
+    guarded("Vehicle::setLaneChangeMode", ego, [&] { Vehicle::setLaneChangeMode(ego, 0); });
+    guarded("Vehicle::setSpeedFactor", ego,
+            [&] { Vehicle::setSpeedFactor(ego, kTakeOverSpeedFactor); });
+    guarded("Vehicle::setMaxSpeed", ego, [&] { Vehicle::setMaxSpeed(ego, kTakeOverMaxSpeedMps); });
+  }
+
+  void move_ego(const std::string& ego, const Pose2& front, double speed_mps, int keep_route,
+                const std::string& edge_hint, int lane_hint) override {
+    guarded("Vehicle::moveToXY", ego, [&] {
+      Vehicle::moveToXY(ego, edge_hint, lane_hint, front.x, front.y,
+                        sumo_angle_from_yaw(front.yaw_rad), keep_route);
+    });
+    // SUMO applies the pose at the end of the next step and derives the speed from it (|dp| /
+    // dt, capped by min(lane speed x speed factor, max speed), hence take_over). Followers plan
+    // before the move, seeing the pose of the last step: give them the speed commanded with
+    // *that* pose (as for a SUMO car) rather than this call's speed, which would reach them one
+    // step early (measured: 0.13 m gap error in a 6 m/s^2 stop) — and it overrides artefacts of
+    // the derived speed (jumps, lateral moves).
+    auto& m = moves_[ego];
+    if (m.has_applied) {
+      guarded("Vehicle::setPreviousSpeed", ego,
+              [&] { Vehicle::setPreviousSpeed(ego, std::max(m.applied_speed_mps, 0.0)); });
+    }
+    m.pending_speed_mps = speed_mps;
+    m.pending = true;
+    routes_.erase(ego);
+  }
+
+  void move_ego_to_lane(const std::string& ego, const std::string& lane_id, double pos_m) override {
+    guarded("Vehicle::moveTo", ego, [&] { Vehicle::moveTo(ego, lane_id, pos_m); });
+  }
+
+  void set_route(const std::string& ego, const std::vector<std::string>& edges) override {
+    guarded("Vehicle::setRoute", ego, [&] { Vehicle::setRoute(ego, edges); });
+    routes_.erase(ego);
+  }
+
+  void draw_shape(const std::string& id, const std::vector<Vec2>& points, const Rgba& color,
+                  bool fill, double line_width_m, int layer) override;
+
+  void remove_shape(const std::string& id) override {
+    if (drawn_shapes_.erase(id) > 0) {
+      guarded("Polygon::remove", id, [&] { Polygon::remove(id); });
+    }
+  }
+
+  void gui_track(const std::string& vehicle_id, double zoom_percent) override {
+    if (!gui()) {
+      throw SimulationError("sumo: gui_track(" + vehicle_id + "): SUMO runs without its GUI");
+    }
+    guarded("GUI::trackVehicle", vehicle_id, [&] {
+      GUI::trackVehicle(kGuiView, vehicle_id);
+      if (zoom_percent > 0.0) {
+        GUI::setZoom(kGuiView, zoom_percent);
+      }
+    });
+  }
+
+  void gui_screenshot(const std::string& file, int width_px, int height_px) override {
+    if (!gui()) {
+      throw SimulationError("sumo: gui_screenshot(" + file + "): SUMO runs without its GUI");
+    }
+    guarded("GUI::screenshot", file, [&] { GUI::screenshot(kGuiView, file, width_px, height_px); });
+  }
+
+ private:
+  struct CachedRoute {
+    std::string route_id;
+    std::vector<std::string> edges;
+  };
+  /// Speeds given to move_ego: pending until the next step applies the pose, then applied.
+  struct EgoMove {
+    double pending_speed_mps = 0.0;
+    bool pending = false;
+    double applied_speed_mps = 0.0;
+    bool has_applied = false;
+  };
+  struct TypeDims {
+    double length_m, width_m;
+    std::string vclass;
+  };
+
+  /// One entry of the context subscription (a vehicle, or a person: no VAR_STOPSTATE).
+  VehicleInfo neighbour(const std::string& id, const tc::TraCIResults& vars,
+                        const tc::TraCIPosition& pos) const {
+    VehicleInfo v;
+    v.id = id;
+    v.type_id = result_string(vars, tc::VAR_TYPE);
+    v.front = {pos.x, pos.y, yaw_from_sumo_angle(result_double(vars, tc::VAR_ANGLE, 90.0))};
+    v.speed_mps = result_double(vars, tc::VAR_SPEED, 0.0);
+    v.lane_id = result_string(vars, tc::VAR_LANE_ID);
+    v.lane_pos_m = v.lane_id.empty() ? 0.0 : result_double(vars, tc::VAR_LANEPOSITION, 0.0);
+    v.is_person = vars.find(tc::VAR_STOPSTATE) == vars.end();
+    if (v.is_person) {
+      const auto& dims = person_type(v.type_id);
+      v.length_m = dims.length_m;
+      v.width_m = dims.width_m;
+      v.vclass = dims.vclass;
+    } else {
+      v.vclass = result_string(vars, tc::VAR_VEHICLECLASS);
+      v.accel_mps2 = result_double(vars, tc::VAR_ACCELERATION, 0.0);
+      v.length_m = result_double(vars, tc::VAR_LENGTH, v.length_m);
+      v.width_m = result_double(vars, tc::VAR_WIDTH, v.width_m);
+      v.lateral_offset_m =
+          v.lane_id.empty() ? 0.0 : result_double(vars, tc::VAR_LANEPOSITION_LAT, 0.0);
+      v.route_index = result_int(vars, tc::VAR_ROUTE_INDEX, -1);
+      v.route = route_of(id, result_string(vars, tc::VAR_ROUTE_ID));
+      v.stopped = (result_int(vars, tc::VAR_STOPSTATE, 0) & 1) != 0;
+    }
+    return v;
+  }
+
+  const TypeDims& person_type(const std::string& type_id) const {
+    auto it = person_types_.find(type_id);
+    if (it == person_types_.end()) {
+      TypeDims d = guarded("VehicleType::get*", type_id, [&] {
+        return TypeDims{VehicleType::getLength(type_id), VehicleType::getWidth(type_id),
+                        VehicleType::getVehicleClass(type_id)};
+      });
+      it = person_types_.emplace(type_id, std::move(d)).first;
+    }
+    return it->second;
+  }
+
+  const std::vector<std::string>& route_of(const std::string& id,
+                                           const std::string& route_id) const {
+    auto it = routes_.find(id);
+    if (it == routes_.end() || it->second.route_id != route_id) {
+      auto edges = guarded("Vehicle::getRoute", id, [&] { return Vehicle::getRoute(id); });
+      it = routes_.insert_or_assign(id, CachedRoute{route_id, std::move(edges)}).first;
+    }
+    return it->second.edges;
+  }
+
+  /// The incoming (normal) lane a junction-internal lane is reached from (foes_approaching).
+  std::string incoming_of(std::string l) const {
+    for (int hops = 0; hops < 8 && !l.empty() && l.front() == ':'; ++hops) {
+      const auto it = internal_predecessor_.find(l);
+      l = it == internal_predecessor_.end() ? std::string() : it->second;
+    }
+    return l;
+  }
+
+  typename Api::Session session_;  ///< first member: SUMO is closed after everything else
+  std::string subscribed_ego_;     ///< ego of the context subscription ("" = none)
+  double radius_m_ = 0.0;
+  std::vector<std::string> last_arrived_;
+  std::vector<std::string> last_teleported_;
+  std::unordered_map<std::string, EgoMove> moves_;
+  mutable std::unordered_map<std::string, CachedRoute> routes_;     ///< per vehicle id (neighbours)
+  mutable std::unordered_map<std::string, TypeDims> person_types_;  ///< per vType id (persons)
+  mutable std::unordered_map<std::string, LaneInfo> lanes_;         ///< static lane geometry
+  /// Polygons added by draw_shape and their colours (r, g, b, a): setColor only on a change.
+  std::unordered_map<std::string, std::array<int, 4>> drawn_shapes_;
+  /// Predecessor lane of every junction-internal lane (built on the first foes_approaching).
+  mutable std::unordered_map<std::string, std::string> internal_predecessor_;
+};
+
+template <class Api>
+std::vector<std::pair<std::string, double>> ApiBridge<Api>::foes_approaching(
+    const std::string& internal_lane, double range_m) const {
+  if (internal_lane.empty() || internal_lane.front() != ':') {
+    throw InputError("sumo: foes_approaching: '" + internal_lane +
+                     "' is not a junction-internal lane (ids start with ':')");
+  }
+  auto& pred = internal_predecessor_;
+  if (pred.empty()) {
+    // Static: every lane's links name the internal lane they pass through ("via"); for internal
+    // lanes split at an internal junction, the first part's link names the second part.
+    guarded("Lane::getIDList/getLinks", "", [&] {
+      for (const auto& id : Lane::getIDList()) {
+        for (const auto& c : Lane::getLinks(id)) {
+          if (!c.approachedInternal.empty()) {
+            pred.emplace(c.approachedInternal, id);
+          }
+        }
+      }
+    });
+  }
+  const std::string own_incoming = incoming_of(internal_lane);
+  const auto foes = guarded("Lane::getInternalFoes", internal_lane,
+                            [&] { return Lane::getInternalFoes(internal_lane); });
+  std::unordered_map<std::string, double> best;
+  const auto add = [&](const std::string& id, double d) {
+    auto [it, inserted] = best.emplace(id, d);
+    if (!inserted) {
+      it->second = std::min(it->second, d);
+    }
+  };
+  guarded("Lane::getLastStepVehicleIDs", internal_lane, [&] {
+    for (const auto& foe : foes) {
+      // Links from the same incoming lane diverge (SUMO still lists them as internal foes): the
+      // ego's own lane and the vehicles queued on it are not foes.
+      if (incoming_of(foe) == own_incoming) {
+        continue;
+      }
+      // Walk back from the foe internal lane to its incoming (normal) lane: vehicles on the
+      // internal parts are in the junction (distance 0), those on the incoming lane are at
+      // lane length - lane position (front bumper to the stop line).
+      std::string l = foe;
+      for (int hops = 0; hops < 8 && !l.empty(); ++hops) {
+        const bool is_internal = l.front() == ':';
+        const double len = is_internal ? 0.0 : Lane::getLength(l);
+        for (const auto& v : Lane::getLastStepVehicleIDs(l)) {
+          const double d = is_internal ? 0.0 : len - Vehicle::getLanePosition(v);
+          if (d <= range_m) {
+            add(v, std::max(d, 0.0));
+          }
+        }
+        if (!is_internal) {
+          break;
+        }
+        const auto it = pred.find(l);
+        l = it == pred.end() ? std::string() : it->second;
+      }
+    }
+  });
+  std::vector<std::pair<std::string, double>> out(best.begin(), best.end());
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) {
+    return a.second != b.second ? a.second < b.second : a.first < b.first;
+  });
+  return out;
+}
+
+template <class Api>
+void ApiBridge<Api>::draw_shape(const std::string& id, const std::vector<Vec2>& points,
+                                const Rgba& color, bool fill, double line_width_m, int layer) {
+  if (points.size() < 2) {
+    throw InputError("sumo: draw_shape(" + id + "): needs at least 2 points, got " +
+                     std::to_string(points.size()));
+  }
+  tc::TraCIPositionVector shape;
+  shape.value.reserve(points.size());
+  for (const auto& p : points) {
+    tc::TraCIPosition q;
+    q.x = p.x();
+    q.y = p.y();
+    shape.value.push_back(q);
+  }
+  const tc::TraCIColor c(color.r, color.g, color.b, color.a);
+  const std::array<int, 4> rgba{color.r, color.g, color.b, color.a};
+  auto [it, added] = drawn_shapes_.try_emplace(id, rgba);
+  guarded("Polygon::add/setShape", id, [&] {
+    if (added) {
+      Polygon::add(id, shape, c, fill, "swarmdrive", layer, line_width_m);
+      return;
+    }
+    Polygon::setShape(id, shape);
+    if (it->second != rgba) {
+      Polygon::setColor(id, c);
+      it->second = rgba;
+    }
+  });
+}
+
+}  // namespace swarmdrive::sumo::detail
