@@ -62,7 +62,7 @@ endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
-find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
+find_package(Boost 1.74 REQUIRED COMPONENTS program_options filesystem)
 find_package(Threads REQUIRED)
 find_package(SUMO CONFIG REQUIRED PATHS /usr/share/sumo/cmake)
 find_package(CGAL REQUIRED)
@@ -116,8 +116,9 @@ add_library(swarmdrive_sumo STATIC ${_sumo_srcs})
 target_include_directories(swarmdrive_sumo PUBLIC ${PROJECT_SOURCE_DIR}/include)
 # Both SUMO client libraries: libsumo (in process, headless runs) and libtraci (a sumo-gui
 # process for --gui; libsumo's own GUI aborts on close in 1.15). They live in distinct namespaces.
+# Boost.Process (with Boost.Filesystem) starts the SUMO child of the libtraci Bridge.
 target_link_libraries(swarmdrive_sumo PUBLIC swarmdrive_core swarmdrive_lane_union SUMO::libsumocpp
-                      SUMO::libtracicpp PRIVATE swarmdrive_warnings)
+                      SUMO::libtracicpp PRIVATE swarmdrive_warnings Boost::filesystem)
 set_target_properties(swarmdrive_sumo PROPERTIES LINKER_LANGUAGE CXX)
 
 swarmdrive_module(sim DEPS swarmdrive_sumo nlohmann_json::nlohmann_json Boost::program_options)

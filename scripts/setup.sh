@@ -7,6 +7,8 @@ set -euo pipefail
 PACKAGES=(
   build-essential cmake ccache git pkg-config
   libeigen3-dev libboost-program-options-dev nlohmann-json3-dev
+  # Boost.Process (header-only) needs Boost.Filesystem: the libtraci Bridge starts SUMO with it.
+  libboost-filesystem-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcgal-dev
   sumo sumo-tools

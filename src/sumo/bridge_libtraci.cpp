@@ -1,9 +1,12 @@
 /// sumo::Bridge over libtraci: TraCI to a `sumo` or `sumo-gui` process that the Bridge starts
-/// (libsumo's in-process sumo-gui aborts in Simulation::close() with SUMO 1.15).
+/// (libsumo's in-process sumo-gui aborts in Simulation::close() with SUMO 1.15) with
+/// Boost.Process (SumoProcess) and connects to with retries.
 #include <libsumo/libtraci.h>
 
+#include <chrono>
 #include <csignal>
 #include <cstdlib>
+#include <thread>
 
 #include "bridge_api.hpp"
 #include "bridge_sumo_process.hpp"
@@ -12,10 +15,42 @@ namespace swarmdrive::sumo::detail {
 
 namespace {
 
-/// libtraci: connection attempts (1 s apart) once SUMO listens on its port.
-constexpr int kTraciConnectRetries = 3;
-/// libtraci: longest wait for SUMO to load its inputs and listen (s); a big city net takes tens.
+/// Longest wait for SUMO to load its inputs and accept libtraci (s); a big city net takes tens.
 constexpr double kTraciStartTimeoutS = 600.0;
+/// Pause between connection attempts while SUMO starts (ms).
+constexpr int kConnectRetryMs = 50;
+/// SUMO processes started when the free port was taken before SUMO bound it.
+constexpr int kPortAttempts = 3;
+
+/// Connects libtraci to SUMO on its port, one attempt every kConnectRetryMs while SUMO starts
+/// (refused until it listens); false if SUMO exited because another process took its port;
+/// SimulationError quoting SUMO if it exits otherwise or kTraciStartTimeoutS passes.
+bool connect(SumoProcess& process) {
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(kTraciStartTimeoutS);
+  for (;;) {
+    try {
+      // 127.0.0.1, not libtraci's default "localhost": a minimal Debian root has no
+      // /etc/hosts, and the name then does not resolve (measured: every libtraci test failed).
+      libtraci::Simulation::init(process.port(), 0, "127.0.0.1");
+      return true;
+    } catch (const std::exception& e) {
+      // Refused (SUMO not listening yet) or dropped (SUMO rejected its inputs and exits).
+      if (!process.running()) {
+        if (process.port_was_taken()) {
+          return false;
+        }
+        throw SimulationError(process.failure(e.what()));
+      }
+      if (std::chrono::steady_clock::now() > deadline) {
+        throw SimulationError(process.failure(
+            "SUMO did not accept a TraCI connection within " +
+            std::to_string(static_cast<int>(kTraciStartTimeoutS)) + " s (" + e.what() + ")"));
+      }
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(kConnectRetryMs));
+  }
+}
 
 /// SIGPIPE ignored while the Bridge is open, the previous disposition restored after: a SUMO
 /// process that died (bad input, window closed) turns libtraci's next write into SIGPIPE, which
@@ -66,15 +101,16 @@ class LibtraciSession {
           }
         }
       }
-      process_ = std::make_unique<SumoProcess>(process_cmd, c.cmdline, sumo_home_for_schemas());
-      process_->wait_until_listening(kTraciStartTimeoutS);
-      try {
-        // 127.0.0.1, not libtraci's default "localhost": a minimal Debian root has no
-        // /etc/hosts, and the name then does not resolve (measured: every libtraci test failed).
-        libtraci::Simulation::init(process_->port(), kTraciConnectRetries, "127.0.0.1");
-      } catch (const std::exception& e) {
-        // SUMO listens before it loads its inputs: a bad input shows as a dropped connection.
-        throw SimulationError(process_->failure(e.what()));
+      for (int attempt = 1;; ++attempt) {
+        process_ = std::make_unique<SumoProcess>(process_cmd, SumoProcess::free_port(), c.cmdline,
+                                                 sumo_home_for_schemas());
+        if (connect(*process_)) {
+          break;
+        }
+        if (attempt == kPortAttempts) {
+          throw SimulationError(
+              process_->failure("its TraCI port was taken " + std::to_string(attempt) + " times"));
+        }
       }
     } catch (...) {
       // A failed start holds no connection, and closing it then crashes (1.15, measured).

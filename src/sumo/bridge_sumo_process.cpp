@@ -1,5 +1,5 @@
-/// detail::SumoProcess (bridge_sumo_process.hpp): fork/exec of SUMO with its output in a
-/// temporary file, /proc/net/tcp to see when it listens.
+/// detail::SumoProcess (bridge_sumo_process.hpp): SUMO started by Boost.Process, its output in a
+/// temporary file.
 #include "bridge_sumo_process.hpp"
 
 #include <arpa/inet.h>
@@ -9,20 +9,37 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <boost/process/args.hpp>
+#include <boost/process/child.hpp>
+#include <boost/process/env.hpp>
+#include <boost/process/environment.hpp>
+#include <boost/process/extend.hpp>
+#include <boost/process/io.hpp>
+#include <boost/process/search_path.hpp>
+#include <chrono>
 #include <csignal>
-#include <string_view>
+#include <thread>
 
 #include "bridge_support.hpp"
 #include "swarmdrive/common/error.hpp"
 
-extern char** environ;  // NOLINT(readability-redundant-declaration): POSIX, for execvpe
-
 namespace swarmdrive::sumo::detail {
+
+namespace bp = boost::process;
+
+struct SumoProcess::Child {
+  bp::child child;
+};
 
 namespace {
 
-/// A port the kernel considers free now (bound to port 0, read back, released).
-int free_port() {
+void sleep_ms(int ms) {
+  std::this_thread::sleep_for(std::chrono::milliseconds(ms));
+}
+
+}  // namespace
+
+int SumoProcess::free_port() {
   const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
   sockaddr_in addr{};
   addr.sin_family = AF_INET;
@@ -41,75 +58,66 @@ int free_port() {
   return port;
 }
 
-/// This process's environment with SUMO_HOME=sumo_home (unchanged when sumo_home is empty).
-std::vector<std::string> child_environment(const std::string& sumo_home) {
-  std::vector<std::string> env;
-  for (char** e = environ; e != nullptr && *e != nullptr; ++e) {
-    if (sumo_home.empty() || std::string_view(*e).rfind("SUMO_HOME=", 0) != 0) {
-      env.emplace_back(*e);
-    }
-  }
-  if (!sumo_home.empty()) {
-    env.push_back("SUMO_HOME=" + sumo_home);
-  }
-  return env;
-}
-
-std::vector<char*> pointers(std::vector<std::string>& strings) {
-  std::vector<char*> p;
-  p.reserve(strings.size() + 1);
-  for (auto& s : strings) {
-    p.push_back(s.data());
-  }
-  p.push_back(nullptr);
-  return p;
-}
-
-}  // namespace
-
-SumoProcess::SumoProcess(const std::vector<std::string>& cmd, std::string cmdline,
+SumoProcess::SumoProcess(const std::vector<std::string>& cmd, int port, std::string cmdline,
                          const std::string& sumo_home)
-    : cmdline_(std::move(cmdline)), log_(std::tmpfile()) {
-  port_ = free_port();
-  std::vector<std::string> args = cmd;
-  args.insert(args.end(), {"--remote-port", std::to_string(port_)});
-  std::vector<char*> argv = pointers(args);
-  std::vector<std::string> env = child_environment(sumo_home);
-  std::vector<char*> envp = pointers(env);
-  std::fflush(nullptr);
-  pid_ = ::fork();
-  if (pid_ < 0) {
-    throw SimulationError("sumo: fork failed; command line: " + cmdline_);
+    : cmdline_(std::move(cmdline)), log_(std::tmpfile()), port_(port) {
+  if (log_ == nullptr) {
+    throw SimulationError("sumo: no temporary file for SUMO's output; command line: " + cmdline_);
   }
-  if (pid_ == 0) {
-    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
-    if (log_ != nullptr) {
-      ::dup2(::fileno(log_), 1);
-      ::dup2(::fileno(log_), 2);
-    }
-    ::execvpe(argv[0], argv.data(), envp.data());
-    std::fprintf(stderr, "Error: cannot execute %s\n", argv[0]);
-    ::_exit(127);
+  const auto exe = bp::search_path(cmd.front());
+  if (exe.empty()) {
+    throw SimulationError("sumo: " + cmd.front() + " not found in PATH; command line: " + cmdline_);
+  }
+  std::vector<std::string> args(cmd.begin() + 1, cmd.end());
+  args.insert(args.end(), {"--remote-port", std::to_string(port_)});
+  bp::environment env = boost::this_process::environment();
+  if (!sumo_home.empty()) {
+    env["SUMO_HOME"] = sumo_home;
+  }
+  std::fflush(nullptr);
+  try {
+    child_ = std::make_unique<Child>(Child{bp::child(
+        exe, bp::args(args), env, (bp::std_out & bp::std_err) > log_, bp::std_in < bp::null,
+        bp::extend::on_exec_setup([](auto&) { ::prctl(PR_SET_PDEATHSIG, SIGTERM); }))});
+  } catch (const std::exception& e) {
+    throw SimulationError("sumo: cannot start " + exe.string() + ": " + e.what() +
+                          "; command line: " + cmdline_);
   }
 }
 
 SumoProcess::~SumoProcess() {
   // After Simulation::close SUMO exits by itself; give it a moment, then insist.
   for (int i = 0; i < 50 && running(); ++i) {
-    ::usleep(100'000);
+    sleep_ms(100);
   }
   if (running()) {
-    ::kill(pid_, SIGKILL);
-    ::waitpid(pid_, nullptr, 0);
+    std::error_code ec;
+    child_->child.terminate(ec);  // SIGKILL, and reaps it
   }
-  if (log_ != nullptr) {
-    std::fclose(log_);
+  std::fclose(log_);
+}
+
+bool SumoProcess::running() {
+  if (child_ == nullptr || !exit_text_.empty()) {
+    return false;
   }
+  std::error_code ec;
+  if (child_->child.running(ec) || ec) {
+    return !ec;
+  }
+  const int status = child_->child.native_exit_code();
+  exit_text_ = WIFSIGNALED(status) ? "signal " + std::to_string(WTERMSIG(status))
+                                   : "exit code " + std::to_string(WEXITSTATUS(status));
+  return false;
+}
+
+bool SumoProcess::port_was_taken() {
+  return !running() && output().find("Address already in use") != std::string::npos;
 }
 
 std::string SumoProcess::failure(const std::string& what) {
   for (int i = 0; i < 60 && running(); ++i) {
-    ::usleep(50'000);
+    sleep_ms(50);
   }
   std::string s = "sumo: Simulation::start failed: " + what;
   if (!running()) {
@@ -128,66 +136,8 @@ std::string SumoProcess::failure(const std::string& what) {
   return s + "; command line: " + cmdline_;
 }
 
-void SumoProcess::wait_until_listening(double timeout_s) {
-  for (double waited = 0.0; !listening(); waited += 0.05) {
-    if (!running()) {
-      throw SimulationError(failure("SUMO did not start"));
-    }
-    if (waited > timeout_s) {
-      throw SimulationError("sumo: Simulation::start failed: SUMO did not listen on port " +
-                            std::to_string(port_) + " within " +
-                            std::to_string(static_cast<int>(timeout_s)) +
-                            " s; command line: " + cmdline_);
-    }
-    ::usleep(50'000);
-  }
-}
-
-bool SumoProcess::running() {
-  if (pid_ <= 0) {
-    return false;
-  }
-  int status = 0;
-  if (::waitpid(pid_, &status, WNOHANG) == 0) {
-    return true;
-  }
-  exit_text_ = WIFSIGNALED(status) ? "signal " + std::to_string(WTERMSIG(status))
-                                   : "exit code " + std::to_string(WEXITSTATUS(status));
-  pid_ = -1;
-  return false;
-}
-
-/// A TCP socket in state LISTEN on port_ (/proc/net/tcp: local address ...:PORT, state 0A).
-bool SumoProcess::listening() const {
-  char want[16];
-  std::snprintf(want, sizeof want, ":%04X", static_cast<unsigned>(port_));
-  for (const char* table : {"/proc/net/tcp", "/proc/net/tcp6"}) {
-    std::FILE* f = std::fopen(table, "r");
-    if (f == nullptr) {
-      continue;
-    }
-    char line[512];
-    bool found = false;
-    while (!found && std::fgets(line, sizeof line, f) != nullptr) {
-      char local[128], remote[128], state[8];
-      if (std::sscanf(line, "%*s %127s %127s %7s", local, remote, state) == 3) {
-        const std::string_view l(local);
-        found = l.size() > 5 && l.substr(l.size() - 5) == want && std::string_view(state) == "0A";
-      }
-    }
-    std::fclose(f);
-    if (found) {
-      return true;
-    }
-  }
-  return false;
-}
-
 std::string SumoProcess::output() const {
   std::string text;
-  if (log_ == nullptr) {
-    return text;
-  }
   std::fflush(log_);
   std::rewind(log_);
   char buf[4096];
