@@ -1,28 +1,18 @@
 #pragma once
 /// sumo::WorldBuilder: SUMO state → world::Snapshot (obstacles with predictions, driving area as
 /// the CGAL union of the route's lane polygons, reference line, driving mode from the maneuver
-/// layer). Holds per-run state (e.g. stop-sign phases).
+/// layer). Holds per-run state (e.g. stop-sign phases). build() orchestrates the parts, each in a
+/// file of its own: NetworkCache (lanes, links, opposite lanes), RouteTracker (route, target lane,
+/// reference chain), ObstaclePredictor, DrivingAreaBuilder (with its cache), DrivingModeBuilder.
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "swarmdrive/sumo/bridge.hpp"
+#include "swarmdrive/sumo/world_options.hpp"
 #include "swarmdrive/world/snapshot.hpp"
 
 namespace swarmdrive::sumo {
-
-struct WorldOptions {
-  double neighbour_radius_m = 120.0;  ///< context subscription radius around the ego
-  double area_behind_m = 15.0;        ///< driving area reaches this far behind the ego
-  double area_ahead_min_m = 60.0;     ///< ... and at least this far ahead (more at speed)
-  int prediction_steps = 25;          ///< predicted poses per obstacle (the planner's poses)
-  double prediction_dt_s = 0.3;       ///< their spacing (the planner's Δt)
-  double desired_speed_mps = 13.9;    ///< scenario's wish, capped by the lane's limit
-  bool allow_passing = true;          ///< a blocked ego lane may open the adjacent lane
-  bool allow_opposite_lane = true;    ///< ... including the opposite-direction lane
-  double stop_gap_s = 4.0;            ///< stop sign / yield: go when no foe is nearer in time
-  std::vector<std::string> static_shape_types;  ///< SUMO polygon types that are obstacles
-};
 
 /// What the co-simulation tracks of the ego between cycles.
 struct EgoTrack {
@@ -39,6 +29,7 @@ struct EgoTrack {
 
 class WorldBuilder {
  public:
+  /// Throws std::invalid_argument naming the field if `options` are not valid.
   WorldBuilder(Bridge& bridge, const WorldOptions& options);
   ~WorldBuilder();
   WorldBuilder(const WorldBuilder&) = delete;

@@ -1,0 +1,94 @@
+#pragma once
+/// sumo::DrivingAreaBuilder: the driving area as the union of lane strips — the route's lanes
+/// around the ego (every lane of a route edge that continues the route, with its junction lanes),
+/// passing lanes around static blockers (the adjacent same-direction lane, else the opposite
+/// lane), the passing lanes the ego still overlaps; the union is reused while its pieces stay the
+/// same.
+#include <set>
+#include <string>
+#include <unordered_set>
+#include <vector>
+
+#include "swarmdrive/geometry/footprint.hpp"
+#include "swarmdrive/sumo/network_cache.hpp"
+#include "swarmdrive/sumo/route_tracker.hpp"
+#include "swarmdrive/sumo/world_options.hpp"
+#include "swarmdrive/world/snapshot.hpp"
+
+namespace swarmdrive::sumo {
+
+/// A lane part in the driving area: lane arc lengths [s0, s1] (m).
+struct AreaPiece {
+  std::string lane;
+  double s0 = 0.0;
+  double s1 = 0.0;
+  bool join_start = false;  ///< lengthened by strip_join_m at its start (joins the lane before)
+  bool join_end = false;    ///< ... at its end
+  bool operator==(const AreaPiece&) const = default;
+};
+
+/// A blocking static obstacle: its arc-length range on the chain (m) and the chain piece.
+struct Blocker {
+  double s_min = 0.0;
+  double s_max = 0.0;
+  int piece = 0;
+};
+
+/// What the area is built from in one cycle.
+struct AreaRequest {
+  const Chain& chain;
+  const std::vector<std::string>& route;
+  const std::string& vclass;
+  const std::vector<world::Obstacle>& obstacles;
+  Pose2 rear_axle;  ///< the ego's rear-axle pose
+  const geometry::VehicleShape& shape;
+  double s_rear = 0.0;  ///< the ego's rear axle on the chain (m)
+  double s_front = 0.0;  ///< its front bumper on the chain (m)
+  double lo = 0.0;       ///< the area's reach on the chain (m), quantised
+  double hi = 0.0;
+};
+
+class DrivingAreaBuilder {
+ public:
+  DrivingAreaBuilder(NetworkCache& net, const WorldOptions& options)
+      : net_(net), options_(options) {}
+
+  /// The area's rings for this cycle (even-odd union, lane_union's convention).
+  const std::vector<Polygon>& build(const AreaRequest& request);
+  bool cached() const { return cached_; }  ///< the last build reused the previous union
+  int lanes() const { return static_cast<int>(key_.size()); }  ///< lane pieces in the area
+  bool passing() const { return !passing_lanes_.empty(); }     ///< a passing lane is open
+
+  /// The route's lanes along the chain within chain arc lengths [lo, hi] (m).
+  std::vector<AreaPiece> route_area(const Chain& c, const std::vector<std::string>& route,
+                                    const std::string& vclass, double lo, double hi);
+  /// The static obstacles that block the chain's lane near the ego.
+  std::vector<Blocker> blockers(const Chain& c, const std::vector<world::Obstacle>& obstacles,
+                                double s_rear, double s_front, const Vec2& ego_pos);
+  /// The strips' union as rings.
+  std::vector<Polygon> area_polygons(const std::vector<AreaPiece>& pieces);
+
+ private:
+  /// Adds lane `id` starting at chain arc length `start_s` (m), clipped to [lo, hi].
+  void add_area_lane(std::vector<AreaPiece>& out, std::unordered_set<std::string>& seen,
+                     const std::string& id, double start_s, double lo, double hi, bool join_start,
+                     bool join_end);
+  /// Passing lanes for the blockers: the adjacent same-direction lanes of the blocked lane, else
+  /// (allow_opposite_lane) its opposite lane, each around the blocker within [lo, hi].
+  void add_passing(std::vector<AreaPiece>& area, const Chain& c, const std::string& vclass,
+                   const std::vector<Blocker>& blocks, double lo, double hi,
+                   std::set<std::string>& opened);
+  /// Keeps last cycle's passing lanes that the ego still overlaps (it may not have returned yet):
+  /// any point of its axis, widened by the radius of a 3-circle cover plus a margin, on the lane.
+  void keep_overlapped_passing(std::vector<AreaPiece>& area, const Pose2& rear_axle,
+                               const geometry::VehicleShape& shape, std::set<std::string>& opened);
+
+  NetworkCache& net_;
+  const WorldOptions& options_;
+  std::vector<AreaPiece> key_;  ///< the pieces of the cached union
+  std::vector<Polygon> rings_;  ///< the cached union
+  bool cached_ = false;
+  std::set<std::string> passing_lanes_;  ///< the passing lanes open in the last cycle
+};
+
+}  // namespace swarmdrive::sumo

@@ -1,0 +1,51 @@
+#pragma once
+/// sumo::DrivingModeBuilder: the snapshot's driving mode — the desired speed (the scenario's,
+/// capped by the lane's limit), the speed limit ahead (lower lane limits anticipated), and the
+/// stop line from the links ahead on the reference chain, decided by the maneuver layer (signals
+/// in this step's state, stop signs, yield links with the foes approaching them).
+#include <string>
+#include <unordered_map>
+
+#include "swarmdrive/sumo/maneuver.hpp"
+#include "swarmdrive/sumo/network_cache.hpp"
+#include "swarmdrive/sumo/route_tracker.hpp"
+#include "swarmdrive/sumo/world_options.hpp"
+#include "swarmdrive/world/snapshot.hpp"
+
+namespace swarmdrive::sumo {
+
+/// The ego and its place on the chain as the driving mode needs them.
+struct ModeRequest {
+  const Chain& chain;
+  const std::string& lane;  ///< the ego's target lane
+  const std::string& ego_id;
+  double time_s = 0.0;
+  double speed_mps = 0.0;
+  double max_decel_mps2 = 4.0;
+  double s_front = 0.0;  ///< the ego's front bumper on the chain (m)
+  double ref_lo = 0.0;   ///< the reference line's start on the chain (m)
+  double ref_hi = 0.0;   ///< ... and end
+  /// Speeds of the ego's neighbours this step (m/s), by id (foes found there are not re-read).
+  const std::unordered_map<std::string, double>& neighbour_speed;
+};
+
+class DrivingModeBuilder {
+ public:
+  DrivingModeBuilder(NetworkCache& net, const WorldOptions& options)
+      : net_(net),
+        options_(options),
+        maneuver_(ManeuverOptions{.stop_gap_s = options.stop_gap_s}) {}
+
+  world::DrivingMode build(const ModeRequest& request);
+
+  /// The links ahead on the chain up to ref_hi, their stop lines on the reference line and
+  /// their signal states of this step.
+  std::vector<LinkAhead> links_ahead(const ModeRequest& request);
+
+ private:
+  NetworkCache& net_;
+  const WorldOptions& options_;
+  ManeuverLayer maneuver_;  ///< per-run memory of stop signs and yield links
+};
+
+}  // namespace swarmdrive::sumo

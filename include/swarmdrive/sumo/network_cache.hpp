@@ -1,0 +1,71 @@
+#pragma once
+/// sumo::NetworkCache: the static network as the world builder needs it — lane polylines, links
+/// (topology only: the signal states of their first query), the lanes of an edge, the route link
+/// from a lane to an edge, and the opposite-direction lane of a lane (the .net.xml's <neigh>
+/// pairing, else a reverse-named edge alongside). Everything is cached after the first query.
+#include <optional>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "swarmdrive/sumo/bridge.hpp"
+#include "swarmdrive/sumo/lane_geometry.hpp"
+#include "swarmdrive/sumo/world_options.hpp"
+
+namespace swarmdrive::sumo {
+
+/// Lane → <neigh lane> of a .net.xml (netconvert writes one element per line); empty map if the
+/// file cannot be read. (A line scanner, not an XML parser.)
+std::unordered_map<std::string, std::string> read_net_neighbours(const std::string& path);
+
+/// Candidate ids of the reverse edge of `edge` by common naming conventions ("eb1"/"wb1",
+/// "east"/"west", "A_B"/"B_A", "x_in"/"x_out", "E"/"-E"), most specific first.
+std::vector<std::string> reverse_edge_names(const std::string& edge);
+
+/// The lane admits vClass `vclass` (an empty allow list admits every class).
+bool allows(const LaneInfo& lane, const std::string& vclass);
+
+class NetworkCache {
+ public:
+  NetworkCache(Bridge& bridge, const WorldOptions& options) : bridge_(bridge), options_(options) {}
+
+  Bridge& bridge() const { return bridge_; }
+  const LaneInfo& lane_info(const std::string& id) const { return bridge_.lane(id); }
+  const std::string& edge_of(const std::string& lane_id) const { return lane_info(lane_id).edge_id; }
+  const Polyline& polyline(const std::string& id);
+  /// The links leaving lane `id` (their states are those of the first query: use Bridge::links
+  /// for this step's signal states).
+  const std::vector<LinkInfo>& links(const std::string& id);
+  /// The lanes of `edge`, rightmost first.
+  const std::vector<std::string>& lanes(const std::string& edge);
+
+  /// The link from `from` to route edge `target`: straight first, then the one keeping the lane
+  /// index, else the first one; nullptr if none leads there.
+  const LinkInfo* link_to_edge(const std::string& from, const std::string& target);
+  /// The link leaving internal lane `from` towards `to_lane` (its next internal part or the lane).
+  const LinkInfo* link_to_lane(const std::string& from, const std::string& to_lane);
+  /// The internal lanes of `link` in driving order.
+  std::vector<std::string> via_chain(const LinkInfo& link);
+
+  /// The opposite-direction lane next to `lane_id`, "" if none (WorldBuilder::opposite_lane).
+  std::string opposite_lane(const std::string& lane_id);
+
+  /// SUMO's sublane model is on (option lateral-resolution > 0); read once.
+  bool sublanes();
+
+ private:
+  /// The innermost lane of a reverse-named edge that runs alongside `lane_id` on its left in the
+  /// other direction, "" if none.
+  std::string opposite_by_name(const std::string& lane_id);
+
+  Bridge& bridge_;
+  const WorldOptions& options_;
+  std::unordered_map<std::string, Polyline> polylines_;
+  std::unordered_map<std::string, std::vector<LinkInfo>> topology_;
+  std::unordered_map<std::string, std::vector<std::string>> lanes_of_edge_;
+  std::unordered_map<std::string, std::string> opposites_;
+  std::optional<std::unordered_map<std::string, std::string>> net_neighbours_;
+  std::optional<bool> sublanes_on_;
+};
+
+}  // namespace swarmdrive::sumo

@@ -1,0 +1,72 @@
+#pragma once
+/// sumo::RouteTracker: the ego's route and where it is on it — the route (taken from SUMO at the
+/// first build, kept while SUMO maps the ego elsewhere, re-adopted when SUMO re-routes it to the
+/// same goal), the route index and the target lane, and the reference chain: the lanes behind and
+/// ahead of the ego along the route, joined into one polyline.
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "swarmdrive/sumo/network_cache.hpp"
+#include "swarmdrive/sumo/world_options.hpp"
+
+namespace swarmdrive::sumo {
+
+/// One lane of the reference chain (the ego's lane, the lanes behind and ahead on the route).
+struct ChainPiece {
+  std::string lane;
+  int edge_index = 0;  ///< route index of its edge; junction-internal: the edge before
+  bool internal = false;
+  double s0 = 0.0;              ///< chain arc length of the lane's start (m)
+  double length = 0.0;          ///< m
+  std::optional<LinkInfo> out;  ///< the link to the next piece
+};
+
+/// The lanes around the ego along the route, and their centre lines joined.
+struct Chain {
+  std::vector<ChainPiece> pieces;
+  Polyline line;    ///< the pieces' centre lines, s = 0 at the first piece's start
+  int current = 0;  ///< index of the ego's piece
+  const ChainPiece& ego_piece() const { return pieces[static_cast<std::size_t>(current)]; }
+};
+
+class RouteTracker {
+ public:
+  RouteTracker(NetworkCache& net, const WorldOptions& options) : net_(net), options_(options) {}
+
+  /// Takes (first call, or another ego) or updates the route from SUMO's view of the ego and
+  /// finds the ego's target lane from SUMO's lane or, if that is off the route, by following the
+  /// previous target lane along the route past `front` (the ego's front bumper). Throws
+  /// swarmdrive::SimulationError if the ego has no route or is not near its route edge.
+  void localise(const VehicleInfo& info, const Vec2& front);
+
+  /// The chain from behind_need_m before the current lane's start to ahead_need_m past it (m),
+  /// as far as the route and the links reach.
+  Chain build_chain(double behind_need_m, double ahead_need_m);
+
+  /// The next piece along the route after `p` with the link to it; nullopt at the route's end.
+  std::optional<std::pair<LinkInfo, ChainPiece>> next_piece(const ChainPiece& p);
+  /// The piece before `p` on the route; nullopt where the route starts or no link leads to p.
+  std::optional<ChainPiece> previous_piece(const ChainPiece& p);
+
+  const std::string& ego_id() const { return ego_id_; }
+  const std::vector<std::string>& route() const { return route_; }
+  int edge_index() const { return edge_index_; }
+  const std::string& lane() const { return lane_; }  ///< the ego's target lane
+  const std::string& vclass() const { return vclass_; }
+
+ private:
+  std::optional<ChainPiece> previous_piece(const ChainPiece& p, bool exact_lane);
+  bool accept_sumo_lane(const VehicleInfo& info);
+
+  NetworkCache& net_;
+  const WorldOptions& options_;
+  std::string ego_id_;
+  std::vector<std::string> route_;
+  int edge_index_ = 0;
+  std::string lane_;
+  std::string vclass_ = "passenger";
+};
+
+}  // namespace swarmdrive::sumo

@@ -1,0 +1,95 @@
+#pragma once
+/// sumo::WorldOptions: every tuning value of the world builder (SUMO state → world::Snapshot), with
+/// its default, unit and meaning; validated once when a WorldBuilder is made. Units: m, s, m/s, rad.
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace swarmdrive::sumo {
+
+struct WorldOptions {
+  // --- scenario-facing settings
+  double neighbour_radius_m = 120.0;  ///< context subscription radius around the ego (m)
+  double area_behind_m = 15.0;        ///< driving area reaches this far behind the ego's rear (m)
+  double area_ahead_min_m = 60.0;     ///< ... and at least this far ahead of it (m; more at speed)
+  int prediction_steps = 25;          ///< predicted poses per obstacle (the planner's poses)
+  double prediction_dt_s = 0.3;       ///< their spacing (s; the planner's Δt)
+  double desired_speed_mps = 13.9;    ///< scenario's wish (m/s), capped by the lane's limit
+  bool allow_passing = true;          ///< a blocked ego lane may open the adjacent lane
+  bool allow_opposite_lane = true;    ///< ... including the opposite-direction lane
+  double stop_gap_s = 4.0;            ///< stop sign / yield: go when no foe is nearer in time (s)
+  std::vector<std::string> static_shape_types;  ///< SUMO polygon types that are obstacles
+
+  // --- reach of the driving area and the reference line
+  double area_ahead_time_s = 7.5;    ///< area ahead = max(area_ahead_min_m, speed·this + extra) (s)
+  double area_ahead_extra_m = 20.0;  ///< ... the extra of that (m)
+  /// The area's reach is rounded outwards to multiples of this, relative to the current lane's
+  /// start, so that its union can be reused while the ego moves within one quantum (m).
+  double area_quantum_m = 10.0;
+  double chain_margin_m = 10.0;  ///< the lane chain reaches this far beyond area + quantum (m)
+  int max_chain_pieces = 60;     ///< at most this many lanes in the chain (-)
+  /// The ego is located on the chain within its current lane ± this (m).
+  double localise_window_m = 40.0;
+  double reference_spacing_m = 2.0;  ///< max point spacing of the reference line (m)
+  double fallback_box_width_m = 3.5;  ///< width of the box area when no lane is in reach (m)
+  double min_area_piece_m = 0.5;      ///< shorter lane parts at the reach are dropped (m)
+  /// SUMO's lane for the ego is accepted if its edge is one of this many route edges from the
+  /// current one on (-).
+  int localise_edges_ahead = 3;
+
+  // --- lane strips
+  double strip_inflation_m = 0.03;  ///< strips widened per side: adjacent lanes overlap (m)
+  double strip_join_m = 0.25;       ///< strips lengthened where a lane joins the next (m)
+  /// Junction-internal lanes widened by this per side on top: a turning car's front swings out of
+  /// its lane (radius 8 m: ~0.45 m at the front circle), and the junction offers the room (m).
+  double junction_inflation_m = 0.25;
+
+  // --- passing lanes around static blockers
+  double passing_lookahead_m = 60.0;  ///< static blockers this far ahead open a lane (m)
+  double passing_behind_m = 30.0;     ///< ... until their end is this far behind the ego (m)
+  double passing_margin_m = 40.0;     ///< passing lane opened this far around a blocker (m)
+  /// Blockers are looked for within passing_lookahead_m + this of the ego (m).
+  double blocker_search_extra_m = 60.0;
+  /// A blocker's corners are projected onto the chain within its reach ± this (m).
+  double blocker_projection_margin_m = 10.0;
+  double blocking_overlap_m = 0.8;  ///< lateral overlap with the ego lane that blocks (m)
+  /// A passing lane stays open while the ego's axis, widened by its 3-circle cover radius plus
+  /// this, still touches it (m).
+  double keep_passing_margin_m = 0.3;
+  int keep_passing_quanta_ahead = 4;  ///< ... kept this many area quanta ahead of the ego (-)
+  int keep_passing_quanta_behind = 2;  ///< ... and this many behind it (-)
+
+  // --- opposite lanes found by name (no <neigh> in the net file)
+  double opposite_distance_tol_m = 1.0;  ///< centre distance within ±this of the half widths (m)
+  double opposite_antiparallel_cos = -0.8;  ///< and directions differing by more than acos(this)
+
+  // --- obstacle prediction
+  double static_speed_mps = 0.1;  ///< stopped vehicles slower than this are static (m/s)
+  double on_lane_m = 3.0;         ///< farther from its lane: predicted straight on (m)
+  /// A vehicle's route path is matched to its lane position within −(length + this) … +this (m).
+  double route_match_window_m = 10.0;
+  double straight_extra_m = 10.0;     ///< straight-on prediction paths reach this beyond it (m)
+  double follow_gap_m = 2.0;          ///< followers predicted to stop this far behind the ego (m)
+  double follow_lateral_m = 0.3;      ///< ... when laterally overlapping the ego + this (m)
+  double follow_aligned_cos = 0.866;  ///< ... and heading within acos(this) of the ego (-; 30°)
+  /// A vehicle heading more than acos(this) away from its lane's direction drives it the wrong way
+  /// (SUMO's overtaking through the opposite lane) (-; 120°).
+  double against_lane_cos = -0.5;
+  double sees_ahead_m = 60.0;  ///< a vehicle's lanes this far ahead can hold the ego (m)
+
+  // --- driving mode
+  double foe_speed_max_mps = 20.0;  ///< foes are queried within stop_gap_s · this of a link (m/s)
+  /// Lower speed limits ahead are anticipated at this fraction of the ego's max deceleration (-).
+  double comfort_decel_fraction = 0.5;
+
+  /// "" if every field is in range, else the first offending field, its value and what is
+  /// expected (e.g. "world.area_quantum_m = 0: expected > 0").
+  std::string validate() const;
+  /// validate() == "" (the error, if any, written to *error when given).
+  bool is_valid(std::string* error = nullptr) const;
+};
+
+/// Throws std::invalid_argument with validate()'s message unless `options` are valid.
+void require_valid(const WorldOptions& options);
+
+}  // namespace swarmdrive::sumo

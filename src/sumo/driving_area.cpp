@@ -1,0 +1,235 @@
+#include "swarmdrive/sumo/driving_area.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <utility>
+
+#include "swarmdrive/sumo/lane_union.hpp"
+
+namespace swarmdrive::sumo {
+namespace {
+
+/// An obstacle's footprint in world coordinates at its first predicted pose.
+Polygon world_footprint(const world::Obstacle& o) {
+  return geometry::to_world(o.predicted.front(), o.shape);
+}
+
+}  // namespace
+
+const std::vector<Polygon>& DrivingAreaBuilder::build(const AreaRequest& r) {
+  std::vector<AreaPiece> area = route_area(r.chain, r.route, r.vclass, r.lo, r.hi);
+  std::set<std::string> opened;
+  if (options_.allow_passing) {
+    const auto blocks = blockers(r.chain, r.obstacles, r.s_rear, r.s_front, r.rear_axle.position());
+    add_passing(area, r.chain, r.vclass, blocks, r.lo, r.hi, opened);
+    keep_overlapped_passing(area, r.rear_axle, r.shape, opened);
+  }
+  passing_lanes_ = opened;
+  cached_ = area == key_ && !rings_.empty();
+  if (!cached_) {
+    rings_ = area_polygons(area);
+    key_ = std::move(area);
+  }
+  return rings_;
+}
+
+void DrivingAreaBuilder::add_area_lane(std::vector<AreaPiece>& out,
+                                       std::unordered_set<std::string>& seen,
+                                       const std::string& id, double start_s, double lo, double hi,
+                                       bool join_start, bool join_end) {
+  if (!seen.insert(id).second) return;
+  const double len = net_.polyline(id).length();
+  const double a = std::max(0.0, lo - start_s);
+  const double b = std::min(len, hi - start_s);
+  // Slivers left by the reach are dropped; short lanes inside the reach are kept whole (a short
+  // junction lane must not leave a gap).
+  const bool whole = a <= 0.0 && b >= len;
+  if (b - a < (whole ? Polyline::kMinSpacing_m : options_.min_area_piece_m)) return;
+  out.push_back({id, a, b, join_start && a <= 1e-9, join_end && b >= len - 1e-9});
+}
+
+std::vector<AreaPiece> DrivingAreaBuilder::route_area(const Chain& c,
+                                                      const std::vector<std::string>& route,
+                                                      const std::string& vclass, double lo,
+                                                      double hi) {
+  std::vector<AreaPiece> out;
+  std::unordered_set<std::string> seen;
+  const int n = static_cast<int>(c.pieces.size());
+  for (int k = 0; k < n; ++k) {
+    const ChainPiece& p = c.pieces[static_cast<std::size_t>(k)];
+    if (p.s0 > hi || p.s0 + p.length < lo) continue;
+    add_area_lane(out, seen, p.lane, p.s0, lo, hi, k > 0, k + 1 < n);
+    if (p.internal) continue;
+    // Every lane of this edge that continues the route, and its junction lanes (also behind
+    // the ego, so that an ego straddling two lanes stays inside the area).
+    const int ei = p.edge_index;
+    const bool last = ei + 1 >= static_cast<int>(route.size());
+    const double junction_s = p.s0 + p.length;
+    for (const std::string& l : net_.lanes(route[static_cast<std::size_t>(ei)])) {
+      if (!allows(net_.lane_info(l), vclass)) continue;
+      std::vector<const LinkInfo*> onward;
+      if (!last) {
+        for (const LinkInfo& link : net_.links(l)) {
+          if (net_.edge_of(link.to_lane) == route[static_cast<std::size_t>(ei) + 1])
+            onward.push_back(&link);
+        }
+      }
+      if (!last && onward.empty() && l != p.lane) continue;
+      add_area_lane(out, seen, l, p.s0, lo, hi, k > 0, !onward.empty());
+      for (const LinkInfo* link : onward) {
+        double s = junction_s;
+        for (const std::string& via : net_.via_chain(*link)) {
+          add_area_lane(out, seen, via, s, lo, hi, true, true);
+          s += net_.polyline(via).length();
+        }
+      }
+    }
+  }
+  return out;
+}
+
+std::vector<Blocker> DrivingAreaBuilder::blockers(const Chain& c,
+                                                  const std::vector<world::Obstacle>& obstacles,
+                                                  double s_rear, double s_front,
+                                                  const Vec2& ego_pos) {
+  std::vector<Blocker> out;
+  const double lo = s_rear - options_.passing_behind_m;
+  const double hi = s_front + options_.passing_lookahead_m;
+  const double margin = options_.blocker_projection_margin_m;
+  for (const world::Obstacle& o : obstacles) {
+    if (!o.is_static) continue;
+    const Polygon fp = world_footprint(o);
+    if (fp.vertices.empty()) continue;
+    if ((fp.vertices.front() - ego_pos).norm() >
+        options_.passing_lookahead_m + options_.blocker_search_extra_m) {
+      continue;
+    }
+    double s_min = std::numeric_limits<double>::infinity();
+    double s_max = -s_min;
+    double d_min = s_min;
+    double d_max = -s_min;
+    for (const Vec2& v : fp.vertices) {
+      const auto proj = c.line.project(v, lo - margin, hi + margin);
+      s_min = std::min(s_min, proj.s_m);
+      s_max = std::max(s_max, proj.s_m);
+      d_min = std::min(d_min, proj.d_m);
+      d_max = std::max(d_max, proj.d_m);
+    }
+    if (s_max < lo || s_min > hi) continue;
+    const double s_mid = 0.5 * (s_min + s_max);
+    int piece = -1;
+    for (int k = 0; k < static_cast<int>(c.pieces.size()); ++k) {
+      const ChainPiece& p = c.pieces[static_cast<std::size_t>(k)];
+      if (s_mid >= p.s0 && s_mid <= p.s0 + p.length) piece = k;
+    }
+    if (piece < 0 || c.pieces[static_cast<std::size_t>(piece)].internal) continue;
+    const double hw =
+        0.5 * net_.lane_info(c.pieces[static_cast<std::size_t>(piece)].lane).width_m;
+    const double overlap = std::min(d_max, hw) - std::max(d_min, -hw);
+    if (overlap > options_.blocking_overlap_m) out.push_back({s_min, s_max, piece});
+  }
+  return out;
+}
+
+void DrivingAreaBuilder::add_passing(std::vector<AreaPiece>& area, const Chain& c,
+                                     const std::string& vclass,
+                                     const std::vector<Blocker>& blocks, double lo, double hi,
+                                     std::set<std::string>& opened) {
+  const double quantum = options_.area_quantum_m;
+  const double margin = options_.passing_margin_m;
+  std::unordered_set<std::string> seen;
+  for (const AreaPiece& a : area) seen.insert(a.lane);
+  for (const Blocker& b : blocks) {
+    const ChainPiece& p = c.pieces[static_cast<std::size_t>(b.piece)];
+    const LaneInfo& x = net_.lane_info(p.lane);
+    const auto& edge = net_.lanes(x.edge_id);
+    // Quantised so that the area stays cached while the blocker stays where it is.
+    const double a_s = std::max(lo, quantum * std::floor((b.s_min - margin) / quantum));
+    const double b_s = std::min(hi, quantum * std::ceil((b.s_max + margin) / quantum));
+    if (b_s <= a_s) continue;
+    std::vector<std::string> same;
+    for (int di : {1, -1}) {
+      const int idx = x.index + di;
+      if (idx < 0 || idx >= static_cast<int>(edge.size())) continue;
+      const std::string& l = edge[static_cast<std::size_t>(idx)];
+      if (allows(net_.lane_info(l), vclass)) same.push_back(l);
+    }
+    if (!same.empty()) {
+      for (const std::string& l : same) {
+        opened.insert(l);
+        add_area_lane(area, seen, l, p.s0, a_s, b_s, false, false);
+      }
+      continue;
+    }
+    if (!options_.allow_opposite_lane) continue;
+    const std::string o = net_.opposite_lane(p.lane);
+    if (o.empty()) continue;
+    // Map the chain range onto the opposite lane's own arc length (it runs the other way).
+    const Polyline& ol = net_.polyline(o);
+    const double s_a = ol.project(c.line.point_at(a_s)).s_m;
+    const double s_b = ol.project(c.line.point_at(b_s)).s_m;
+    opened.insert(o);
+    if (seen.insert(o).second) {
+      const double a = std::clamp(std::min(s_a, s_b), 0.0, ol.length());
+      const double e = std::clamp(std::max(s_a, s_b), 0.0, ol.length());
+      if (e - a >= options_.min_area_piece_m) area.push_back({o, a, e, false, false});
+    }
+  }
+}
+
+void DrivingAreaBuilder::keep_overlapped_passing(std::vector<AreaPiece>& area,
+                                                 const Pose2& rear_axle,
+                                                 const geometry::VehicleShape& shape,
+                                                 std::set<std::string>& opened) {
+  const double quantum = options_.area_quantum_m;
+  const double ahead = options_.keep_passing_quanta_ahead;
+  const double behind = options_.keep_passing_quanta_behind;
+  std::unordered_set<std::string> seen;
+  for (const AreaPiece& a : area) seen.insert(a.lane);
+  const double radius =
+      std::hypot(shape.length_m / 6.0, 0.5 * shape.width_m) + options_.keep_passing_margin_m;
+  for (const std::string& l : passing_lanes_) {
+    if (opened.count(l) != 0) continue;
+    const Polyline& pl = net_.polyline(l);
+    const double reach = 0.5 * net_.lane_info(l).width_m + radius;
+    std::optional<Polyline::Projection> hit;
+    for (int k = 0; k <= 4; ++k) {
+      const double x = -shape.rear_overhang_m + shape.length_m * k / 4.0;
+      const auto proj = pl.project(geometry::to_world(rear_axle, Vec2(x, 0.0)));
+      if (std::abs(proj.d_m) < reach && proj.s_m >= 0.0 && proj.s_m <= pl.length()) hit = proj;
+    }
+    if (!hit) continue;
+    opened.insert(l);
+    if (!seen.insert(l).second) continue;
+    // The lane's direction relative to the ego decides which way "ahead" is along it.
+    const bool along = std::cos(pl.segment_yaw(hit->segment) - rear_axle.yaw_rad) >= 0.0;
+    const double s_q = quantum * std::round(hit->s_m / quantum);
+    const double a = std::clamp(s_q - (along ? behind : ahead) * quantum, 0.0, pl.length());
+    const double b = std::clamp(s_q + (along ? ahead : behind) * quantum, 0.0, pl.length());
+    if (b - a >= options_.min_area_piece_m) area.push_back({l, a, b, false, false});
+  }
+}
+
+std::vector<Polygon> DrivingAreaBuilder::area_polygons(const std::vector<AreaPiece>& pieces) {
+  std::vector<Polygon> strips;
+  for (const AreaPiece& a : pieces) {
+    const std::vector<Vec2> centre = net_.polyline(a.lane).clip(a.s0, a.s1);
+    const LaneInfo& info = net_.lane_info(a.lane);
+    const double w = info.width_m + 2.0 * (options_.strip_inflation_m +
+                                           (info.internal ? options_.junction_inflation_m : 0.0));
+    const double es = a.join_start ? options_.strip_join_m : 0.0;
+    const double ee = a.join_end ? options_.strip_join_m : 0.0;
+    Polygon strip = lane_strip(centre, w, es, ee);
+    if (strip.vertices.size() >= 3 && geometry::is_simple(strip)) {
+      strips.push_back(std::move(strip));
+    } else {
+      for (Polygon& piece : lane_strip_pieces(centre, w, es, ee))
+        strips.push_back(std::move(piece));
+    }
+  }
+  return lane_union(strips);
+}
+
+}  // namespace swarmdrive::sumo

@@ -1,0 +1,76 @@
+#include "swarmdrive/sumo/driving_mode.hpp"
+
+#include <algorithm>
+#include <utility>
+#include <vector>
+
+#include "swarmdrive/common/error.hpp"
+
+namespace swarmdrive::sumo {
+
+std::vector<LinkAhead> DrivingModeBuilder::links_ahead(const ModeRequest& r) {
+  std::vector<LinkAhead> out;
+  const Chain& chain = r.chain;
+  for (int k = chain.current; k < static_cast<int>(chain.pieces.size()); ++k) {
+    const ChainPiece& p = chain.pieces[static_cast<std::size_t>(k)];
+    if (p.s0 > r.ref_hi) break;
+    const double end_s = p.s0 + p.length;
+    if (!p.out || end_s > r.ref_hi) continue;
+    LinkAhead l;
+    l.key = p.lane;
+    l.via_lane = p.out->via_lane;
+    l.junction = junction_of_internal_lane(!p.out->via_lane.empty() ? p.out->via_lane : p.lane);
+    l.state = p.out->state;
+    for (const LinkInfo& fresh : net_.bridge().links(p.lane)) {  // the signal state of this step
+      if (fresh.to_lane == p.out->to_lane && fresh.via_lane == p.out->via_lane)
+        l.state = fresh.state;
+    }
+    l.stop_s_m = end_s - r.ref_lo;
+    out.push_back(std::move(l));
+  }
+  return out;
+}
+
+world::DrivingMode DrivingModeBuilder::build(const ModeRequest& r) {
+  world::DrivingMode mode;
+  const LaneInfo& current_lane = net_.lane_info(r.lane);
+  mode.desired_speed_mps = std::min(options_.desired_speed_mps, current_lane.max_speed_mps);
+
+  std::vector<LimitAhead> limits;
+  for (int k = r.chain.current + 1; k < static_cast<int>(r.chain.pieces.size()); ++k) {
+    const ChainPiece& p = r.chain.pieces[static_cast<std::size_t>(k)];
+    if (p.s0 > r.ref_hi) break;
+    limits.push_back({p.s0 - r.s_front, net_.lane_info(p.lane).max_speed_mps});
+  }
+  const double comfort_decel = options_.comfort_decel_fraction * r.max_decel_mps2;
+  mode.speed_limit_mps = speed_limit_ahead(current_lane.max_speed_mps, limits, comfort_decel);
+
+  Bridge& bridge = net_.bridge();
+  const ManeuverEgo me{r.time_s, r.s_front - r.ref_lo, r.speed_mps, r.max_decel_mps2};
+  const FoeCheck foe = [&](const LinkAhead& link) {
+    if (link.via_lane.empty()) return false;
+    for (const auto& [id, dist] : bridge.foes_approaching(
+             link.via_lane, options_.stop_gap_s * options_.foe_speed_max_mps)) {
+      if (id == r.ego_id) continue;
+      double v = 0.0;
+      const auto it = r.neighbour_speed.find(id);
+      if (it != r.neighbour_speed.end()) {
+        v = it->second;
+      } else {
+        try {
+          v = bridge.vehicle(id).speed_mps;
+        } catch (const Error&) {
+          continue;
+        }
+      }
+      if (v < options_.static_speed_mps) continue;  // standing foes are obstacles, not approaching
+      if (dist / v < options_.stop_gap_s) return true;
+    }
+    return false;
+  };
+  mode.stop_line = maneuver_.stop_line(links_ahead(r), me, foe);
+  mode.lateral_bias_m = 0.0;
+  return mode;
+}
+
+}  // namespace swarmdrive::sumo

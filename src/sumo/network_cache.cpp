@@ -1,0 +1,190 @@
+#include "swarmdrive/sumo/network_cache.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <fstream>
+#include <utility>
+
+#include "swarmdrive/common/error.hpp"
+
+namespace swarmdrive::sumo {
+namespace {
+
+constexpr std::size_t kMaxViaLanes = 8;  ///< a link's internal lanes followed at most (loop guard)
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+/// The value of attribute `name` in an XML line, "" if absent.
+std::string xml_attribute(const std::string& line, const std::string& name) {
+  const std::string key = name + "=\"";
+  const auto b = line.find(key);
+  if (b == std::string::npos) return {};
+  const auto e = line.find('"', b + key.size());
+  return e == std::string::npos ? std::string() : line.substr(b + key.size(), e - b - key.size());
+}
+
+}  // namespace
+
+bool allows(const LaneInfo& lane, const std::string& vclass) {
+  return lane.allowed.empty() ||
+         std::find(lane.allowed.begin(), lane.allowed.end(), vclass) != lane.allowed.end();
+}
+
+std::vector<std::string> reverse_edge_names(const std::string& edge) {
+  std::vector<std::string> out;
+  static const std::pair<std::string, std::string> kPrefixes[] = {
+      {"eb", "wb"},     {"wb", "eb"},     {"nb", "sb"},       {"sb", "nb"},
+      {"east", "west"}, {"west", "east"}, {"north", "south"}, {"south", "north"}};
+  for (const auto& [a, b] : kPrefixes) {
+    if (edge.rfind(a, 0) == 0) out.push_back(b + edge.substr(a.size()));
+  }
+  if (ends_with(edge, "_in")) out.push_back(edge.substr(0, edge.size() - 3) + "_out");
+  if (ends_with(edge, "_out")) out.push_back(edge.substr(0, edge.size() - 4) + "_in");
+  const auto us = edge.find('_');
+  if (us != std::string::npos && edge.find('_', us + 1) == std::string::npos) {
+    out.push_back(edge.substr(us + 1) + "_" + edge.substr(0, us));  // "A_B" → "B_A"
+  }
+  out.push_back(!edge.empty() && edge.front() == '-' ? edge.substr(1) : "-" + edge);
+  return out;
+}
+
+std::unordered_map<std::string, std::string> read_net_neighbours(const std::string& path) {
+  std::unordered_map<std::string, std::string> out;
+  std::ifstream in(path);
+  std::string line;
+  std::string lane;
+  while (std::getline(in, line)) {
+    if (line.find("<lane ") != std::string::npos) {
+      lane = line.find("/>") == std::string::npos ? xml_attribute(line, "id") : std::string();
+    } else if (line.find("<neigh ") != std::string::npos && !lane.empty()) {
+      out.emplace(lane, xml_attribute(line, "lane"));
+    } else if (line.find("</lane>") != std::string::npos) {
+      lane.clear();
+    }
+  }
+  return out;
+}
+
+const Polyline& NetworkCache::polyline(const std::string& id) {
+  auto it = polylines_.find(id);
+  if (it == polylines_.end()) it = polylines_.emplace(id, Polyline(bridge_.lane(id).shape)).first;
+  return it->second;
+}
+
+const std::vector<LinkInfo>& NetworkCache::links(const std::string& id) {
+  auto it = topology_.find(id);
+  if (it == topology_.end()) it = topology_.emplace(id, bridge_.links(id)).first;
+  return it->second;
+}
+
+const std::vector<std::string>& NetworkCache::lanes(const std::string& edge) {
+  auto it = lanes_of_edge_.find(edge);
+  if (it == lanes_of_edge_.end()) it = lanes_of_edge_.emplace(edge, bridge_.edge_lanes(edge)).first;
+  return it->second;
+}
+
+const LinkInfo* NetworkCache::link_to_edge(const std::string& from, const std::string& target) {
+  const int index = lane_info(from).index;
+  const auto score = [&](const LinkInfo& l) {
+    return (l.direction == "s" ? 2 : 0) + (lane_info(l.to_lane).index == index ? 1 : 0);
+  };
+  const LinkInfo* best = nullptr;
+  for (const LinkInfo& l : links(from)) {
+    if (edge_of(l.to_lane) != target) continue;
+    if (best == nullptr || score(l) > score(*best)) best = &l;
+  }
+  return best;
+}
+
+const LinkInfo* NetworkCache::link_to_lane(const std::string& from, const std::string& to_lane) {
+  for (const LinkInfo& l : links(from)) {
+    if (l.to_lane == to_lane) return &l;
+  }
+  return nullptr;
+}
+
+std::vector<std::string> NetworkCache::via_chain(const LinkInfo& link) {
+  std::vector<std::string> out;
+  std::string cur = link.via_lane;
+  while (!cur.empty() && out.size() < kMaxViaLanes) {
+    out.push_back(cur);
+    const LinkInfo* next = link_to_lane(cur, link.to_lane);
+    cur = next == nullptr ? std::string() : next->via_lane;
+  }
+  return out;
+}
+
+std::string NetworkCache::opposite_lane(const std::string& lane_id) {
+  const auto cached = opposites_.find(lane_id);
+  if (cached != opposites_.end()) return cached->second;
+  std::string result;
+  if (!net_neighbours_) {
+    std::string net;
+    try {
+      net = bridge_.option("net-file");
+    } catch (const Error&) {
+    }
+    net_neighbours_ =
+        net.empty() ? std::unordered_map<std::string, std::string>{} : read_net_neighbours(net);
+  }
+  const auto neigh = net_neighbours_->find(lane_id);
+  if (neigh != net_neighbours_->end()) {
+    result = neigh->second;
+  } else {
+    result = opposite_by_name(lane_id);
+  }
+  opposites_.emplace(lane_id, result);
+  return result;
+}
+
+std::string NetworkCache::opposite_by_name(const std::string& lane_id) {
+  const LaneInfo& x = lane_info(lane_id);
+  if (x.internal) return {};
+  const auto& own = lanes(x.edge_id);
+  if (own.empty() || own.back() != lane_id) return {};  // only the innermost lane has one
+  const Polyline& xl = polyline(lane_id);
+  if (!xl.valid()) return {};
+  const Pose2 mid = xl.pose_at(0.5 * xl.length());
+  for (const std::string& edge : reverse_edge_names(x.edge_id)) {
+    std::vector<std::string> cand;
+    try {
+      cand = lanes(edge);
+    } catch (const Error&) {
+      continue;
+    }
+    if (cand.empty()) continue;
+    const std::string& o = cand.back();
+    const Polyline& ol = polyline(o);
+    if (!ol.valid()) continue;
+    const auto proj = ol.project(mid.position());
+    const double expected = 0.5 * (x.width_m + lane_info(o).width_m);
+    const double yaw = ol.segment_yaw(proj.segment);
+    const bool antiparallel = std::cos(yaw - mid.yaw_rad) < options_.opposite_antiparallel_cos;
+    const Vec2 to_foot = ol.pose_at(proj.s_m).position() - mid.position();
+    const bool on_left = geometry::cross(mid.heading(), to_foot) > 0.0;
+    if (antiparallel && on_left &&
+        std::abs(proj.distance_m - expected) < options_.opposite_distance_tol_m) {
+      return o;
+    }
+  }
+  return {};
+}
+
+bool NetworkCache::sublanes() {
+  if (!sublanes_on_) {
+    double res = 0.0;
+    try {
+      res = std::stod(bridge_.option("lateral-resolution"));
+    } catch (const std::exception&) {
+      res = 0.0;  // unknown: lane-based
+    }
+    sublanes_on_ = res > 0.0;
+  }
+  return *sublanes_on_;
+}
+
+}  // namespace swarmdrive::sumo
