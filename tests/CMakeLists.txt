@@ -58,6 +58,12 @@ add_test(NAME scripts_plot_real_run COMMAND /usr/bin/python3
 set_tests_properties(scripts_plot_real_run PROPERTIES LABELS scripts TIMEOUT 600
                      ENVIRONMENT SUMO_HOME=/usr/share/sumo)
 
+# The independent run check (scripts/check_fcd.py, docs/corpus.md): synthetic FCD files and, with
+# SUMO installed, the static signal programs against SUMO's SaveTLSStates output.
+add_test(NAME scripts_check_fcd COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_check_fcd.py)
+set_tests_properties(scripts_check_fcd PROPERTIES LABELS scripts TIMEOUT 300
+                     ENVIRONMENT SUMO_HOME=/usr/share/sumo)
+
 # x86-64-v3 builds must not fuse multiply-adds in the core (results bit-identical to a build
 # without AVX2/FMA); the SUMO side and the tests are not checked.
 if(swarmdrive_use_v3)
