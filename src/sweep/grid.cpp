@@ -120,6 +120,7 @@ std::vector<std::string> Job::run_args(const std::string& job_dir) const {
     a.emplace_back("--driver");
     a.push_back(driver);
   }
+  if (fcd) a.emplace_back("--fcd");
   for (const auto& [key, value] : overrides) {
     a.push_back("--" + key);
     a.push_back(value);
@@ -189,6 +190,7 @@ Grid expand_grid(const SweepFile& sweep,
             job.scenario_file = ini;
             job.driver = driver;
             job.pass_driver = !sweep.drivers.empty();
+            job.fcd = sweep.fcd;
             job.density = density;
             job.seed = seed;
             job.overrides = fixed;

@@ -205,13 +205,18 @@ SweepFile parse_sweep_file(const std::string& path, const KeyCatalog& catalog) {
           }
           s.drivers.push_back(v);
         }
+      } else if (k == "fcd") {
+        if (value != "true" && value != "false") {
+          throw InputError(where + ": expected true or false, got '" + value + "'");
+        }
+        s.fcd = value == "true";
       } else if (k == "timeout") {
         s.timeout_s = parse_seconds(value, where, /*allow_zero=*/true);
       } else if (k == "kill_grace") {
         s.kill_grace_s = parse_seconds(value, where, /*allow_zero=*/false);
       } else {
         throw InputError(path + ": unknown key '" + key +
-                         "' (expected scenarios, density, seed, driver, timeout, kill_grace)");
+                         "' (expected scenarios, density, seed, driver, fcd, timeout, kill_grace)");
       }
     } else if (key.rfind("slurm.", 0) == 0) {
       set_slurm_option(s.slurm, key.substr(6), value, where);

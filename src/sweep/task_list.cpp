@@ -26,6 +26,7 @@ std::string task_list_json(const TaskList& list) {
                      {"scenario_file", job.scenario_file},
                      {"driver", job.driver},
                      {"pass_driver", job.pass_driver},
+                     {"fcd", job.fcd},
                      {"density", job.density},
                      {"seed", job.seed},
                      {"varied", job.varied},
@@ -54,6 +55,7 @@ TaskList read_task_list(const std::string& path) {
       job.scenario_file = t.at("scenario_file").get<std::string>();
       job.driver = t.at("driver").get<std::string>();
       job.pass_driver = t.at("pass_driver").get<bool>();
+      job.fcd = t.value("fcd", false);  // task lists written before the key had none
       job.density = t.at("density").get<std::string>();
       job.seed = t.at("seed").get<std::string>();
       job.varied = t.at("varied").get<std::vector<std::string>>();

@@ -3,6 +3,7 @@
 // records, the task list and the slurm_state column.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -235,14 +236,21 @@ TEST(SweepSlurm, TaskListRoundTripsEveryJobSoTheTaskRunsTheSameArguments) {
   list.executable = "/opt/swarmdrive";
   list.timeout_s = 12.5;
   list.kill_grace_s = 3.0;
-  list.jobs = {sample_job()};
+  list.jobs = {sample_job(), sample_job()};
+  list.jobs[1].name += "_fcd";
+  list.jobs[1].fcd = true;  // [sweep] fcd = true
   const std::string path = s.write("tasks.json", sw::task_list_json(list));
   const sw::TaskList back = sw::read_task_list(path);
   EXPECT_EQ(back.out_dir, list.out_dir);
   EXPECT_EQ(back.executable, list.executable);
   EXPECT_DOUBLE_EQ(back.timeout_s, 12.5);
   EXPECT_DOUBLE_EQ(back.kill_grace_s, 3.0);
-  ASSERT_EQ(back.jobs.size(), 1u);
+  ASSERT_EQ(back.jobs.size(), 2u);
+  EXPECT_FALSE(back.jobs[0].fcd);
+  EXPECT_TRUE(back.jobs[1].fcd);
+  EXPECT_EQ(back.jobs[1].run_args("/shared/out/x"), list.jobs[1].run_args("/shared/out/x"));
+  const auto args = back.jobs[1].run_args("/d");
+  EXPECT_NE(std::find(args.begin(), args.end(), "--fcd"), args.end());
   EXPECT_EQ(back.jobs[0].name, list.jobs[0].name);
   EXPECT_EQ(back.jobs[0].varied, list.jobs[0].varied);
   EXPECT_EQ(back.jobs[0].run_args("/shared/out/x"), list.jobs[0].run_args("/shared/out/x"));
@@ -250,7 +258,7 @@ TEST(SweepSlurm, TaskListRoundTripsEveryJobSoTheTaskRunsTheSameArguments) {
 
   EXPECT_THROW(sw::read_task_list(s.write("bad.json", "{\"tasks\": 3}")), InputError);
   EXPECT_THROW(sw::read_task_list(s.path("missing.json")), InputError);
-  EXPECT_THROW(sw::run_task(back, 1, std::cerr), InputError);  // index outside the list
+  EXPECT_THROW(sw::run_task(back, 2, std::cerr), InputError);  // index outside the list
 }
 
 TEST(SweepSlurm, RecordedResultKeepsAnyEndedStatusOfTheSameArguments) {

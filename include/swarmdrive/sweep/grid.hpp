@@ -35,6 +35,7 @@ struct Job {
   std::string scenario_file;  ///< absolute .ini
   std::string driver = "swarmdrive";
   bool pass_driver = false;  ///< the sweep file gives `driver`: pass --driver
+  bool fcd = false;          ///< [sweep] fcd = true: pass --fcd
   std::string density;
   std::string seed;
   std::vector<std::string> varied;  ///< values of Grid::varied_keys, same order
@@ -42,7 +43,7 @@ struct Job {
   std::vector<std::pair<std::string, std::string>> overrides;
 
   /// The arguments after the executable: run <ini> --out <dir> --overwrite --seed S --density D
-  /// [--driver X] [--<key> <value> ...].
+  /// [--driver X] [--fcd] [--<key> <value> ...].
   std::vector<std::string> run_args(const std::string& job_dir) const;
   /// The overrides `run` derives from run_args (sim.seed, planner.seed, traffic.density + keys),
   /// for validating the job with the scenario reader.

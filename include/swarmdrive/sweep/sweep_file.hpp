@@ -50,6 +50,8 @@ struct SweepFile {
   std::vector<std::string> drivers;
   /// [sim] [ego] [traffic] [planner...] keys, in file order
   std::vector<KeyValues> keys;
+  /// [sweep] fcd: every job also writes SUMO's floating-car data (`run --fcd`, fcd.xml)
+  bool fcd = false;
   double timeout_s = 0.0;      ///< [sweep] timeout: per-job wall-clock limit (s; 0: none)
   double kill_grace_s = 10.0;  ///< [sweep] kill_grace: SIGTERM → SIGKILL delay (s, > 0)
   /// [slurm] partition, time, max_parallel, extra, setup, poll, wait_timeout: defaults of the
