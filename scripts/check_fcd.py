@@ -385,6 +385,7 @@ def check(run_dir, net_path, route_files, ego="ego", fcd=None, tls_file=None, to
         "unknown_signal_states": sum(1 for c in crossings if c["state"] is None),
         "crossings": crossings,
         "route_length_m": None if length is None else round(length, 2),
+        "goal_edge_length_m": round(net.edge_length.get(route[-1], 0.0), 2) if route else None,
         "distance_covered_m": None if covered is None else round(covered, 2),
         "path_length_m": round(path_len, 2),
         "arrived": arrived, "reached_goal_edge": on_goal, "reached": arrived or on_goal,

@@ -48,6 +48,17 @@ add_dependencies(test_integration swarmdrive)
 gtest_discover_tests(test_integration DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS integration TIMEOUT 900)
 
+# Corpus runs judged by SUMO's outputs (scripts/check_fcd.py, docs/corpus.md): label `corpus`,
+# not `integration`. CorpusFcdBaseline.* (SUMO's driver) passes today; CorpusFcd.* (the planner)
+# asserts issue 12's targets. Run: ctest --test-dir build/release -L corpus
+add_executable(test_corpus integration/corpus_fcd_test.cpp)
+target_link_libraries(test_corpus PRIVATE nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
+target_compile_definitions(test_corpus PRIVATE SWARMDRIVE_BINARY="$<TARGET_FILE:swarmdrive>"
+                           SWARMDRIVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           SWARMDRIVE_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+add_dependencies(test_corpus swarmdrive)
+gtest_discover_tests(test_corpus DISCOVERY_TIMEOUT 60 PROPERTIES LABELS corpus TIMEOUT 900)
+
 # Plot scripts (scripts/plot_*.py, docs/plots.md): Python unittest files, Debian's python3.
 foreach(_t plot_run plot_scene plot_sweep)
   add_test(NAME scripts_${_t} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_${_t}.py)
