@@ -19,6 +19,7 @@
 #include <utility>
 #include <vector>
 
+#include "bridge_results.hpp"
 #include "bridge_support.hpp"
 #include "swarmdrive/common/error.hpp"
 #include "swarmdrive/sumo/bridge.hpp"
@@ -28,49 +29,8 @@ namespace swarmdrive::sumo::detail {
 std::unique_ptr<Bridge> make_libsumo_bridge(const Bridge::Options& options);
 std::unique_ptr<Bridge> make_libtraci_bridge(const Bridge::Options& options);
 
-namespace tc = libsumo;  // TraCI constants and result types (shared by libsumo and libtraci)
-
-template <class T>
-const T* result_as(const tc::TraCIResults& vars, int var) {
-  const auto it = vars.find(var);
-  return it == vars.end() ? nullptr : dynamic_cast<const T*>(it->second.get());
-}
-
-inline double result_double(const tc::TraCIResults& vars, int var, double fallback) {
-  const auto* r = result_as<tc::TraCIDouble>(vars, var);
-  return r != nullptr && r->value != tc::INVALID_DOUBLE_VALUE ? r->value : fallback;
-}
-
-inline int result_int(const tc::TraCIResults& vars, int var, int fallback) {
-  const auto* r = result_as<tc::TraCIInt>(vars, var);
-  return r != nullptr && r->value != tc::INVALID_INT_VALUE ? r->value : fallback;
-}
-
-inline std::string result_string(const tc::TraCIResults& vars, int var) {
-  const auto* r = result_as<tc::TraCIString>(vars, var);
-  return r != nullptr ? r->value : std::string();
-}
-
-/// SUMO reports INVALID_DOUBLE_VALUE (-2^30) for lane quantities of vehicles off the lanes.
-inline double valid_or(double v, double fallback) {
-  return v == tc::INVALID_DOUBLE_VALUE ? fallback : v;
-}
-
 /// sumo-gui's default view.
 inline constexpr const char* kGuiView = "View #0";
-
-// Variables of the vehicle context subscription (all of VehicleInfo; VAR_ROUTE_ID only to see
-// when a cached route went stale). VAR_STOPSTATE doubles as the "this entry is a vehicle" mark.
-inline const std::vector<int> kVehicleVars = {
-    tc::VAR_POSITION,         tc::VAR_ANGLE,    tc::VAR_SPEED,        tc::VAR_ACCELERATION,
-    tc::VAR_LENGTH,           tc::VAR_WIDTH,    tc::VAR_LANE_ID,      tc::VAR_LANEPOSITION,
-    tc::VAR_LANEPOSITION_LAT, tc::VAR_TYPE,     tc::VAR_VEHICLECLASS, tc::VAR_ROUTE_INDEX,
-    tc::VAR_ROUTE_ID,         tc::VAR_STOPSTATE};
-// Persons: no type-delegated variables (length, width, vClass) — libsumo 1.15 files their results
-// under the *type id* instead of the person id (measured); those come from VehicleType instead.
-inline const std::vector<int> kPersonVars = {tc::VAR_POSITION, tc::VAR_ANGLE,
-                                             tc::VAR_SPEED,    tc::VAR_TYPE,
-                                             tc::VAR_LANE_ID,  tc::VAR_LANEPOSITION};
 
 template <class Api>
 class ApiBridge final : public Bridge {
@@ -98,6 +58,13 @@ class ApiBridge final : public Bridge {
     guarded("Simulation::step", "", [] { Simulation::step(); });
     last_arrived_ =
         guarded("Simulation::getArrivedIDList", "", [] { return Simulation::getArrivedIDList(); });
+    // arrive()'d vehicles: SUMO lists them in getArrivedIDList only until this step (measured).
+    for (auto& id : arrived_by_bridge_) {
+      if (std::find(last_arrived_.begin(), last_arrived_.end(), id) == last_arrived_.end()) {
+        last_arrived_.insert(last_arrived_.begin(), std::move(id));
+      }
+    }
+    arrived_by_bridge_.clear();
     last_teleported_ = guarded("Simulation::getStartingTeleportIDList", "",
                                [] { return Simulation::getStartingTeleportIDList(); });
     for (auto& [id, m] : moves_) {
@@ -272,9 +239,45 @@ class ApiBridge final : public Bridge {
     return guarded("Simulation::getOption", name, [&] { return Simulation::getOption(name); });
   }
 
+  std::vector<BestLane> best_lanes(const std::string& id) const override {
+    const auto data =
+        guarded("Vehicle::getBestLanes", id, [&] { return Vehicle::getBestLanes(id); });
+    std::vector<BestLane> out;
+    out.reserve(data.size());
+    for (const auto& d : data) {
+      out.push_back({d.laneID, d.length, d.occupation, d.bestLaneOffset, d.allowsContinuation,
+                     d.continuationLanes});
+    }
+    return out;
+  }
+
+  SpeedProfile speed_profile(const std::string& id) const override {
+    SpeedProfile p;
+    guarded("Vehicle::getMaxSpeed/getSpeedFactor/getAllowedSpeed", id, [&] {
+      p.allowed_speed_mps = Vehicle::getAllowedSpeed(id);
+      const auto it = before_take_over_.find(id);
+      if (it == before_take_over_.end()) {
+        p.max_speed_mps = Vehicle::getMaxSpeed(id);
+        p.speed_factor = Vehicle::getSpeedFactor(id);
+        return;
+      }
+      p.max_speed_mps = it->second.max_speed_mps;
+      p.speed_factor = it->second.speed_factor;
+      p.allowed_speed_mps = allowed_before_take_over(id, p, p.allowed_speed_mps);
+    });
+    return p;
+  }
+
   void take_over(const std::string& ego) override {
     guarded("Vehicle::setSpeedMode", ego, [&] { Vehicle::setSpeedMode(ego, 0); });
     guarded("Vehicle::setLaneChangeMode", ego, [&] { Vehicle::setLaneChangeMode(ego, 0); });
+    // Remembered for speed_profile before the caps below change them (first take_over only).
+    if (before_take_over_.find(ego) == before_take_over_.end()) {
+      guarded("Vehicle::getMaxSpeed/getSpeedFactor", ego, [&] {
+        before_take_over_.emplace(
+            ego, SpeedProfile{Vehicle::getMaxSpeed(ego), Vehicle::getSpeedFactor(ego), 0.0});
+      });
+    }
     guarded("Vehicle::setSpeedFactor", ego,
             [&] { Vehicle::setSpeedFactor(ego, kTakeOverSpeedFactor); });
     guarded("Vehicle::setMaxSpeed", ego, [&] { Vehicle::setMaxSpeed(ego, kTakeOverMaxSpeedMps); });
@@ -309,6 +312,23 @@ class ApiBridge final : public Bridge {
   void set_route(const std::string& ego, const std::vector<std::string>& edges) override {
     guarded("Vehicle::setRoute", ego, [&] { Vehicle::setRoute(ego, edges); });
     routes_.erase(ego);
+  }
+
+  void arrive(const std::string& id) override {
+    if (id == subscribed_ego_) {
+      // A context subscription on a removed vehicle fails the next step ("Vehicle 'ego' is not
+      // known"; libtraci: SUMO quits, measured): drop it first.
+      guarded("Vehicle::unsubscribeContext", id, [&] {
+        Vehicle::unsubscribeContext(id, tc::CMD_GET_VEHICLE_VARIABLE, radius_m_);
+        Vehicle::unsubscribeContext(id, tc::CMD_GET_PERSON_VARIABLE, radius_m_);
+      });
+      subscribed_ego_.clear();
+    }
+    guarded("Vehicle::remove", id, [&] { Vehicle::remove(id, tc::REMOVE_ARRIVED); });
+    arrived_by_bridge_.push_back(id);
+    moves_.erase(id);
+    routes_.erase(id);
+    before_take_over_.erase(id);
   }
 
   void draw_shape(const std::string& id, const std::vector<Vec2>& points, const Rgba& color,
@@ -408,6 +428,17 @@ class ApiBridge final : public Bridge {
     return it->second.edges;
   }
 
+  /// SUMO's allowed speed for a vehicle that was taken over, as it was before take_over:
+  /// Vehicle::getAllowedSpeed = min(maxSpeed, lane speed for the vClass x speedFactor)
+  /// (measured), now with take_over's caps; undone with the values remembered in take_over.
+  double allowed_before_take_over(const std::string& id, const SpeedProfile& before,
+                                  double now) const {
+    const double lane_speed = now < kTakeOverMaxSpeedMps
+                                  ? now / kTakeOverSpeedFactor
+                                  : Lane::getMaxSpeed(Vehicle::getLaneID(id));
+    return std::min(before.max_speed_mps, lane_speed * before.speed_factor);
+  }
+
   /// The incoming (normal) lane a junction-internal lane is reached from (foes_approaching).
   std::string incoming_of(std::string l) const {
     for (int hops = 0; hops < 8 && !l.empty() && l.front() == ':'; ++hops) {
@@ -422,10 +453,13 @@ class ApiBridge final : public Bridge {
   double radius_m_ = 0.0;
   std::vector<std::string> last_arrived_;
   std::vector<std::string> last_teleported_;
+  std::vector<std::string> arrived_by_bridge_;  ///< arrive() since the last step
   std::unordered_map<std::string, EgoMove> moves_;
   mutable std::unordered_map<std::string, CachedRoute> routes_;     ///< per vehicle id (neighbours)
   mutable std::unordered_map<std::string, TypeDims> person_types_;  ///< per vType id (persons)
   mutable std::unordered_map<std::string, LaneInfo> lanes_;         ///< static lane geometry
+  /// maxSpeed and speedFactor of vehicles taken over, read before take_over changed them.
+  std::unordered_map<std::string, SpeedProfile> before_take_over_;
   /// Polygons added by draw_shape and their colours (r, g, b, a): setColor only on a change.
   std::unordered_map<std::string, std::array<int, 4>> drawn_shapes_;
   /// Predecessor lane of every junction-internal lane (built on the first foes_approaching).

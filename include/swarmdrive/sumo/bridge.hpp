@@ -48,7 +48,9 @@ class Bridge {
   bool has_vehicle(const std::string& id) const;
   /// Vehicle::getIDList: vehicles in the network (not: not yet departed, teleporting, arrived).
   virtual std::vector<std::string> vehicle_ids() const = 0;
-  virtual std::vector<std::string> arrived_ids() const = 0;  ///< arrived during the last step
+  /// Arrived during the last step, and those ended by arrive() before it (SUMO itself lists
+  /// those only until the next step).
+  virtual std::vector<std::string> arrived_ids() const = 0;
   virtual std::vector<std::string> teleport_ids()
       const = 0;  ///< started teleporting in the last step
   virtual VehicleInfo vehicle(const std::string& id) const = 0;
@@ -59,11 +61,13 @@ class Bridge {
   virtual std::vector<VehicleInfo> neighbours(const std::string& ego) const = 0;
   virtual std::vector<CollisionInfo> collisions()
       const = 0;  ///< SUMO's own collision list of the step
-  /// SUMO's best lanes of the vehicle's current edge (Vehicle::getBestLanes), rightmost first.
-  std::vector<BestLane> best_lanes(const std::string& id) const;
+  /// SUMO's best lanes of the vehicle's current edge (Vehicle::getBestLanes), rightmost first
+  /// (SUMO's own order, measured; docs/sumo_bridge.md).
+  virtual std::vector<BestLane> best_lanes(const std::string& id) const = 0;
   /// The vehicle's vType maxSpeed, its speedFactor and its allowed speed on its current lane.
-  /// Call before take_over for the ego (take_over raises both caps).
-  SpeedProfile speed_profile(const std::string& id) const;
+  /// For a vehicle taken over: the values from before take_over (remembered there), and the
+  /// allowed speed SUMO would report without take_over's caps.
+  virtual SpeedProfile speed_profile(const std::string& id) const = 0;
 
   // --- Network (lane geometry is static: cached after the first query)
   virtual const LaneInfo& lane(const std::string& lane_id) const = 0;
@@ -105,8 +109,9 @@ class Bridge {
                                 double pos_m) = 0;
   virtual void set_route(const std::string& ego, const std::vector<std::string>& edges) = 0;
   /// Ends the vehicle's trip as an arrival (Vehicle::remove with REMOVE_ARRIVED): SUMO writes
-  /// its tripinfo as for a vehicle that reached its arrivalPos.
-  void arrive(const std::string& id);
+  /// its tripinfo (arrival = now, on its current lane; docs/sumo_bridge.md) and lists it in
+  /// arrived_ids() after the next step. Drops the vehicle's neighbour subscription.
+  virtual void arrive(const std::string& id) = 0;
 
   // --- Drawing (sumo-gui; headless SUMO keeps the polygons too, they just are not seen)
   /// Adds polygon `id` (first call) or replaces its points and colour (Polygon::add/setShape).
