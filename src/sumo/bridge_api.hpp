@@ -4,7 +4,8 @@
 /// classes (Simulation, Vehicle, VehicleType, Lane, Edge, Polygon, GUI) and a `Session`: the RAII
 /// start and close of SUMO, the only code that differs between the two (bridge_libsumo.cpp,
 /// bridge_libtraci.cpp, which instantiate this template). Include after <libsumo/libsumo.h> or
-/// <libsumo/libtraci.h>. Facts about SUMO 1.15 this code relies on are measured in
+/// <libsumo/libtraci.h>. The longer network and drawing calls are defined in
+/// bridge_api_network.hpp. Facts about SUMO 1.15 this code relies on are measured in
 /// tests/unit/sumo_bridge_test.cpp and listed in docs/sumo_bridge.md.
 #ifndef LIBSUMO_NAMESPACE
 #error "include <libsumo/libsumo.h> or <libsumo/libtraci.h> before bridge_api.hpp"
@@ -466,101 +467,6 @@ class ApiBridge final : public Bridge {
   mutable std::unordered_map<std::string, std::string> internal_predecessor_;
 };
 
-template <class Api>
-std::vector<std::pair<std::string, double>> ApiBridge<Api>::foes_approaching(
-    const std::string& internal_lane, double range_m) const {
-  if (internal_lane.empty() || internal_lane.front() != ':') {
-    throw InputError("sumo: foes_approaching: '" + internal_lane +
-                     "' is not a junction-internal lane (ids start with ':')");
-  }
-  auto& pred = internal_predecessor_;
-  if (pred.empty()) {
-    // Static: every lane's links name the internal lane they pass through ("via"); for internal
-    // lanes split at an internal junction, the first part's link names the second part.
-    guarded("Lane::getIDList/getLinks", "", [&] {
-      for (const auto& id : Lane::getIDList()) {
-        for (const auto& c : Lane::getLinks(id)) {
-          if (!c.approachedInternal.empty()) {
-            pred.emplace(c.approachedInternal, id);
-          }
-        }
-      }
-    });
-  }
-  const std::string own_incoming = incoming_of(internal_lane);
-  const auto foes = guarded("Lane::getInternalFoes", internal_lane,
-                            [&] { return Lane::getInternalFoes(internal_lane); });
-  std::unordered_map<std::string, double> best;
-  const auto add = [&](const std::string& id, double d) {
-    auto [it, inserted] = best.emplace(id, d);
-    if (!inserted) {
-      it->second = std::min(it->second, d);
-    }
-  };
-  guarded("Lane::getLastStepVehicleIDs", internal_lane, [&] {
-    for (const auto& foe : foes) {
-      // Links from the same incoming lane diverge (SUMO still lists them as internal foes): the
-      // ego's own lane and the vehicles queued on it are not foes.
-      if (incoming_of(foe) == own_incoming) {
-        continue;
-      }
-      // Walk back from the foe internal lane to its incoming (normal) lane: vehicles on the
-      // internal parts are in the junction (distance 0), those on the incoming lane are at
-      // lane length - lane position (front bumper to the stop line).
-      std::string l = foe;
-      for (int hops = 0; hops < 8 && !l.empty(); ++hops) {
-        const bool is_internal = l.front() == ':';
-        const double len = is_internal ? 0.0 : Lane::getLength(l);
-        for (const auto& v : Lane::getLastStepVehicleIDs(l)) {
-          const double d = is_internal ? 0.0 : len - Vehicle::getLanePosition(v);
-          if (d <= range_m) {
-            add(v, std::max(d, 0.0));
-          }
-        }
-        if (!is_internal) {
-          break;
-        }
-        const auto it = pred.find(l);
-        l = it == pred.end() ? std::string() : it->second;
-      }
-    }
-  });
-  std::vector<std::pair<std::string, double>> out(best.begin(), best.end());
-  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) {
-    return a.second != b.second ? a.second < b.second : a.first < b.first;
-  });
-  return out;
-}
-
-template <class Api>
-void ApiBridge<Api>::draw_shape(const std::string& id, const std::vector<Vec2>& points,
-                                const Rgba& color, bool fill, double line_width_m, int layer) {
-  if (points.size() < 2) {
-    throw InputError("sumo: draw_shape(" + id + "): needs at least 2 points, got " +
-                     std::to_string(points.size()));
-  }
-  tc::TraCIPositionVector shape;
-  shape.value.reserve(points.size());
-  for (const auto& p : points) {
-    tc::TraCIPosition q;
-    q.x = p.x();
-    q.y = p.y();
-    shape.value.push_back(q);
-  }
-  const tc::TraCIColor c(color.r, color.g, color.b, color.a);
-  const std::array<int, 4> rgba{color.r, color.g, color.b, color.a};
-  auto [it, added] = drawn_shapes_.try_emplace(id, rgba);
-  guarded("Polygon::add/setShape", id, [&] {
-    if (added) {
-      Polygon::add(id, shape, c, fill, "swarmdrive", layer, line_width_m);
-      return;
-    }
-    Polygon::setShape(id, shape);
-    if (it->second != rgba) {
-      Polygon::setColor(id, c);
-      it->second = rgba;
-    }
-  });
-}
-
 }  // namespace swarmdrive::sumo::detail
+
+#include "bridge_api_network.hpp"  // IWYU pragma: export
