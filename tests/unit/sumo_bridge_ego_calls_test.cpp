@@ -206,7 +206,9 @@ TEST_P(SumoBridgeEgoCalls, ArriveWritesTheTripinfoAndListsTheEgoAsArrived) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, SumoBridgeEgoCalls, ::testing::Values(false, true),
-                         [](const auto& info) { return info.param ? "Libtraci" : "Libsumo"; });
+                         [](const auto& param_info) {
+                           return param_info.param ? "Libtraci" : "Libsumo";
+                         });
 
 }  // namespace
 }  // namespace swarmdrive::sumo

@@ -114,7 +114,9 @@ TEST_P(SumoBridgeSideEffects, SigpipeDispositionRestoredOnClose) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, SumoBridgeSideEffects, ::testing::Values(false, true),
-                         [](const auto& info) { return info.param ? "Libtraci" : "Libsumo"; });
+                         [](const auto& param_info) {
+                           return param_info.param ? "Libtraci" : "Libsumo";
+                         });
 
 }  // namespace
 }  // namespace swarmdrive::sumo

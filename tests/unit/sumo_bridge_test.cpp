@@ -823,8 +823,7 @@ TEST_F(SumoBridge, MissingFilesAreInputErrorsNamingTheFile) {
            {"-c", missing},
            {"-n", net_path("straight_test"), "-a", missing}}) {
     try {
-      const std::unique_ptr<Bridge> b_owner = open_bridge({args});
-      Bridge& b = *b_owner;
+      open_bridge({args});
       ADD_FAILURE() << "no exception";
     } catch (const InputError& e) {
       EXPECT_NE(std::string(e.what()).find(missing), std::string::npos) << e.what();
@@ -852,8 +851,7 @@ TEST_F(SumoBridge, MissingFilesAreInputErrorsNamingTheFile) {
 TEST_F(SumoBridge, FailedStartsNameSumoErrorAndLeaveNoHalfOpenSimulation) {
   const std::string bad_net = write("bad.net.xml", "<net><garbage");
   try {
-    const std::unique_ptr<Bridge> b_owner = open_bridge({{"-n", bad_net}});
-    Bridge& b = *b_owner;
+    open_bridge({{"-n", bad_net}});
     ADD_FAILURE() << "no exception";
   } catch (const SimulationError& e) {
     const std::string what = e.what();
@@ -867,17 +865,13 @@ TEST_F(SumoBridge, FailedStartsNameSumoErrorAndLeaveNoHalfOpenSimulation) {
             "<routes><vehicle id=\"v\" depart=\"0\"><route edges=\"nowhere\"/>"
             "</vehicle></routes>");
   try {
-    const std::unique_ptr<Bridge> b_owner =
-        open_bridge({{"-n", net_path("straight_test"), "-r", bad_routes}});
-    Bridge& b = *b_owner;
+    open_bridge({{"-n", net_path("straight_test"), "-r", bad_routes}});
     ADD_FAILURE() << "no exception";
   } catch (const SimulationError& e) {
     EXPECT_NE(std::string(e.what()).find("nowhere"), std::string::npos) << e.what();
   }
   try {
-    const std::unique_ptr<Bridge> b_owner =
-        open_bridge({{"-n", net_path("straight_test"), "--no-such-option"}});
-    Bridge& b = *b_owner;
+    open_bridge({{"-n", net_path("straight_test"), "--no-such-option"}});
     ADD_FAILURE() << "no exception";
   } catch (const SimulationError& e) {
     EXPECT_NE(std::string(e.what()).find("no-such-option"), std::string::npos) << e.what();

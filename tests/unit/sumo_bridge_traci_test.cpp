@@ -9,9 +9,12 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "swarmdrive/common/error.hpp"
@@ -111,8 +114,7 @@ TEST_F(SumoBridgeTraci, FailedStartQuotesSumoAndReturnsAtOnce) {
   o.libtraci = true;
   const auto t0 = std::chrono::steady_clock::now();
   try {
-    const std::unique_ptr<Bridge> b_owner = open_bridge(o);
-    Bridge& b = *b_owner;
+    open_bridge(o);
     ADD_FAILURE() << "no exception";
   } catch (const SimulationError& e) {
     const std::string what = e.what();
@@ -142,11 +144,93 @@ TEST_F(SumoBridgeTraci, DrawShapeNeedsTwoPointsAndGuiCallsNeedTheGui) {
   EXPECT_THROW(b.gui_track("a"), SimulationError);
 }
 
+/// Pids of the processes whose parent is `parent` (/proc/<pid>/stat), with their command names.
+std::vector<std::pair<pid_t, std::string>> children_of(pid_t parent) {
+  std::vector<std::pair<pid_t, std::string>> out;
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) {
+      continue;
+    }
+    std::ifstream in(e.path() / "stat");
+    std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const auto open = stat.find('('), close = stat.rfind(')');
+    if (open == std::string::npos || close == std::string::npos) {
+      continue;
+    }
+    std::istringstream rest(stat.substr(close + 2));  // "<state> <ppid> ..."
+    char state = 0;
+    pid_t ppid = 0;
+    rest >> state >> ppid;
+    if (ppid == parent) {
+      out.emplace_back(std::stoi(name), stat.substr(open + 1, close - open - 1));
+    }
+  }
+  return out;
+}
+
+/// The process exists and has not exited (a zombie nobody reaped counts as exited).
+bool alive(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto close = stat.rfind(')');
+  return close != std::string::npos && close + 2 < stat.size() && stat[close + 2] != 'Z' &&
+         stat[close + 2] != 'X';
+}
+
+TEST_F(SumoBridgeTraci, SumoEndsWhenTheProcessThatStartedItDies) {
+  int ready[2];
+  ASSERT_EQ(::pipe(ready), 0);
+  Bridge::Options o = options();
+  o.libtraci = true;
+  const pid_t owner = ::fork();
+  ASSERT_GE(owner, 0);
+  if (owner == 0) {  // a process with a Bridge that is killed without closing it
+    ::close(ready[0]);
+    try {
+      const std::unique_ptr<Bridge> b = open_bridge(o);
+      b->step();
+      (void)!::write(ready[1], "r", 1);
+      for (;;) {
+        ::pause();
+      }
+    } catch (...) {
+      ::_exit(1);
+    }
+  }
+  ::close(ready[1]);
+  char c = 0;
+  const bool started = ::read(ready[0], &c, 1) == 1;
+  ::close(ready[0]);
+  std::vector<std::pair<pid_t, std::string>> sumo;
+  for (const auto& child : children_of(owner)) {
+    if (child.second == "sumo") {
+      sumo.push_back(child);
+    }
+  }
+  ::kill(owner, SIGKILL);
+  ::waitpid(owner, nullptr, 0);
+  ASSERT_TRUE(started) << "the Bridge did not start in the child process";
+  // The killed process's TraCI connection closes and SUMO ends (up to 30 s). Not a test of the
+  // SIGTERM that PR_SET_PDEATHSIG sends as well: SUMO's handler only asks it to stop at the end
+  // of a step, which a SUMO blocked on an open connection never reaches (measured).
+  for (int i = 0; i < 600 && sumo.size() == 1 && alive(sumo[0].first); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  const bool outlived = sumo.size() == 1 && alive(sumo[0].first);
+  for (const auto& p : sumo) {
+    ::kill(p.first, SIGKILL);  // no-op when it exited as it should
+  }
+  ASSERT_EQ(sumo.size(), 1u) << "one `sumo` child of the Bridge's process";
+  EXPECT_FALSE(outlived) << "SUMO (pid " << sumo[0].first << ") outlived its parent";
+}
+
 /// A private Xvfb server for the test's lifetime (DISPLAY set while it lives).
 class Xvfb {
  public:
   Xvfb() {
-    if (std::system("command -v Xvfb >/dev/null 2>&1") != 0) {
+    installed_ = std::system("command -v Xvfb >/dev/null 2>&1") == 0;
+    if (!installed_) {
       return;
     }
     // A display number no other X server holds (its lock file); Xvfb refuses a taken one, so
@@ -164,7 +248,8 @@ class Xvfb {
                  "tcp", static_cast<char*>(nullptr));
         ::_exit(127);
       }
-      for (int i = 0; i < 200 && !fs::exists(socket); ++i) {
+      // Up to 30 s for the socket: a loaded machine is slow, not broken.
+      for (int i = 0; i < 1200 && !fs::exists(socket); ++i) {
         int status = 0;
         if (::waitpid(pid_, &status, WNOHANG) == pid_) {  // refused (taken) or failed
           pid_ = -1;
@@ -194,7 +279,8 @@ class Xvfb {
   }
   Xvfb(const Xvfb&) = delete;
   Xvfb& operator=(const Xvfb&) = delete;
-  bool ok() const { return pid_ > 0; }
+  bool installed() const { return installed_; }  ///< the Xvfb binary is on PATH
+  bool ok() const { return pid_ > 0; }           ///< it runs and DISPLAY names it
 
  private:
   void stop() {
@@ -206,6 +292,7 @@ class Xvfb {
   }
   std::string display_, saved_;
   bool had_ = false;
+  bool installed_ = false;
   pid_t pid_ = -1;
 };
 
@@ -225,9 +312,10 @@ std::pair<int, int> png_size(const fs::path& file) {
 
 TEST_F(SumoBridgeTraci, SumoGuiDrawsTracksAndTakesScreenshots) {
   Xvfb x;
-  if (!x.ok()) {
-    GTEST_SKIP() << "no Xvfb display (Debian package xvfb)";
+  if (!x.installed()) {
+    GTEST_SKIP() << "no Xvfb (Debian package xvfb)";
   }
+  ASSERT_TRUE(x.ok()) << "Xvfb is installed but did not start a display";
   Bridge::Options o = options();
   o.gui = true;
   o.args.insert(o.args.end(), {"--window-size", "800,600", "--delay", "0"});
