@@ -4,7 +4,8 @@
 /// classes (Simulation, Vehicle, VehicleType, Lane, Edge, Polygon, GUI) and a `Session`: the RAII
 /// start and close of SUMO, the only code that differs between the two (bridge_libsumo.cpp,
 /// bridge_libtraci.cpp, which instantiate this template). Include after <libsumo/libsumo.h> or
-/// <libsumo/libtraci.h>. Facts about SUMO 1.15 this code relies on are measured in
+/// <libsumo/libtraci.h>. The longer network and drawing calls are defined in
+/// bridge_api_network.hpp. Facts about SUMO 1.15 this code relies on are measured in
 /// tests/unit/sumo_bridge_test.cpp and listed in docs/sumo_bridge.md.
 #ifndef LIBSUMO_NAMESPACE
 #error "include <libsumo/libsumo.h> or <libsumo/libtraci.h> before bridge_api.hpp"
@@ -19,6 +20,7 @@
 #include <utility>
 #include <vector>
 
+#include "bridge_results.hpp"
 #include "bridge_support.hpp"
 #include "swarmdrive/common/error.hpp"
 #include "swarmdrive/sumo/bridge.hpp"
@@ -28,49 +30,8 @@ namespace swarmdrive::sumo::detail {
 std::unique_ptr<Bridge> make_libsumo_bridge(const Bridge::Options& options);
 std::unique_ptr<Bridge> make_libtraci_bridge(const Bridge::Options& options);
 
-namespace tc = libsumo;  // TraCI constants and result types (shared by libsumo and libtraci)
-
-template <class T>
-const T* result_as(const tc::TraCIResults& vars, int var) {
-  const auto it = vars.find(var);
-  return it == vars.end() ? nullptr : dynamic_cast<const T*>(it->second.get());
-}
-
-inline double result_double(const tc::TraCIResults& vars, int var, double fallback) {
-  const auto* r = result_as<tc::TraCIDouble>(vars, var);
-  return r != nullptr && r->value != tc::INVALID_DOUBLE_VALUE ? r->value : fallback;
-}
-
-inline int result_int(const tc::TraCIResults& vars, int var, int fallback) {
-  const auto* r = result_as<tc::TraCIInt>(vars, var);
-  return r != nullptr && r->value != tc::INVALID_INT_VALUE ? r->value : fallback;
-}
-
-inline std::string result_string(const tc::TraCIResults& vars, int var) {
-  const auto* r = result_as<tc::TraCIString>(vars, var);
-  return r != nullptr ? r->value : std::string();
-}
-
-/// SUMO reports INVALID_DOUBLE_VALUE (-2^30) for lane quantities of vehicles off the lanes.
-inline double valid_or(double v, double fallback) {
-  return v == tc::INVALID_DOUBLE_VALUE ? fallback : v;
-}
-
 /// sumo-gui's default view.
 inline constexpr const char* kGuiView = "View #0";
-
-// Variables of the vehicle context subscription (all of VehicleInfo; VAR_ROUTE_ID only to see
-// when a cached route went stale). VAR_STOPSTATE doubles as the "this entry is a vehicle" mark.
-inline const std::vector<int> kVehicleVars = {
-    tc::VAR_POSITION,         tc::VAR_ANGLE,    tc::VAR_SPEED,        tc::VAR_ACCELERATION,
-    tc::VAR_LENGTH,           tc::VAR_WIDTH,    tc::VAR_LANE_ID,      tc::VAR_LANEPOSITION,
-    tc::VAR_LANEPOSITION_LAT, tc::VAR_TYPE,     tc::VAR_VEHICLECLASS, tc::VAR_ROUTE_INDEX,
-    tc::VAR_ROUTE_ID,         tc::VAR_STOPSTATE};
-// Persons: no type-delegated variables (length, width, vClass) — libsumo 1.15 files their results
-// under the *type id* instead of the person id (measured); those come from VehicleType instead.
-inline const std::vector<int> kPersonVars = {tc::VAR_POSITION, tc::VAR_ANGLE,
-                                             tc::VAR_SPEED,    tc::VAR_TYPE,
-                                             tc::VAR_LANE_ID,  tc::VAR_LANEPOSITION};
 
 template <class Api>
 class ApiBridge final : public Bridge {
@@ -98,6 +59,13 @@ class ApiBridge final : public Bridge {
     guarded("Simulation::step", "", [] { Simulation::step(); });
     last_arrived_ =
         guarded("Simulation::getArrivedIDList", "", [] { return Simulation::getArrivedIDList(); });
+    // arrive()'d vehicles: SUMO lists them in getArrivedIDList only until this step (measured).
+    for (auto& id : arrived_by_bridge_) {
+      if (std::find(last_arrived_.begin(), last_arrived_.end(), id) == last_arrived_.end()) {
+        last_arrived_.insert(last_arrived_.begin(), std::move(id));
+      }
+    }
+    arrived_by_bridge_.clear();
     last_teleported_ = guarded("Simulation::getStartingTeleportIDList", "",
                                [] { return Simulation::getStartingTeleportIDList(); });
     for (auto& [id, m] : moves_) {
@@ -272,9 +240,45 @@ class ApiBridge final : public Bridge {
     return guarded("Simulation::getOption", name, [&] { return Simulation::getOption(name); });
   }
 
+  std::vector<BestLane> best_lanes(const std::string& id) const override {
+    const auto data =
+        guarded("Vehicle::getBestLanes", id, [&] { return Vehicle::getBestLanes(id); });
+    std::vector<BestLane> out;
+    out.reserve(data.size());
+    for (const auto& d : data) {
+      out.push_back({d.laneID, d.length, d.occupation, d.bestLaneOffset, d.allowsContinuation,
+                     d.continuationLanes});
+    }
+    return out;
+  }
+
+  SpeedProfile speed_profile(const std::string& id) const override {
+    SpeedProfile p;
+    guarded("Vehicle::getMaxSpeed/getSpeedFactor/getAllowedSpeed", id, [&] {
+      p.allowed_speed_mps = Vehicle::getAllowedSpeed(id);
+      const auto it = before_take_over_.find(id);
+      if (it == before_take_over_.end()) {
+        p.max_speed_mps = Vehicle::getMaxSpeed(id);
+        p.speed_factor = Vehicle::getSpeedFactor(id);
+        return;
+      }
+      p.max_speed_mps = it->second.max_speed_mps;
+      p.speed_factor = it->second.speed_factor;
+      p.allowed_speed_mps = allowed_before_take_over(id, p, p.allowed_speed_mps);
+    });
+    return p;
+  }
+
   void take_over(const std::string& ego) override {
     guarded("Vehicle::setSpeedMode", ego, [&] { Vehicle::setSpeedMode(ego, 0); });
     guarded("Vehicle::setLaneChangeMode", ego, [&] { Vehicle::setLaneChangeMode(ego, 0); });
+    // Remembered for speed_profile before the caps below change them (first take_over only).
+    if (before_take_over_.find(ego) == before_take_over_.end()) {
+      guarded("Vehicle::getMaxSpeed/getSpeedFactor", ego, [&] {
+        before_take_over_.emplace(
+            ego, SpeedProfile{Vehicle::getMaxSpeed(ego), Vehicle::getSpeedFactor(ego), 0.0});
+      });
+    }
     guarded("Vehicle::setSpeedFactor", ego,
             [&] { Vehicle::setSpeedFactor(ego, kTakeOverSpeedFactor); });
     guarded("Vehicle::setMaxSpeed", ego, [&] { Vehicle::setMaxSpeed(ego, kTakeOverMaxSpeedMps); });
@@ -309,6 +313,23 @@ class ApiBridge final : public Bridge {
   void set_route(const std::string& ego, const std::vector<std::string>& edges) override {
     guarded("Vehicle::setRoute", ego, [&] { Vehicle::setRoute(ego, edges); });
     routes_.erase(ego);
+  }
+
+  void arrive(const std::string& id) override {
+    if (id == subscribed_ego_) {
+      // A context subscription on a removed vehicle fails the next step ("Vehicle 'ego' is not
+      // known"; libtraci: SUMO quits, measured): drop it first.
+      guarded("Vehicle::unsubscribeContext", id, [&] {
+        Vehicle::unsubscribeContext(id, tc::CMD_GET_VEHICLE_VARIABLE, radius_m_);
+        Vehicle::unsubscribeContext(id, tc::CMD_GET_PERSON_VARIABLE, radius_m_);
+      });
+      subscribed_ego_.clear();
+    }
+    guarded("Vehicle::remove", id, [&] { Vehicle::remove(id, tc::REMOVE_ARRIVED); });
+    arrived_by_bridge_.push_back(id);
+    moves_.erase(id);
+    routes_.erase(id);
+    before_take_over_.erase(id);
   }
 
   void draw_shape(const std::string& id, const std::vector<Vec2>& points, const Rgba& color,
@@ -408,6 +429,17 @@ class ApiBridge final : public Bridge {
     return it->second.edges;
   }
 
+  /// SUMO's allowed speed for a vehicle that was taken over, as it was before take_over:
+  /// Vehicle::getAllowedSpeed = min(maxSpeed, lane speed for the vClass x speedFactor)
+  /// (measured), now with take_over's caps; undone with the values remembered in take_over.
+  double allowed_before_take_over(const std::string& id, const SpeedProfile& before,
+                                  double now) const {
+    const double lane_speed = now < kTakeOverMaxSpeedMps
+                                  ? now / kTakeOverSpeedFactor
+                                  : Lane::getMaxSpeed(Vehicle::getLaneID(id));
+    return std::min(before.max_speed_mps, lane_speed * before.speed_factor);
+  }
+
   /// The incoming (normal) lane a junction-internal lane is reached from (foes_approaching).
   std::string incoming_of(std::string l) const {
     for (int hops = 0; hops < 8 && !l.empty() && l.front() == ':'; ++hops) {
@@ -422,111 +454,19 @@ class ApiBridge final : public Bridge {
   double radius_m_ = 0.0;
   std::vector<std::string> last_arrived_;
   std::vector<std::string> last_teleported_;
+  std::vector<std::string> arrived_by_bridge_;  ///< arrive() since the last step
   std::unordered_map<std::string, EgoMove> moves_;
   mutable std::unordered_map<std::string, CachedRoute> routes_;     ///< per vehicle id (neighbours)
   mutable std::unordered_map<std::string, TypeDims> person_types_;  ///< per vType id (persons)
   mutable std::unordered_map<std::string, LaneInfo> lanes_;         ///< static lane geometry
+  /// maxSpeed and speedFactor of vehicles taken over, read before take_over changed them.
+  std::unordered_map<std::string, SpeedProfile> before_take_over_;
   /// Polygons added by draw_shape and their colours (r, g, b, a): setColor only on a change.
   std::unordered_map<std::string, std::array<int, 4>> drawn_shapes_;
   /// Predecessor lane of every junction-internal lane (built on the first foes_approaching).
   mutable std::unordered_map<std::string, std::string> internal_predecessor_;
 };
 
-template <class Api>
-std::vector<std::pair<std::string, double>> ApiBridge<Api>::foes_approaching(
-    const std::string& internal_lane, double range_m) const {
-  if (internal_lane.empty() || internal_lane.front() != ':') {
-    throw InputError("sumo: foes_approaching: '" + internal_lane +
-                     "' is not a junction-internal lane (ids start with ':')");
-  }
-  auto& pred = internal_predecessor_;
-  if (pred.empty()) {
-    // Static: every lane's links name the internal lane they pass through ("via"); for internal
-    // lanes split at an internal junction, the first part's link names the second part.
-    guarded("Lane::getIDList/getLinks", "", [&] {
-      for (const auto& id : Lane::getIDList()) {
-        for (const auto& c : Lane::getLinks(id)) {
-          if (!c.approachedInternal.empty()) {
-            pred.emplace(c.approachedInternal, id);
-          }
-        }
-      }
-    });
-  }
-  const std::string own_incoming = incoming_of(internal_lane);
-  const auto foes = guarded("Lane::getInternalFoes", internal_lane,
-                            [&] { return Lane::getInternalFoes(internal_lane); });
-  std::unordered_map<std::string, double> best;
-  const auto add = [&](const std::string& id, double d) {
-    auto [it, inserted] = best.emplace(id, d);
-    if (!inserted) {
-      it->second = std::min(it->second, d);
-    }
-  };
-  guarded("Lane::getLastStepVehicleIDs", internal_lane, [&] {
-    for (const auto& foe : foes) {
-      // Links from the same incoming lane diverge (SUMO still lists them as internal foes): the
-      // ego's own lane and the vehicles queued on it are not foes.
-      if (incoming_of(foe) == own_incoming) {
-        continue;
-      }
-      // Walk back from the foe internal lane to its incoming (normal) lane: vehicles on the
-      // internal parts are in the junction (distance 0), those on the incoming lane are at
-      // lane length - lane position (front bumper to the stop line).
-      std::string l = foe;
-      for (int hops = 0; hops < 8 && !l.empty(); ++hops) {
-        const bool is_internal = l.front() == ':';
-        const double len = is_internal ? 0.0 : Lane::getLength(l);
-        for (const auto& v : Lane::getLastStepVehicleIDs(l)) {
-          const double d = is_internal ? 0.0 : len - Vehicle::getLanePosition(v);
-          if (d <= range_m) {
-            add(v, std::max(d, 0.0));
-          }
-        }
-        if (!is_internal) {
-          break;
-        }
-        const auto it = pred.find(l);
-        l = it == pred.end() ? std::string() : it->second;
-      }
-    }
-  });
-  std::vector<std::pair<std::string, double>> out(best.begin(), best.end());
-  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) {
-    return a.second != b.second ? a.second < b.second : a.first < b.first;
-  });
-  return out;
-}
-
-template <class Api>
-void ApiBridge<Api>::draw_shape(const std::string& id, const std::vector<Vec2>& points,
-                                const Rgba& color, bool fill, double line_width_m, int layer) {
-  if (points.size() < 2) {
-    throw InputError("sumo: draw_shape(" + id + "): needs at least 2 points, got " +
-                     std::to_string(points.size()));
-  }
-  tc::TraCIPositionVector shape;
-  shape.value.reserve(points.size());
-  for (const auto& p : points) {
-    tc::TraCIPosition q;
-    q.x = p.x();
-    q.y = p.y();
-    shape.value.push_back(q);
-  }
-  const tc::TraCIColor c(color.r, color.g, color.b, color.a);
-  const std::array<int, 4> rgba{color.r, color.g, color.b, color.a};
-  auto [it, added] = drawn_shapes_.try_emplace(id, rgba);
-  guarded("Polygon::add/setShape", id, [&] {
-    if (added) {
-      Polygon::add(id, shape, c, fill, "swarmdrive", layer, line_width_m);
-      return;
-    }
-    Polygon::setShape(id, shape);
-    if (it->second != rgba) {
-      Polygon::setColor(id, c);
-      it->second = rgba;
-    }
-  });
-}
-
 }  // namespace swarmdrive::sumo::detail
+
+#include "bridge_api_network.hpp"  // IWYU pragma: export
