@@ -66,6 +66,8 @@ find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 find_package(Threads REQUIRED)
 find_package(SUMO CONFIG REQUIRED PATHS /usr/share/sumo/cmake)
 find_package(CGAL REQUIRED)
+# pugixml (Debian libpugixml-dev): the XML parser of the sim library (.sumocfg, route files).
+find_package(pugixml 1.11 CONFIG REQUIRED)
 
 add_library(swarmdrive_warnings INTERFACE)
 target_compile_options(swarmdrive_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
@@ -121,6 +123,7 @@ target_link_libraries(swarmdrive_sumo PUBLIC swarmdrive_core swarmdrive_lane_uni
 set_target_properties(swarmdrive_sumo PROPERTIES LINKER_LANGUAGE CXX)
 
 swarmdrive_module(sim DEPS swarmdrive_sumo nlohmann_json::nlohmann_json Boost::program_options)
+target_link_libraries(swarmdrive_sim PRIVATE pugixml::pugixml)
 # Sweeps (docs/sweeps.md): runs `swarmdrive run` child processes and reads their JSON; no SUMO.
 swarmdrive_module(sweep DEPS swarmdrive_common nlohmann_json::nlohmann_json Boost::program_options)
 

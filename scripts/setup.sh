@@ -9,6 +9,8 @@ PACKAGES=(
   libeigen3-dev libboost-program-options-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcgal-dev
+  # pugixml: the one XML parser for every XML swarmdrive reads (.sumocfg, route files; issue 14).
+  libpugixml-dev
   sumo sumo-tools
   python3 python3-matplotlib
   # pagmo2: only the benchmark comparing our PSO with a generic one (tests/bench) links it.

@@ -428,13 +428,13 @@ Summary run_cosimulation(const Scenario& scenario, const RunOptions& options) {
   sumo::WorldOptions world_options;
   world_options.prediction_steps = popt.controls();
   world_options.prediction_dt_s = popt.dt_s;
-  world_options.desired_speed_mps = scenario.desired_speed_mps;
+  if (scenario.desired_speed_mps) world_options.desired_speed_mps = *scenario.desired_speed_mps;
   sumo::WorldBuilder world(bridge, world_options);
 
   // --- Wait for the ego to depart.
   const std::string& ego_id = scenario.ego_id;
   while (!bridge.has_vehicle(ego_id)) {
-    if (bridge.time_s() >= scenario.duration_s) {
+    if (bridge.time_s() >= scenario.end_s()) {
       throw InputError(scenario.file + ": ego.id '" + ego_id + "' did not depart within the " +
                        format_number(scenario.duration_s) + " s of the run");
     }
@@ -471,7 +471,7 @@ Summary run_cosimulation(const Scenario& scenario, const RunOptions& options) {
   bool ego_in_sim = true;
   // A SUMO failure mid-run ends the run with what has been recorded so far (exit code 3).
   try {
-    while (bridge.time_s() < scenario.duration_s - 1e-9) {
+    while (bridge.time_s() < scenario.end_s() - 1e-9) {
       timer.enter(Phase::kSumo);
       if (g_signal.load() != 0) {
         return finish("interrupted", "signal " + std::to_string(g_signal.load()));

@@ -19,6 +19,8 @@
 
 // The planner keys come from the one binding the CLI uses as well.
 #include "swarmdrive/sim/options_binding.hpp"
+#include "sumocfg.hpp"
+#include "xml_file.hpp"
 
 namespace swarmdrive::sim {
 namespace po = boost::program_options;
@@ -137,16 +139,6 @@ void check_sections(const std::string& text, const std::string& file,
   }
 }
 
-std::string read_text(const std::string& path) {
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) throw InputError(path + ": is a directory, not a file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open file (" + std::strerror(errno) + ")");
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
-
 /// p relative to base (unless absolute), absolute and normalised.
 std::string resolve(const std::string& p, const fs::path& base) {
   fs::path path(p);
@@ -180,85 +172,92 @@ void require_file(const Values& v, const std::string& key, const std::string& pa
   if (!fs::is_regular_file(status)) v.fail(key, "not a regular file: " + path + note);
 }
 
-/// The value of `<tag value="..."/>` in a SUMO configuration ("" if absent): the first element
-/// `tag` with a `value` attribute (quoted with " or '). Comments are stripped before.
-/// A scanner, not std::regex: libstdc++'s regex recurses once per character and overflowed the
-/// stack on a 100 kB attribute (segfault; found by tests/fuzz/fuzz_scenario).
-std::string sumocfg_value(const std::string& xml, const std::string& tag) {
-  const auto space = [](char ch) { return ch == ' ' || ch == '\t' || ch == '\n' || ch == '\r'; };
-  const std::string open = "<" + tag;
-  for (std::size_t pos = xml.find(open); pos != std::string::npos; pos = xml.find(open, pos + 1)) {
-    std::size_t i = pos + open.size();
-    if (i >= xml.size() || !space(xml[i])) continue;  // a longer tag name, e.g. <end-time
-    // Attributes up to the end of the element: name = "value" or name = 'value'.
-    while (i < xml.size()) {
-      while (i < xml.size() && space(xml[i])) ++i;
-      if (i >= xml.size() || xml[i] == '>' || xml[i] == '/') break;
-      const std::size_t name_begin = i;
-      while (i < xml.size() && !space(xml[i]) && xml[i] != '=' && xml[i] != '>' && xml[i] != '/') {
-        ++i;
-      }
-      const std::string_view name(xml.data() + name_begin, i - name_begin);
-      while (i < xml.size() && space(xml[i])) ++i;
-      if (i >= xml.size() || xml[i] != '=') break;  // malformed: SUMO will say so
-      ++i;
-      while (i < xml.size() && space(xml[i])) ++i;
-      if (i >= xml.size() || (xml[i] != '"' && xml[i] != '\'')) break;
-      const char quote = xml[i++];
-      const std::size_t end = xml.find(quote, i);
-      if (end == std::string::npos) return {};
-      if (name == "value") return xml.substr(i, end - i);
-      i = end + 1;
-    }
+using detail::kSumoDefaultSeed;
+using detail::kSumoDefaultStep_s;
+using detail::whole_ms;
+
+/// The .sumocfg's begin, end, seed and sublanes into `s` (overrides are applied afterwards).
+void apply_sumocfg(const std::string& path, Scenario& s) {
+  s.sumocfg_settings = detail::read_sumocfg_settings(path);
+  const SumocfgSettings& c = s.sumocfg_settings;
+  s.begin_s = c.begin_s.value_or(0.0);
+  s.seed = c.seed.value_or(kSumoDefaultSeed);
+  s.lateral_resolution_m = c.lateral_resolution_m.value_or(0.0);
+  // SUMO's end -1 (or any end <= 0) means none: the run then lasts kSumocfgDefaultDuration_s.
+  if (c.end_s && *c.end_s > 0.0) {
+    s.duration_s = *c.end_s - s.begin_s;
+  } else {
+    s.duration_s = kSumocfgDefaultDuration_s;
   }
-  return {};
 }
 
-/// The text without its <!-- --> comments (an unclosed one runs to the end). One pass: erasing
-/// in place from the front was quadratic in the number of comments.
-std::string strip_xml_comments(const std::string& xml) {
-  std::string out;
-  out.reserve(xml.size());
-  std::size_t from = 0;
-  for (std::size_t open = xml.find("<!--"); open != std::string::npos;
-       open = xml.find("<!--", from)) {
-    out.append(xml, from, open - from);
-    const std::size_t close = xml.find("-->", open + 4);
-    if (close == std::string::npos) return out;
-    from = close + 3;
+/// For a .sumocfg: SUMO steps at the configuration's own step-length when it divides the
+/// planning period (both in SUMO's whole milliseconds), else at the planning period, with a
+/// notice (issue 12, "Step lengths").
+void choose_sumo_step(const std::string& path, Scenario& s) {
+  const std::optional<double>& own = s.sumocfg_settings.step_length_s;
+  const double step = own.value_or(kSumoDefaultStep_s);
+  if (!(step > 0.0)) {
+    throw InputError(path + ": <step-length value>: must be > 0 s, got " + format_number(step));
   }
-  out.append(xml, from, std::string::npos);
-  return out;
+  const long long step_ms = whole_ms(step);
+  const long long period_ms = whole_ms(s.planning_period_s);
+  if (step_ms > 0 && step_ms <= period_ms && period_ms % step_ms == 0) {
+    s.step_length_s = step;
+    return;
+  }
+  s.step_length_s = s.planning_period_s;
+  const std::string p = format_number(s.planning_period_s);
+  s.notices.push_back(
+      "SUMO step " + p + " s instead of " +
+      (own ? "the configuration's step-length " + format_number(step) + " s"
+           : "SUMO's default step-length 1 s (the configuration sets none)") +
+      ": it does not divide the planning period of " + p +
+      " s, so the other vehicles move in " + p + " s steps");
 }
 
-/// Reads step length, seed, end time and lateral resolution of a .sumocfg into `s` (those
-/// present); overrides are applied afterwards.
-void read_sumocfg(const std::string& path, Scenario& s) {
-  const std::string xml = strip_xml_comments(read_text(path));
-  const auto number = [&](const std::string& tag, auto fallback) {
-    using T = decltype(fallback);
-    const std::string text = sumocfg_value(xml, tag);
-    if (text.empty()) return fallback;
-    try {
-      return parse_option_value<T>("<" + tag + " value>", text);
-    } catch (const InputError& e) {
-      throw InputError(path + ": " + e.what());
-    }
-  };
-  s.step_length_s = number("step-length", s.step_length_s);
-  s.seed = number("seed", static_cast<int>(s.seed));
-  s.lateral_resolution_m = number("lateral-resolution", s.lateral_resolution_m);
-  const double end = number("end", -1.0);
-  // SUMO's default end is -1 (no end): the run then lasts kSumocfgDefaultDuration_s.
-  s.duration_s = end > 0.0 ? end : kSumocfgDefaultDuration_s;
+/// The [sim] and [ego] numbers from the file or the overrides into `s` (a .sumocfg's own values
+/// are in `s` already and stay unless overridden).
+void apply_sim_values(const Values& v, Scenario& s) {
+  const bool from_sumocfg = !s.sumocfg.empty();
+  s.planning_period_s = v.number_or<double>("sim.step_length", s.planning_period_s);
+  s.step_length_s = s.planning_period_s;
+  s.begin_s = v.number_or<double>("sim.begin", s.begin_s);
+  const std::optional<double>& end = s.sumocfg_settings.end_s;
+  const bool has_end = end && *end > 0.0;
+  if (from_sumocfg && v.has("sim.begin") && !v.has("sim.duration")) {
+    // A new begin keeps the configuration's end (or the default duration without one).
+    s.duration_s = has_end ? *end - s.begin_s : kSumocfgDefaultDuration_s;
+  }
+  s.duration_s = v.number_or<double>("sim.duration", s.duration_s);
+  if (from_sumocfg && !v.has("sim.duration") && !has_end) {
+    s.notices.push_back("the configuration sets no end: the run ends " +
+                        format_number(kSumocfgDefaultDuration_s) +
+                        " s after its begin (sim.duration)");
+  }
+  s.seed = v.number_or<int>("sim.seed", static_cast<int>(s.seed));
+  s.lateral_resolution_m = v.number_or<double>("sim.lateral_resolution", s.lateral_resolution_m);
+  if (v.has("ego.desired_speed")) s.desired_speed_mps = v.number<double>("ego.desired_speed");
 }
 
 /// Range checks of the [sim] and [ego] values (both file kinds).
 void check_ranges(const Values& v, const Scenario& s) {
-  if (!(s.step_length_s > 0.0 && s.step_length_s <= 1.0)) {
-    v.fail("sim.step_length", "must be in (0, 1] s, got " + format_number(s.step_length_s));
+  if (!(s.planning_period_s > 0.0 && s.planning_period_s <= 1.0)) {
+    v.fail("sim.step_length", "must be in (0, 1] s, got " + format_number(s.planning_period_s));
+  }
+  if (whole_ms(s.planning_period_s) < 1) {
+    v.fail("sim.step_length", "must be a whole number of milliseconds (SUMO's time resolution), got " +
+                                  format_number(s.planning_period_s));
+  }
+  if (!(s.begin_s >= 0.0)) {
+    v.fail("sim.begin", "must be >= 0 s, got " + format_number(s.begin_s));
   }
   if (!(s.duration_s > 0.0)) {
+    if (!s.sumocfg.empty() && !v.has("sim.duration") && !v.has("sim.begin")) {
+      throw InputError(s.file + ": <end value>: " +
+                       format_number(*s.sumocfg_settings.end_s) + " s is not after <begin value> " +
+                       format_number(s.begin_s) + " s (nothing to run)");
+    }
     v.fail("sim.duration", "must be > 0 s, got " + format_number(s.duration_s));
   }
   if (s.seed < 0) v.fail("sim.seed", "must be >= 0, got " + std::to_string(s.seed));
@@ -267,8 +266,8 @@ void check_ranges(const Values& v, const Scenario& s) {
            "must be >= 0 m (0: sublane model off), got " + format_number(s.lateral_resolution_m));
   }
   if (s.ego_id.empty()) v.fail("ego.id", "must not be empty");
-  if (!(s.desired_speed_mps > 0.0)) {
-    v.fail("ego.desired_speed", "must be > 0 m/s, got " + format_number(s.desired_speed_mps));
+  if (s.desired_speed_mps && !(*s.desired_speed_mps > 0.0)) {
+    v.fail("ego.desired_speed", "must be > 0 m/s, got " + format_number(*s.desired_speed_mps));
   }
 }
 
@@ -279,13 +278,14 @@ const std::vector<ScenarioKey>& scenario_keys() {
       {"sim.net", "PATH", true, "SUMO network (--net-file)"},
       {"sim.routes", "PATHS", true, "comma-separated route files: ego + parked cars"},
       {"sim.additional", "PATHS", false, "comma-separated additional files (default: none)"},
-      {"sim.step_length", "X", true, "SUMO step = planning period (s, in (0, 1])"},
-      {"sim.duration", "X", true, "simulated time after which the run ends (s, > 0)"},
+      {"sim.step_length", "X", true, "planning period = SUMO step of an .ini (s, in (0, 1])"},
+      {"sim.begin", "X", false, "simulation begin (s, >= 0; default: the .sumocfg's, else 0)"},
+      {"sim.duration", "X", true, "simulated time from the begin after which the run ends (s, > 0)"},
       {"sim.seed", "N", true, "SUMO random seed (>= 0)"},
       {"sim.lateral_resolution", "X", false, "SUMO sublane resolution (m; 0: sublane model off)"},
       {"ego.id", "ID", true, "id of the ego vehicle in sim.routes"},
       {"ego.goal_edge", "ID", true, "edge the ego must reach (front bumper on it)"},
-      {"ego.desired_speed", "X", true, "the planner's desired speed (m/s, > 0)"},
+      {"ego.desired_speed", "X", false, "the planner's desired speed (m/s, > 0; default: SUMO's rule)"},
       {"traffic.density", "X", true, "background traffic density (veh/h/lane, >= 0)"},
       {"traffic.routes", "PATH", true, "background traffic file; {density} = traffic.density"},
   };
@@ -296,7 +296,7 @@ Scenario load_scenario(const std::string& path,
                        const std::vector<std::pair<std::string, std::string>>& overrides) {
   Scenario s;
   const bool from_sumocfg = fs::path(path).extension() == ".sumocfg";
-  const std::string text = read_text(path);  // InputError if missing
+  const std::string text = detail::read_file_bytes(path);  // InputError if missing
   s.file = fs::absolute(path).lexically_normal().string();
   s.name = fs::path(path).stem().string();
   const fs::path file_dir = fs::path(s.file).parent_path();
@@ -384,7 +384,7 @@ Scenario load_scenario(const std::string& path,
 
   if (from_sumocfg) {
     s.sumocfg = s.file;
-    read_sumocfg(s.file, s);
+    apply_sumocfg(s.file, s);
     s.ego_id = v.text_or("ego.id", s.ego_id);
     s.goal_edge = v.text_or("ego.goal_edge", "");
   } else {
@@ -396,13 +396,12 @@ Scenario load_scenario(const std::string& path,
     s.ego_id = trim_copy(v.text("ego.id"));
     s.goal_edge = trim_copy(v.text("ego.goal_edge"));
   }
-  s.step_length_s = v.number_or<double>("sim.step_length", s.step_length_s);
-  s.duration_s = v.number_or<double>("sim.duration", s.duration_s);
-  s.seed = v.number_or<int>("sim.seed", static_cast<int>(s.seed));
-  s.lateral_resolution_m = v.number_or<double>("sim.lateral_resolution", s.lateral_resolution_m);
-  s.desired_speed_mps = v.number_or<double>("ego.desired_speed", s.desired_speed_mps);
+  apply_sim_values(v, s);
   check_ranges(v, s);
-  if (from_sumocfg) return s;
+  if (from_sumocfg) {
+    choose_sumo_step(path, s);
+    return s;
+  }
 
   const auto base = [&](const std::string& key) { return v.overridden(key) ? cwd : file_dir; };
   if (trim_copy(v.text("sim.net")).empty()) v.fail("sim.net", "must not be empty");
@@ -439,37 +438,6 @@ Scenario load_scenario(const std::string& path,
   require_file(v, "traffic.routes", traffic, " (traffic.density = " + density_text + ")");
   s.routes.push_back(traffic);
   return s;
-}
-
-std::vector<std::string> Scenario::sumo_args(const std::string& out_dir) const {
-  const auto join = [](const std::vector<std::string>& items) {
-    std::string out;
-    for (const std::string& item : items) out += (out.empty() ? "" : ",") + item;
-    return out;
-  };
-  const fs::path out(out_dir);
-  std::vector<std::string> args;
-  if (!sumocfg.empty()) {
-    args = {"-c", sumocfg};
-  } else {
-    args = {"-n", net, "-r", join(routes)};
-    if (!additional.empty()) {
-      args.insert(args.end(), {"-a", join(additional)});
-    }
-  }
-  args.insert(args.end(),
-              {"--step-length", format_number(step_length_s), "--seed", std::to_string(seed),
-               "--begin", "0", "--end", format_number(duration_s)});
-  if (lateral_resolution_m > 0.0) {
-    args.insert(args.end(), {"--lateral-resolution", format_number(lateral_resolution_m)});
-  }
-  args.insert(args.end(),
-              {"--collision.check-junctions", "true", "--collision.action", "warn",
-               "--collision.mingap-factor", "0", "--collision-output",
-               (out / "collisions.xml").string(), "--tripinfo-output",
-               (out / "tripinfo.xml").string(), "--time-to-teleport", "-1", "--no-step-log", "true",
-               "--duration-log.disable", "true", "--log", (out / "sumo.log").string()});
-  return args;
 }
 
 }  // namespace swarmdrive::sim

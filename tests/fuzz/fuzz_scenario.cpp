@@ -71,7 +71,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     // A loaded scenario is in range (docs/scenarios.md) and can be turned into a command line.
     if (!(s.step_length_s > 0.0 && s.step_length_s <= 1.0) || !(s.duration_s > 0.0) ||
         !std::isfinite(s.duration_s) || s.seed < 0 || s.ego_id.empty() ||
-        !(s.desired_speed_mps > 0.0) || !std::isfinite(s.desired_speed_mps)) {
+        (s.desired_speed_mps &&
+         (!(*s.desired_speed_mps > 0.0) || !std::isfinite(*s.desired_speed_mps)))) {
       fail("loaded scenario out of range", s.file);
     }
     s.planner.validate();

@@ -92,43 +92,62 @@ TEST(ScenarioFuzzRegression, FrozenHorizonOverflowFromOverridesAndDt) {
 }
 
 // A .sumocfg whose <seed value="1(/> lost its closing quote: the value runs to the next quote,
-// lines later, and the error message quoted it whole, over several lines.
+// lines later. The scanner quoted it whole over several lines; pugixml finds the document is not
+// well-formed and says where, in one line.
 TEST(ScenarioFuzzRegression, SumocfgValueOverSeveralLinesGivesAOneLineError) {
   const fs::path file = fs::path(SWARMDRIVE_SOURCE_DIR) /
                         "tests/fuzz/regressions/scenario/sumocfg_multiline_value.sumocfg";
   ASSERT_TRUE(fs::is_regular_file(file)) << file;
   const std::string message = load_like_the_fuzzer(test::slurp(file));
   EXPECT_EQ(message.find('\n'), std::string::npos) << message;
-  EXPECT_NE(message.find("fuzz.sumocfg: <seed value>: expected an integer, got '1(/>\\n"),
-            std::string::npos)
+  EXPECT_NE(message.find("fuzz.sumocfg: not well-formed XML (line "), std::string::npos)
       << message;
 }
 
 // A .sumocfg with a 150 kB attribute: the std::regex that read its values recursed per character
-// and overflowed the stack (segfault of `swarmdrive run` from about 100 kB on). The scanner that
-// replaced it reads the values of well-formed elements and leaves the malformed one to SUMO.
+// and overflowed the stack (segfault of `swarmdrive run` from about 100 kB on). pugixml parses
+// without recursion: the malformed file is a one-line error, a well-formed one with the same
+// 150 kB attribute loads.
 TEST(ScenarioFuzzRegression, SumocfgWithAHugeAttributeLoads) {
   const fs::path file = fs::path(SWARMDRIVE_SOURCE_DIR) /
                         "tests/fuzz/regressions/scenario/sumocfg_long_attribute.sumocfg";
   ASSERT_TRUE(fs::is_regular_file(file)) << file;
+  const std::string message = load_like_the_fuzzer(test::slurp(file));
+  EXPECT_NE(message.find("fuzz.sumocfg: not well-formed XML (line 4)"), std::string::npos)
+      << message;
   Scenario s;
-  const std::string message = load_like_the_fuzzer(test::slurp(file), &s);
-  ASSERT_EQ(message, "");
-  EXPECT_EQ(s.duration_s, 5.0);      // <end value="5"/>
-  EXPECT_EQ(s.step_length_s, 0.05);  // the malformed <step-length> gives no value: the default
+  const std::string big(150 * 1024, 'a');
+  ASSERT_EQ(load_like_the_fuzzer("<configuration><time><end value=\"5\"/><step-length " + big +
+                                     "=\"x\" value=\"0.025\"/></time></configuration>",
+                                 &s),
+            "");
+  EXPECT_EQ(s.duration_s, 5.0);
+  EXPECT_EQ(s.step_length_s, 0.025);
+}
+
+// Deep nesting cannot overflow the stack either (the element walk is iterative).
+TEST(ScenarioFuzzRegression, SumocfgNestedDeeplyLoads) {
+  std::string cfg = "<configuration>";
+  for (int i = 0; i < 200000; ++i) cfg += "<a>";
+  cfg += "<end value=\"7\"/>";
+  for (int i = 0; i < 200000; ++i) cfg += "</a>";
+  cfg += "</configuration>";
+  Scenario s;
+  ASSERT_EQ(load_like_the_fuzzer(cfg, &s), "");
+  EXPECT_EQ(s.duration_s, 7.0);
 }
 
 // The values of a .sumocfg: double or single quotes, any attribute order, comments skipped,
-// a longer tag name is not the tag.
+// a longer tag name is not the tag (read by pugixml now; the test from the scanner stays).
 TEST(ScenarioFuzzRegression, SumocfgValuesAreReadWithoutRegex) {
   Scenario s;
   const std::string cfg =
       "<configuration>\n  <!-- <end value=\"99\"/> -->\n  <end-time value=\"7\"/>\n"
-      "  <end\n   foo='value=\"1\"' value='12.5'/>\n  <step-length value = \"0.1\" />\n"
+      "  <end\n   foo='value=\"1\"' value='12.5'/>\n  <step-length value = \"0.025\" />\n"
       "  <seed a=\"b\" value=\"42\"/>\n</configuration>\n";
   ASSERT_EQ(load_like_the_fuzzer(cfg, &s), "");
   EXPECT_EQ(s.duration_s, 12.5);
-  EXPECT_EQ(s.step_length_s, 0.1);
+  EXPECT_EQ(s.step_length_s, 0.025);
   EXPECT_EQ(s.seed, 42);
 }
 

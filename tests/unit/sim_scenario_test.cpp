@@ -92,6 +92,13 @@ int run_sumo(const std::vector<std::string>& args, const std::string& output_fil
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
+/// Shortest text of v, as the SUMO arguments write it.
+std::string format(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
 /// The value after `option` in args ("" if absent).
 std::string arg_value(const std::vector<std::string>& args, const std::string& option) {
   const auto it = std::find(args.begin(), args.end(), option);
@@ -124,7 +131,12 @@ TEST(Scenario, LoadsEveryShippedScenario) {
     EXPECT_EQ(s.seed, 1);
     EXPECT_EQ(s.ego_id, "ego");
     EXPECT_FALSE(s.goal_edge.empty());
-    EXPECT_GT(s.desired_speed_mps, 0.0);
+    ASSERT_TRUE(s.desired_speed_mps.has_value());  // every shipped .ini sets it
+    EXPECT_GT(*s.desired_speed_mps, 0.0);
+    EXPECT_EQ(s.planning_period_s, 0.05);
+    EXPECT_EQ(s.steps_per_plan(), 1);
+    EXPECT_EQ(s.begin_s, 0.0);
+    EXPECT_TRUE(s.notices.empty());
     EXPECT_GT(s.density, 0.0);
     EXPECT_NE(s.traffic_routes.find("{density}"), std::string::npos);
     // The density is formatted like the file names: 600, not 600.000000.
@@ -159,9 +171,10 @@ TEST(Scenario, SumoArgsOfEveryShippedScenarioStartSumo) {
 
 TEST(Scenario, SumoArgsOfTheShippedSumocfgStartSumo) {
   TempDir out;
-  const Scenario s = load_scenario((kScenarios / "multilane.sumocfg").string());
+  const Scenario s =
+      load_scenario((kScenarios / "multilane.sumocfg").string(), {{"sim.duration", "1"}});
   const std::string console = out.path("console.txt");
-  ASSERT_EQ(run_sumo(with_end(s.sumo_args(out.path()), "1"), console), 0) << read_file(console);
+  ASSERT_EQ(run_sumo(s.sumo_args(out.path()), console), 0) << read_file(console);
   EXPECT_CONTAINS(read_file(out.path("sumo.log")), "Simulation ended at time: 1");
 }
 
@@ -344,7 +357,7 @@ TEST(Scenario, DuplicateAndMissingKeys) {
   EXPECT_EQ(error_of_ini(dir, suburban_ini() + "[sim]\nseed = 2\n", {{"sim.seed", "5"}}),
             bad + ": key 'sim.seed' given more than once");
   for (const std::string key :
-       {"net", "step_length", "duration", "seed", "id", "goal_edge", "desired_speed", "density"}) {
+       {"net", "step_length", "duration", "seed", "id", "goal_edge", "density"}) {
     SCOPED_TRACE(key);
     EXPECT_CONTAINS(error_of_ini(dir, with_line(suburban_ini(), key, "")),
                     ": missing required key '");
@@ -360,6 +373,18 @@ TEST(Scenario, DuplicateAndMissingKeys) {
   const Scenario s =
       load_scenario(dir.write("b.ini", with_line(suburban_ini(), "lateral_resolution", "")));
   EXPECT_EQ(s.lateral_resolution_m, 0.0);
+  // ego.desired_speed is optional: unset, the world builder applies SUMO's rule.
+  const Scenario d =
+      load_scenario(dir.write("c.ini", with_line(suburban_ini(), "desired_speed", "")));
+  EXPECT_FALSE(d.desired_speed_mps.has_value());
+  // sim.begin (optional, default 0) moves the whole run: end = begin + duration.
+  const Scenario b = load_scenario(dir.write("d.ini", suburban_ini()), {{"sim.begin", "30"}});
+  EXPECT_EQ(b.begin_s, 30.0);
+  EXPECT_EQ(b.end_s(), 100.0);
+  EXPECT_EQ(arg_value(b.sumo_args("/tmp/run"), "--begin"), "30");
+  EXPECT_EQ(arg_value(b.sumo_args("/tmp/run"), "--end"), "100");
+  EXPECT_CONTAINS(error_of(dir.path("d.ini"), {{"sim.begin", "-1"}}),
+                  "command line: sim.begin: must be >= 0 s, got -1");
 }
 
 TEST(Scenario, WrongTypesNameFileKeyAndValue) {
@@ -426,7 +451,11 @@ TEST(Scenario, Sumocfg) {
   EXPECT_EQ(a[0], "-c");
   EXPECT_EQ(a[1], cfg);
   EXPECT_EQ(std::find(a.begin(), a.end(), "-n"), a.end());
-  EXPECT_EQ(arg_value(a, "--end"), "70");
+  // The configuration's own end, step, seed and sublanes: not repeated, not overridden.
+  for (const char* own : {"--end", "--begin", "--step-length", "--seed", "--lateral-resolution",
+                          "--time-to-teleport"}) {
+    EXPECT_EQ(std::find(a.begin(), a.end(), own), a.end()) << own;
+  }
 
   const Scenario o = load_scenario(cfg, {{"ego.id", "car"},
                                          {"sim.duration", "5"},
@@ -454,9 +483,162 @@ TEST(Scenario, Sumocfg) {
   EXPECT_CONTAINS(error_of(dir.path("missing.sumocfg")), "missing.sumocfg: cannot open file");
 }
 
+/// A .sumocfg in `dir` on straight_test with the given <time>/<processing> body.
+std::string write_cfg(const TempDir& dir, const std::string& name, const std::string& body) {
+  dir.write("ego.rou.xml",
+            "<routes><vehicle id=\"ego\" depart=\"14400\"><route edges=\"east\"/></vehicle>"
+            "</routes>");
+  return dir.write(name, "<configuration>\n  <input>\n    <net-file value=\"" +
+                             (kSource / "sumo_nets/straight_test/straight_test.net.xml").string() +
+                             "\"/>\n    <route-files value=\"ego.rou.xml\"/>\n  </input>\n" + body +
+                             "</configuration>\n");
+}
+
+// Issue 12 item 5: begin, end, step-length, time-to-teleport and seed of a configuration are its
+// own; SUMO is given only what the co-simulation needs differently.
+TEST(Scenario, SumocfgKeepsItsOwnSettings) {
+  TempDir dir;
+  const std::string cfg = write_cfg(
+      dir, "city.sumocfg",
+      "  <!-- <begin value=\"1\"/> a comment is no setting -->\n"
+      "  <time><begin value=\"14400\"/><end value=\"14460\"/><step-length value=\"0.025\"/></time>\n"
+      "  <processing><time-to-teleport value=\"120\"/></processing>\n"
+      "  <random_number><seed v=\"42\"/></random_number>\n");
+  const Scenario s = load_scenario(cfg);
+  EXPECT_EQ(s.begin_s, 14400.0);
+  EXPECT_EQ(s.duration_s, 60.0);
+  EXPECT_EQ(s.end_s(), 14460.0);
+  EXPECT_EQ(s.step_length_s, 0.025);  // divides the planning period: kept
+  EXPECT_EQ(s.planning_period_s, 0.05);
+  EXPECT_EQ(s.steps_per_plan(), 2);
+  EXPECT_EQ(s.seed, 42);
+  EXPECT_TRUE(s.notices.empty());
+  EXPECT_EQ(s.sumocfg_settings.time_to_teleport_s, 120.0);
+  ASSERT_EQ(s.sumocfg_settings.route_files.size(), 1u);
+  EXPECT_EQ(s.sumocfg_settings.route_files[0], dir.path("ego.rou.xml"));
+  const std::vector<std::string> a = s.sumo_args(dir.path());
+  EXPECT_EQ(std::vector<std::string>(a.begin(), a.begin() + 2),
+            (std::vector<std::string>{"-c", cfg}));
+  for (const char* own : {"--begin", "--end", "--step-length", "--seed", "--time-to-teleport"}) {
+    EXPECT_EQ(std::find(a.begin(), a.end(), own), a.end()) << own;
+  }
+  // A real SUMO runs it from its begin to its end.
+  const std::string console = dir.path("console.txt");
+  ASSERT_EQ(run_sumo(a, console), 0) << read_file(console);
+  EXPECT_CONTAINS(read_file(dir.path("sumo.log")), "Simulation ended at time: 14460");
+
+  // A duration measures from the configuration's begin; a begin keeps the configuration's end.
+  const Scenario d = load_scenario(cfg, {{"sim.duration", "5"}});
+  EXPECT_EQ(d.end_s(), 14405.0);
+  const std::vector<std::string> da = d.sumo_args("/tmp/run");
+  EXPECT_EQ(arg_value(da, "--end"), "14405");
+  EXPECT_EQ(std::find(da.begin(), da.end(), "--begin"), da.end());
+  const Scenario b = load_scenario(cfg, {{"sim.begin", "14430"}});
+  EXPECT_EQ(b.end_s(), 14460.0);
+  const std::vector<std::string> ba = b.sumo_args("/tmp/run");
+  EXPECT_EQ(arg_value(ba, "--begin"), "14430");
+  EXPECT_EQ(std::find(ba.begin(), ba.end(), "--end"), ba.end());
+  const Scenario o = load_scenario(cfg, {{"sim.seed", "3"}});
+  EXPECT_EQ(arg_value(o.sumo_args("/tmp/run"), "--seed"), "3");
+}
+
+// SUMO's synonyms, `v` attributes and element text, in any section; SUMO's "H:M:S" times.
+TEST(Scenario, SumocfgIsReadWithSumosRules) {
+  TempDir dir;
+  dir.write("sub/a.rou.xml", "<routes/>");
+  const Scenario s = load_scenario(dir.write(
+      "sub/syn.sumocfg",
+      "<configuration><files><n value=\"x.net.xml\"/><r value=\"a.rou.xml, ../b.rou.xml\"/>"
+      "<additional v=\"add.xml\"/></files><b>4:00:00</b><e value=\"4:01:00\"/>"
+      "<other><lateral-resolution value=\"0.8\"/></other></configuration>"));
+  EXPECT_EQ(s.sumocfg_settings.net_file, dir.path("sub/x.net.xml"));
+  EXPECT_EQ(s.sumocfg_settings.route_files,
+            (std::vector<std::string>{dir.path("sub/a.rou.xml"), dir.path("b.rou.xml")}));
+  EXPECT_EQ(s.sumocfg_settings.additional_files,
+            (std::vector<std::string>{dir.path("sub/add.xml")}));
+  EXPECT_EQ(s.begin_s, 14400.0);
+  EXPECT_EQ(s.duration_s, 60.0);
+  EXPECT_EQ(s.lateral_resolution_m, 0.8);
+  EXPECT_EQ(s.seed, 23423);  // SUMO's default: not replaced by ours
+  const std::vector<std::string> a = s.sumo_args("/tmp/run");
+  EXPECT_EQ(std::find(a.begin(), a.end(), "--seed"), a.end());
+}
+
+// Issue 12, "Step lengths": SUMO keeps the configuration's step when it divides the planning
+// period in whole milliseconds, else steps at the planning period with a one-line notice.
+TEST(Scenario, SumocfgStepLengthDividesThePlanningPeriodOrANoticeSaysWhy) {
+  TempDir dir;
+  struct Case {
+    std::string step;    // the configuration's <step-length> ("" = none)
+    std::string period;  // sim.step_length override ("" = default 0.05)
+    double sumo_step;
+    int steps;
+  };
+  const std::vector<Case> cases = {
+      {"0.05", "", 0.05, 1},  {"0.025", "", 0.025, 2}, {"0.01", "", 0.01, 5},
+      {"0.001", "", 0.001, 50}, {"1", "", 0.05, 1},    {"", "", 0.05, 1},
+      {"0.03", "", 0.05, 1},  {"0.1", "", 0.05, 1},    {"0.0125", "", 0.05, 1},
+      {"0.1", "0.2", 0.1, 2}, {"0.05", "0.1", 0.05, 2}, {"0.04", "0.1", 0.1, 1},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.step + " / " + c.period);
+    const std::string time =
+        "<time><end value=\"60\"/>" +
+        (c.step.empty() ? "" : "<step-length value=\"" + c.step + "\"/>") + "</time>";
+    const std::string cfg = write_cfg(dir, "s.sumocfg", time);
+    Overrides o;
+    if (!c.period.empty()) o.emplace_back("sim.step_length", c.period);
+    const Scenario s = load_scenario(cfg, o);
+    EXPECT_EQ(s.step_length_s, c.sumo_step);
+    EXPECT_EQ(s.steps_per_plan(), c.steps);
+    EXPECT_NEAR(s.step_length_s * s.steps_per_plan(), s.planning_period_s, 1e-12);
+    const bool kept = !c.step.empty() && std::stod(c.step) == c.sumo_step;
+    ASSERT_EQ(s.notices.size(), kept ? 0u : 1u) << (s.notices.empty() ? "" : s.notices[0]);
+    if (!kept) {
+      EXPECT_EQ(s.notices[0].find('\n'), std::string::npos);
+      EXPECT_CONTAINS(s.notices[0], "does not divide the planning period");
+      EXPECT_CONTAINS(s.notices[0], c.step.empty() ? "SUMO's default step-length 1 s" : c.step);
+      EXPECT_EQ(arg_value(s.sumo_args("/tmp/run"), "--step-length"), format(c.sumo_step));
+    } else {
+      const auto a = s.sumo_args("/tmp/run");
+      EXPECT_EQ(std::find(a.begin(), a.end(), "--step-length"), a.end());
+    }
+  }
+}
+
+// What cannot run at all: one line naming the file and the setting (CLI exit 2).
+TEST(Scenario, SumocfgThatCannotRunIsAnInputError) {
+  TempDir dir;
+  const auto cfg = [&](const std::string& body) { return write_cfg(dir, "x.sumocfg", body); };
+  EXPECT_CONTAINS(error_of(cfg("<time><begin value=\"100\"/><end value=\"50\"/></time>")),
+                  "x.sumocfg: <end value>: 50 s is not after <begin value> 100 s");
+  EXPECT_CONTAINS(error_of(cfg("<time><step-length value=\"0\"/></time>")),
+                  "x.sumocfg: <step-length value>: must be > 0 s, got 0");
+  EXPECT_CONTAINS(error_of(cfg("<time><step-length value=\"fast\"/></time>")),
+                  "x.sumocfg: <step-length value>: expected a number, got 'fast'");
+  EXPECT_CONTAINS(error_of(cfg("<time><begin value=\"4:xx:00\"/></time>")),
+                  "x.sumocfg: <begin value>: expected a number, got '4:xx:00'");
+  EXPECT_CONTAINS(error_of(cfg("<time><end value=\"60\"/></time>"), {{"sim.step_length", "0.0125"}}),
+                  "command line: sim.step_length: must be a whole number of milliseconds");
+  const std::string broken = error_of(dir.write("broken.sumocfg", "<configuration>\n<time>\n"
+                                                                  "<end value=\"5/>\n</time>"));
+  EXPECT_CONTAINS(broken, "broken.sumocfg: not well-formed XML (line ");
+  EXPECT_EQ(broken.find('\n'), std::string::npos);
+  // No end: the default duration, said in a notice.
+  const Scenario s = load_scenario(cfg("<time><begin value=\"10\"/></time>"));
+  EXPECT_EQ(s.end_s(), 3610.0);
+  ASSERT_EQ(s.notices.size(), 2u);  // + the step (SUMO's default 1 s)
+  EXPECT_EQ(std::count_if(s.notices.begin(), s.notices.end(),
+                          [](const std::string& n) {
+                            return n.rfind("the configuration sets no end", 0) == 0;
+                          }),
+            1);
+  EXPECT_EQ(arg_value(s.sumo_args("/tmp/run"), "--end"), "3610");
+}
+
 TEST(Scenario, KeyTableMatchesTheDocs) {
   const std::string doc = read_file(kSource / "docs" / "scenarios.md");
-  ASSERT_EQ(swarmdrive::sim::scenario_keys().size(), 12u);
+  ASSERT_EQ(swarmdrive::sim::scenario_keys().size(), 13u);
   for (const auto& k : swarmdrive::sim::scenario_keys()) {
     EXPECT_CONTAINS(doc, "| `" + k.key + "` |");
   }

@@ -2,12 +2,28 @@
 /// sim::Scenario: one scenario .ini file (Boost.Program_options config syntax; sections [sim],
 /// [ego], [traffic], [planner]; keys in docs/scenarios.md) or a plain .sumocfg, plus command-line
 /// overrides with the same keys (--planner.particles 80, --traffic.density 300).
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "swarmdrive/planner/options.hpp"
 
 namespace swarmdrive::sim {
+
+/// What a .sumocfg sets itself (empty / nullopt: not set there), read with SUMO's rules (any
+/// section, synonyms such as <net>/<b>/<e>, `value`/`v` attribute or element text). Paths are
+/// absolute (SUMO resolves them relative to the .sumocfg).
+struct SumocfgSettings {
+  std::string net_file;
+  std::vector<std::string> route_files;       ///< <route-files>, in order
+  std::vector<std::string> additional_files;  ///< <additional-files>, in order
+  std::optional<double> begin_s;              ///< <begin> (s); SUMO's default 0
+  std::optional<double> end_s;                ///< <end> (s); SUMO's default -1 = no end
+  std::optional<double> step_length_s;        ///< <step-length> (s); SUMO's default 1
+  std::optional<double> time_to_teleport_s;   ///< <time-to-teleport> (s); SUMO's default 300
+  std::optional<long> seed;                   ///< <seed>; SUMO's default 23423
+  std::optional<double> lateral_resolution_m; ///< <lateral-resolution> (m)
+};
 
 struct Scenario {
   std::string name;  ///< file stem, e.g. "suburban_main"
@@ -17,24 +33,44 @@ struct Scenario {
   std::string net;
   std::vector<std::string> routes;  ///< sim.routes + traffic.routes with {density} replaced
   std::vector<std::string> additional;
-  double step_length_s = 0.05;  ///< SUMO step = planning period
-  double duration_s = 60.0;     ///< simulated time after which the run ends
+  /// The planner plans every planning period (s): sim.step_length, default 0.05.
+  double planning_period_s = 0.05;
+  /// SUMO's step (s): = planning_period_s for an .ini; for a .sumocfg its own step-length when
+  /// that divides the planning period (in SUMO's whole milliseconds), else planning_period_s
+  /// (with a notice). Always divides planning_period_s: see steps_per_plan().
+  double step_length_s = 0.05;
+  double begin_s = 0.0;       ///< simulated time at which the run begins (s, >= 0)
+  double duration_s = 60.0;   ///< simulated time from begin_s after which the run ends (s)
   long seed = 1;
   double lateral_resolution_m = 0.0;  ///< SUMO sublane model; 0 = off
   // [ego]
   std::string ego_id = "ego";
   std::string goal_edge;  ///< reaching it (front bumper on it) = goal reached; "" = none
-  double desired_speed_mps = 13.9;
+  /// The planner's desired speed (m/s) when set; nullopt (ego.desired_speed not given): the
+  /// world builder applies SUMO's rule min(vType maxSpeed, lane speed × speedFactor).
+  std::optional<double> desired_speed_mps;
   // [traffic]
   double density = 0.0;        ///< veh/h/lane, informational + selects traffic.routes
   std::string traffic_routes;  ///< template with {density} (resolved path, placeholder kept)
   // [planner]
   planner::Options planner;
+  /// A .sumocfg's own settings (all empty for an .ini).
+  SumocfgSettings sumocfg_settings;
+  /// One-line notices about settings swarmdrive chose differently from the configuration (e.g.
+  /// the SUMO step), for the log and summary.json. Never silently: each says what and why.
+  std::vector<std::string> notices;
 
-  /// The SUMO command line (after the binary) that runs this scenario headless: the files (-n/-r/-a
-  /// or -c), step length, seed, sublanes, begin 0 / end = duration, collision checks at junctions
-  /// with action "warn", no teleports, and the outputs <out_dir>/{collisions,tripinfo}.xml and
-  /// <out_dir>/sumo.log (docs/outputs.md). out_dir must exist before SUMO starts.
+  /// Simulated time at which the run ends (s): begin_s + duration_s.
+  double end_s() const { return begin_s + duration_s; }
+  /// SUMO steps per planning period (>= 1): the loop plans, then steps SUMO this many times.
+  int steps_per_plan() const;
+
+  /// The SUMO command line (after the binary) that runs this scenario headless. An .ini: its
+  /// files (-n/-r/-a), step length, seed, sublanes, --begin/--end, no teleports. A .sumocfg (-c):
+  /// only what differs from the configuration (--step-length, --seed, --begin, --end when
+  /// overridden); its own time-to-teleport is kept. Both: collision checks at junctions with
+  /// action "warn" and the outputs <out_dir>/{collisions,tripinfo}.xml and <out_dir>/sumo.log
+  /// (docs/outputs.md). out_dir must exist before SUMO starts.
   std::vector<std::string> sumo_args(const std::string& out_dir) const;
 };
 
@@ -47,7 +83,7 @@ struct ScenarioKey {
   std::string description;  ///< one line, with unit
 };
 
-/// The 12 keys of docs/scenarios.md in file order (sim.*, ego.*, traffic.*). The planner keys are
+/// The 13 keys of docs/scenarios.md in file order (sim.*, ego.*, traffic.*). The planner keys are
 /// those of cli::planner_option_table().
 const std::vector<ScenarioKey>& scenario_keys();
 

@@ -1,0 +1,86 @@
+// sim::Scenario::sumo_args: the SUMO command line of a scenario (docs/outputs.md, "SUMO's
+// command line").
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+
+#include "sumocfg.hpp"
+#include "swarmdrive/sim/scenario.hpp"
+
+namespace swarmdrive::sim {
+namespace {
+
+namespace fs = std::filesystem;
+using detail::kSumoDefaultSeed;
+using detail::kSumoDefaultStep_s;
+using detail::whole_ms;
+
+/// Shortest text that parses back to exactly v: "0.05", "600", "0.8".
+std::string format_number(double v) {
+  std::array<char, 64> buf{};
+  const auto r = std::to_chars(buf.data(), buf.data() + buf.size(), v);
+  return {buf.data(), r.ptr};
+}
+
+}  // namespace
+
+int Scenario::steps_per_plan() const {
+  const long long step_ms = whole_ms(step_length_s);
+  const long long period_ms = whole_ms(planning_period_s);
+  return step_ms > 0 && period_ms >= step_ms ? static_cast<int>(period_ms / step_ms) : 1;
+}
+
+std::vector<std::string> Scenario::sumo_args(const std::string& out_dir) const {
+  const auto join = [](const std::vector<std::string>& items) {
+    std::string out;
+    for (const std::string& item : items) out += (out.empty() ? "" : ",") + item;
+    return out;
+  };
+  // The same time for SUMO: equal in its milliseconds.
+  const auto same_time = [](double a, double b) { return std::abs(a - b) < 5e-4; };
+  const fs::path out(out_dir);
+  std::vector<std::string> args;
+  if (!sumocfg.empty()) {
+    // Only what the co-simulation needs differently from the configuration (docs/outputs.md).
+    const SumocfgSettings& c = sumocfg_settings;
+    args = {"-c", sumocfg};
+    if (!same_time(step_length_s, c.step_length_s.value_or(kSumoDefaultStep_s))) {
+      args.insert(args.end(), {"--step-length", format_number(step_length_s)});
+    }
+    if (seed != c.seed.value_or(kSumoDefaultSeed)) {
+      args.insert(args.end(), {"--seed", std::to_string(seed)});
+    }
+    if (!same_time(begin_s, c.begin_s.value_or(0.0))) {
+      args.insert(args.end(), {"--begin", format_number(begin_s)});
+    }
+    if (!c.end_s || !same_time(end_s(), *c.end_s)) {
+      args.insert(args.end(), {"--end", format_number(end_s())});
+    }
+    if (lateral_resolution_m != c.lateral_resolution_m.value_or(0.0)) {
+      args.insert(args.end(), {"--lateral-resolution", format_number(lateral_resolution_m)});
+    }
+  } else {
+    args = {"-n", net, "-r", join(routes)};
+    if (!additional.empty()) {
+      args.insert(args.end(), {"-a", join(additional)});
+    }
+    args.insert(args.end(),
+                {"--step-length", format_number(step_length_s), "--seed", std::to_string(seed),
+                 "--begin", format_number(begin_s), "--end", format_number(end_s())});
+    if (lateral_resolution_m > 0.0) {
+      args.insert(args.end(), {"--lateral-resolution", format_number(lateral_resolution_m)});
+    }
+    // Our own traffic: no teleports (a .sumocfg keeps its own time-to-teleport).
+    args.insert(args.end(), {"--time-to-teleport", "-1"});
+  }
+  args.insert(args.end(),
+              {"--collision.check-junctions", "true", "--collision.action", "warn",
+               "--collision.mingap-factor", "0", "--collision-output",
+               (out / "collisions.xml").string(), "--tripinfo-output",
+               (out / "tripinfo.xml").string(), "--no-step-log", "true",
+               "--duration-log.disable", "true", "--log", (out / "sumo.log").string()});
+  return args;
+}
+
+}  // namespace swarmdrive::sim

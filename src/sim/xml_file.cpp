@@ -1,0 +1,87 @@
+// Reading SUMO's XML files with pugixml (src/sim/xml_file.hpp).
+#include "xml_file.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <system_error>
+#include <vector>
+
+#include "swarmdrive/common/error.hpp"
+
+namespace swarmdrive::sim::detail {
+
+std::string read_file_bytes(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw InputError(path + ": is a directory, not a file");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open file (" + std::strerror(errno) + ")");
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+bool is_gzip(std::string_view bytes) {
+  return bytes.size() >= 2 && static_cast<unsigned char>(bytes[0]) == 0x1f &&
+         static_cast<unsigned char>(bytes[1]) == 0x8b;
+}
+
+void parse_xml(const std::string& path, const std::string& bytes, pugi::xml_document& doc) {
+  // parse_default: no comment nodes, entities and end-of-lines normalised as XML says.
+  const pugi::xml_parse_result r = doc.load_buffer(bytes.data(), bytes.size(), pugi::parse_default);
+  if (r) return;
+  const auto offset = static_cast<std::size_t>(std::max<std::ptrdiff_t>(r.offset, 0));
+  const auto line =
+      1 + std::count(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(
+                                                        std::min(offset, bytes.size())),
+                     '\n');
+  throw InputError(path + ": not well-formed XML (line " + std::to_string(line) +
+                   "): " + r.description());
+}
+
+namespace {
+
+std::optional<double> parse_number(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
+  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
+  double v = 0.0;
+  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (s.empty() || ec != std::errc() || ptr != s.data() + s.size() || !std::isfinite(v)) {
+    return std::nullopt;
+  }
+  return v;
+}
+
+}  // namespace
+
+std::optional<double> parse_sumo_time(std::string_view text) {
+  if (text.find(':') == std::string_view::npos) return parse_number(text);
+  // SUMO's string2time: "H:M:S" or "D:H:M:S" (seconds may have a fraction).
+  std::vector<std::string_view> parts;
+  for (std::size_t begin = 0;;) {
+    const std::size_t colon = text.find(':', begin);
+    parts.push_back(text.substr(begin, colon == std::string_view::npos ? colon : colon - begin));
+    if (colon == std::string_view::npos) break;
+    begin = colon + 1;
+  }
+  if (parts.size() != 3 && parts.size() != 4) return std::nullopt;
+  static constexpr double kFactor[] = {86400.0, 3600.0, 60.0, 1.0};
+  const std::size_t first = 4 - parts.size();
+  double seconds = 0.0;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    const std::optional<double> v = parse_number(parts[i]);
+    if (!v) return std::nullopt;
+    seconds += *v * kFactor[first + i];
+  }
+  return seconds;
+}
+
+}  // namespace swarmdrive::sim::detail
