@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "swarmdrive/common/error.hpp"
+#include "number_text.hpp"
 #include "xml_file.hpp"
 
 namespace swarmdrive::sim {
@@ -15,23 +16,8 @@ namespace {
 
 using detail::parse_sumo_time;
 
-std::string format_number(double v) {
-  std::array<char, 64> buf{};
-  const auto r = std::to_chars(buf.data(), buf.data() + buf.size(), v);
-  return {buf.data(), r.ptr};
-}
-
-template <class T>
-std::optional<T> parse_number(std::string_view s) {
-  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
-  T v{};
-  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (s.empty() || ec != std::errc() || ptr != s.data() + s.size()) return std::nullopt;
-  if constexpr (std::is_floating_point_v<T>) {
-    if (!std::isfinite(v)) return std::nullopt;
-  }
-  return v;
-}
+using detail::format_number;
+using detail::parse_number;
 
 std::optional<double> number_attr(const pugi::xml_node& e, const char* name) {
   return parse_number<double>(e.attribute(name).value());

@@ -19,6 +19,7 @@
 
 // The planner keys come from the one binding the CLI uses as well.
 #include "swarmdrive/sim/options_binding.hpp"
+#include "number_text.hpp"
 #include "sumocfg.hpp"
 #include "xml_file.hpp"
 
@@ -31,12 +32,7 @@ namespace {
 const char* const kCommandLine = "command line";
 constexpr double kSumocfgDefaultDuration_s = 3600.0;
 
-/// Shortest text that parses back to exactly v: "0.05", "600", "0.8".
-std::string format_number(double v) {
-  std::array<char, 64> buf{};
-  const auto r = std::to_chars(buf.data(), buf.data() + buf.size(), v);
-  return {buf.data(), r.ptr};
-}
+using detail::format_number;
 
 std::string trim_copy(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);

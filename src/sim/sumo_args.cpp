@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "number_text.hpp"
 #include "sumocfg.hpp"
 #include "swarmdrive/sim/scenario.hpp"
 
@@ -16,12 +17,7 @@ using detail::kSumoDefaultSeed;
 using detail::kSumoDefaultStep_s;
 using detail::whole_ms;
 
-/// Shortest text that parses back to exactly v: "0.05", "600", "0.8".
-std::string format_number(double v) {
-  std::array<char, 64> buf{};
-  const auto r = std::to_chars(buf.data(), buf.data() + buf.size(), v);
-  return {buf.data(), r.ptr};
-}
+using detail::format_number;
 
 }  // namespace
 

@@ -12,6 +12,7 @@
 #include <system_error>
 #include <vector>
 
+#include "number_text.hpp"
 #include "swarmdrive/common/error.hpp"
 
 namespace swarmdrive::sim::detail {
@@ -46,24 +47,8 @@ void parse_xml(const std::string& path, const std::string& bytes, pugi::xml_docu
                    "): " + r.description());
 }
 
-namespace {
-
-std::optional<double> parse_number(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
-  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
-  double v = 0.0;
-  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (s.empty() || ec != std::errc() || ptr != s.data() + s.size() || !std::isfinite(v)) {
-    return std::nullopt;
-  }
-  return v;
-}
-
-}  // namespace
-
 std::optional<double> parse_sumo_time(std::string_view text) {
-  if (text.find(':') == std::string_view::npos) return parse_number(text);
+  if (text.find(':') == std::string_view::npos) return parse_number<double>(text);
   // SUMO's string2time: "H:M:S" or "D:H:M:S" (seconds may have a fraction).
   std::vector<std::string_view> parts;
   for (std::size_t begin = 0;;) {
@@ -77,7 +62,7 @@ std::optional<double> parse_sumo_time(std::string_view text) {
   const std::size_t first = 4 - parts.size();
   double seconds = 0.0;
   for (std::size_t i = 0; i < parts.size(); ++i) {
-    const std::optional<double> v = parse_number(parts[i]);
+    const std::optional<double> v = parse_number<double>(parts[i]);
     if (!v) return std::nullopt;
     seconds += *v * kFactor[first + i];
   }
