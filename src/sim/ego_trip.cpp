@@ -7,8 +7,8 @@
 #include <string_view>
 #include <vector>
 
-#include "swarmdrive/common/error.hpp"
 #include "number_text.hpp"
+#include "swarmdrive/common/error.hpp"
 #include "xml_file.hpp"
 
 namespace swarmdrive::sim {
@@ -42,8 +42,9 @@ std::optional<std::optional<double>> flow_depart(const pugi::xml_node& flow, lon
     if (number && n >= *number) return std::nullopt;
     return std::optional<double>();  // made at a random time (probability, exp(...) period)
   }
-  const long skipped =
-      run_begin_s > begin ? static_cast<long>(std::ceil((run_begin_s - begin) / *period - 1e-9)) : 0;
+  const long skipped = run_begin_s > begin
+                           ? static_cast<long>(std::ceil((run_begin_s - begin) / *period - 1e-9))
+                           : 0;
   const double depart = begin + static_cast<double>(skipped + n) * *period;
   if (number && skipped + n >= *number) return std::nullopt;
   if (end && depart >= *end) return std::nullopt;
@@ -93,10 +94,10 @@ void check_depart(const Scenario& s, const std::string& file, const Match& m) {
   if (!m.depart_s) return;
   const std::string where = "'" + s.ego_id + "' departs at " + m.depart_text + " s in " + file;
   if (*m.depart_s >= s.end_s()) {
-    const std::string end =
-        s.begin_s == 0.0 ? "sim.duration = " + format_number(s.duration_s) + " s"
-                         : "begin " + format_number(s.begin_s) + " s + sim.duration " +
-                               format_number(s.duration_s) + " s";
+    const std::string end = s.begin_s == 0.0
+                                ? "sim.duration = " + format_number(s.duration_s) + " s"
+                                : "begin " + format_number(s.begin_s) + " s + sim.duration " +
+                                      format_number(s.duration_s) + " s";
     throw InputError(s.file + ": ego.id " + where + ", not before the end of the run (" + end +
                      ")");
   }
@@ -140,9 +141,10 @@ EgoTrip read_ego_trip(const Scenario& scenario) {
   }
   if (skipped_gzip) return {};
   const std::string list = files.empty() ? "none given" : joined(files);
-  throw InputError(scenario.file + ": ego.id '" + scenario.ego_id +
-                   "': no <vehicle> or <trip> with this id, nor a <flow> making it, in the route files (" +
-                   list + ")");
+  throw InputError(
+      scenario.file + ": ego.id '" + scenario.ego_id +
+      "': no <vehicle> or <trip> with this id, nor a <flow> making it, in the route files (" +
+      list + ")");
 }
 
 }  // namespace swarmdrive::sim

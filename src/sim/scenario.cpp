@@ -18,9 +18,9 @@
 #include "swarmdrive/common/error.hpp"
 
 // The planner keys come from the one binding the CLI uses as well.
-#include "swarmdrive/sim/options_binding.hpp"
 #include "number_text.hpp"
 #include "sumocfg.hpp"
+#include "swarmdrive/sim/options_binding.hpp"
 #include "xml_file.hpp"
 
 namespace swarmdrive::sim {
@@ -204,12 +204,11 @@ void choose_sumo_step(const std::string& path, Scenario& s) {
   }
   s.step_length_s = s.planning_period_s;
   const std::string p = format_number(s.planning_period_s);
-  s.notices.push_back(
-      "SUMO step " + p + " s instead of " +
-      (own ? "the configuration's step-length " + format_number(step) + " s"
-           : "SUMO's default step-length 1 s (the configuration sets none)") +
-      ": it does not divide the planning period of " + p +
-      " s, so the other vehicles move in " + p + " s steps");
+  s.notices.push_back("SUMO step " + p + " s instead of " +
+                      (own ? "the configuration's step-length " + format_number(step) + " s"
+                           : "SUMO's default step-length 1 s (the configuration sets none)") +
+                      ": it does not divide the planning period of " + p +
+                      " s, so the other vehicles move in " + p + " s steps");
 }
 
 /// The [sim] and [ego] numbers from the file or the overrides into `s` (a .sumocfg's own values
@@ -242,17 +241,18 @@ void check_ranges(const Values& v, const Scenario& s) {
     v.fail("sim.step_length", "must be in (0, 1] s, got " + format_number(s.planning_period_s));
   }
   if (whole_ms(s.planning_period_s) < 1) {
-    v.fail("sim.step_length", "must be a whole number of milliseconds (SUMO's time resolution), got " +
-                                  format_number(s.planning_period_s));
+    v.fail("sim.step_length",
+           "must be a whole number of milliseconds (SUMO's time resolution), got " +
+               format_number(s.planning_period_s));
   }
   if (!(s.begin_s >= 0.0)) {
     v.fail("sim.begin", "must be >= 0 s, got " + format_number(s.begin_s));
   }
   if (!(s.duration_s > 0.0)) {
     if (!s.sumocfg.empty() && !v.has("sim.duration") && !v.has("sim.begin")) {
-      throw InputError(s.file + ": <end value>: " +
-                       format_number(*s.sumocfg_settings.end_s) + " s is not after <begin value> " +
-                       format_number(s.begin_s) + " s (nothing to run)");
+      throw InputError(s.file + ": <end value>: " + format_number(*s.sumocfg_settings.end_s) +
+                       " s is not after <begin value> " + format_number(s.begin_s) +
+                       " s (nothing to run)");
     }
     v.fail("sim.duration", "must be > 0 s, got " + format_number(s.duration_s));
   }
@@ -276,91 +276,87 @@ const std::vector<ScenarioKey>& scenario_keys() {
       {"sim.additional", "PATHS", false, "comma-separated additional files (default: none)"},
       {"sim.step_length", "X", true, "planning period = SUMO step of an .ini (s, in (0, 1])"},
       {"sim.begin", "X", false, "simulation begin (s, >= 0; default: the .sumocfg's, else 0)"},
-      {"sim.duration", "X", true, "simulated time from the begin after which the run ends (s, > 0)"},
+      {"sim.duration", "X", true,
+       "simulated time from the begin after which the run ends (s, > 0)"},
       {"sim.seed", "N", true, "SUMO random seed (>= 0)"},
       {"sim.lateral_resolution", "X", false, "SUMO sublane resolution (m; 0: sublane model off)"},
       {"ego.id", "ID", true, "id of the ego vehicle in sim.routes"},
       {"ego.goal_edge", "ID", true, "edge the ego must reach (front bumper on it)"},
-      {"ego.desired_speed", "X", false, "the planner's desired speed (m/s, > 0; default: SUMO's rule)"},
+      {"ego.desired_speed", "X", false,
+       "the planner's desired speed (m/s, > 0; default: SUMO's rule)"},
       {"traffic.density", "X", true, "background traffic density (veh/h/lane, >= 0)"},
       {"traffic.routes", "PATH", true, "background traffic file; {density} = traffic.density"},
   };
   return keys;
 }
 
-Scenario load_scenario(const std::string& path,
-                       const std::vector<std::pair<std::string, std::string>>& overrides) {
-  Scenario s;
-  const bool from_sumocfg = fs::path(path).extension() == ".sumocfg";
-  const std::string text = detail::read_file_bytes(path);  // InputError if missing
-  s.file = fs::absolute(path).lexically_normal().string();
-  s.name = fs::path(path).stem().string();
-  const fs::path file_dir = fs::path(s.file).parent_path();
-  const fs::path cwd = fs::current_path();
+namespace {
 
-  po::options_description desc = scenario_description(s.planner);
-  po::variables_map vm;
-
-  // Overrides first: po::store keeps the first value stored for a key, so they take precedence
-  // over the file's.
+/// Stores the overrides in vm first (po::store keeps the first value stored for a key, so they
+/// take precedence over the file's); returns their keys.
+std::set<std::string> store_overrides(
+    const po::options_description& desc, po::variables_map& vm,
+    const std::vector<std::pair<std::string, std::string>>& overrides, const std::string& path,
+    bool from_sumocfg) {
   std::set<std::string> overridden;
-  {
-    po::parsed_options parsed(&desc);
-    for (const auto& [key, value] : overrides) {
-      // An empty key matches every option and find_nothrow() throws ambiguous_option for it,
-      // uncaught (terminate; found by tests/fuzz): such a key is simply unknown.
-      const po::option_description* known = nullptr;
-      try {
-        known = key.empty() ? nullptr : desc.find_nothrow(key, /*approx=*/false);
-      } catch (const po::error&) {
-        known = nullptr;
-      }
-      if (known == nullptr) {
-        throw InputError(std::string(kCommandLine) + ": unknown key '" + key + "'");
-      }
-      if (from_sumocfg && is_file_key(key)) {
-        throw InputError(std::string(kCommandLine) + ": " + key +
-                         ": not applicable to a .sumocfg scenario (SUMO reads net and routes "
-                         "from " +
-                         path + ")");
-      }
-      if (!overridden.insert(key).second) {
-        throw InputError(std::string(kCommandLine) + ": key '" + key + "' given more than once");
-      }
-      po::option o(key, {value});
-      o.original_tokens = {"--" + key, value};
-      parsed.options.push_back(std::move(o));
-    }
+  po::parsed_options parsed(&desc);
+  for (const auto& [key, value] : overrides) {
+    // An empty key matches every option and find_nothrow() throws ambiguous_option for it,
+    // uncaught (terminate; found by tests/fuzz): such a key is simply unknown.
+    const po::option_description* known = nullptr;
     try {
-      po::store(parsed, vm);
-    } catch (const po::error& e) {
-      throw to_input_error(e, kCommandLine);
+      known = key.empty() ? nullptr : desc.find_nothrow(key, /*approx=*/false);
+    } catch (const po::error&) {
+      known = nullptr;
     }
+    if (known == nullptr) {
+      throw InputError(std::string(kCommandLine) + ": unknown key '" + key + "'");
+    }
+    if (from_sumocfg && is_file_key(key)) {
+      throw InputError(std::string(kCommandLine) + ": " + key +
+                       ": not applicable to a .sumocfg scenario (SUMO reads net and routes "
+                       "from " +
+                       path + ")");
+    }
+    if (!overridden.insert(key).second) {
+      throw InputError(std::string(kCommandLine) + ": key '" + key + "' given more than once");
+    }
+    po::option o(key, {value});
+    o.original_tokens = {"--" + key, value};
+    parsed.options.push_back(std::move(o));
   }
+  try {
+    po::store(parsed, vm);
+  } catch (const po::error& e) {
+    throw to_input_error(e, kCommandLine);
+  }
+  return overridden;
+}
 
-  // (po::store above also stored the planner defaults, so a .sumocfg needs no parse of its own.)
-  if (!from_sumocfg) {
-    check_sections(text, path, allowed_sections(desc));
-    try {
-      std::istringstream in(text);
-      const po::parsed_options parsed =
-          po::parse_config_file(in, desc, /*allow_unregistered=*/true);
-      std::set<std::string> seen;
-      for (const po::option& o : parsed.options) {
-        if (o.unregistered) throw InputError(path + ": unknown key '" + o.string_key + "'");
-        if (!seen.insert(o.string_key).second) {
-          throw InputError(path + ": key '" + o.string_key + "' given more than once");
-        }
+/// Stores the .ini's keys in vm: unknown sections and keys and duplicates are errors.
+void store_ini_file(const std::string& text, const std::string& path,
+                    const po::options_description& desc, po::variables_map& vm) {
+  check_sections(text, path, allowed_sections(desc));
+  try {
+    std::istringstream in(text);
+    const po::parsed_options parsed = po::parse_config_file(in, desc, /*allow_unregistered=*/true);
+    std::set<std::string> seen;
+    for (const po::option& o : parsed.options) {
+      if (o.unregistered) throw InputError(path + ": unknown key '" + o.string_key + "'");
+      if (!seen.insert(o.string_key).second) {
+        throw InputError(path + ": key '" + o.string_key + "' given more than once");
       }
-      po::store(parsed, vm);
-    } catch (const po::error& e) {
-      throw to_input_error(e, path);
     }
+    po::store(parsed, vm);
+  } catch (const po::error& e) {
+    throw to_input_error(e, path);
   }
+}
 
-  const Values v(path, vm, overridden);
-
-  // Planner keys: run each binding notifier (converts the text into s.planner) with its source.
+/// Planner keys: runs each binding notifier (converts the text into `planner`) with its source,
+/// then validates the planner options.
+void apply_planner_keys(const po::options_description& desc, const po::variables_map& vm,
+                        const Values& v, planner::Options& planner) {
   for (const auto& [key, value] : vm) {
     if (!is_planner_key(key) || value.empty()) continue;
     try {
@@ -370,35 +366,18 @@ Scenario load_scenario(const std::string& path,
     }
   }
   try {
-    validate_options(s.planner);
+    validate_options(planner);
   } catch (const InputError& e) {
     // The message starts with the key ("planner.particles: must be ..."): name its source.
     const std::string what = e.what();
     const std::string key = what.substr(0, what.find(':'));
     throw InputError(v.source(key) + ": " + what);
   }
+}
 
-  if (from_sumocfg) {
-    s.sumocfg = s.file;
-    apply_sumocfg(s.file, s);
-    s.ego_id = v.text_or("ego.id", s.ego_id);
-    s.goal_edge = v.text_or("ego.goal_edge", "");
-  } else {
-    for (const ScenarioKey& k : scenario_keys()) {
-      if (k.required && !v.has(k.key)) {
-        throw InputError(path + ": missing required key '" + k.key + "'");
-      }
-    }
-    s.ego_id = trim_copy(v.text("ego.id"));
-    s.goal_edge = trim_copy(v.text("ego.goal_edge"));
-  }
-  apply_sim_values(v, s);
-  check_ranges(v, s);
-  if (from_sumocfg) {
-    choose_sumo_step(path, s);
-    return s;
-  }
-
+/// An .ini's net, route and additional files, resolved and checked.
+void resolve_ini_files(const Values& v, Scenario& s, const fs::path& file_dir) {
+  const fs::path cwd = fs::current_path();
   const auto base = [&](const std::string& key) { return v.overridden(key) ? cwd : file_dir; };
   if (trim_copy(v.text("sim.net")).empty()) v.fail("sim.net", "must not be empty");
   s.net = resolve(trim_copy(v.text("sim.net")), base("sim.net"));
@@ -433,6 +412,47 @@ Scenario load_scenario(const std::string& path,
   // A missing traffic file usually means a density without generated traffic: say which.
   require_file(v, "traffic.routes", traffic, " (traffic.density = " + density_text + ")");
   s.routes.push_back(traffic);
+}
+
+}  // namespace
+
+Scenario load_scenario(const std::string& path,
+                       const std::vector<std::pair<std::string, std::string>>& overrides) {
+  Scenario s;
+  const bool from_sumocfg = fs::path(path).extension() == ".sumocfg";
+  const std::string text = detail::read_file_bytes(path);  // InputError if missing
+  s.file = fs::absolute(path).lexically_normal().string();
+  s.name = fs::path(path).stem().string();
+
+  po::options_description desc = scenario_description(s.planner);
+  po::variables_map vm;
+  const std::set<std::string> overridden = store_overrides(desc, vm, overrides, path, from_sumocfg);
+  // (Storing the overrides also stored the planner defaults: a .sumocfg needs no parse of its own.)
+  if (!from_sumocfg) store_ini_file(text, path, desc, vm);
+  const Values v(path, vm, overridden);
+  apply_planner_keys(desc, vm, v, s.planner);
+
+  if (from_sumocfg) {
+    s.sumocfg = s.file;
+    apply_sumocfg(s.file, s);
+    s.ego_id = v.text_or("ego.id", s.ego_id);
+    s.goal_edge = v.text_or("ego.goal_edge", "");
+  } else {
+    for (const ScenarioKey& k : scenario_keys()) {
+      if (k.required && !v.has(k.key)) {
+        throw InputError(path + ": missing required key '" + k.key + "'");
+      }
+    }
+    s.ego_id = trim_copy(v.text("ego.id"));
+    s.goal_edge = trim_copy(v.text("ego.goal_edge"));
+  }
+  apply_sim_values(v, s);
+  check_ranges(v, s);
+  if (from_sumocfg) {
+    choose_sumo_step(path, s);
+  } else {
+    resolve_ini_files(v, s, fs::path(s.file).parent_path());
+  }
   return s;
 }
 

@@ -40,8 +40,8 @@ void parse_xml(const std::string& path, const std::string& bytes, pugi::xml_docu
   if (r) return;
   const auto offset = static_cast<std::size_t>(std::max<std::ptrdiff_t>(r.offset, 0));
   const auto line =
-      1 + std::count(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(
-                                                        std::min(offset, bytes.size())),
+      1 + std::count(bytes.begin(),
+                     bytes.begin() + static_cast<std::ptrdiff_t>(std::min(offset, bytes.size())),
                      '\n');
   throw InputError(path + ": not well-formed XML (line " + std::to_string(line) +
                    "): " + r.description());

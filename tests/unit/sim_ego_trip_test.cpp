@@ -111,9 +111,14 @@ class RouteFileGenerator {
     std::string a;
     e = {};
     switch (pick(0, 3)) {
-      case 0: break;
-      case 1: a += " arrivalPos=\"max\""; break;
-      case 2: a += " arrivalPos=\"random\""; break;
+      case 0:
+        break;
+      case 1:
+        a += " arrivalPos=\"max\"";
+        break;
+      case 2:
+        a += " arrivalPos=\"random\"";
+        break;
       default: {
         const double pos = pick(-40, 40) * 0.25;
         a += " arrivalPos=\"" + number(pos) + "\"";
@@ -121,9 +126,14 @@ class RouteFileGenerator {
       }
     }
     switch (pick(0, 3)) {
-      case 0: break;
-      case 1: a += " arrivalLane=\"current\""; break;
-      case 2: a += " arrivalLane=\"first\""; break;
+      case 0:
+        break;
+      case 1:
+        a += " arrivalLane=\"current\"";
+        break;
+      case 2:
+        a += " arrivalLane=\"first\"";
+        break;
       default: {
         const int lane = pick(0, 3);
         a += " arrivalLane=\"" + std::to_string(lane) + "\"";
@@ -131,8 +141,11 @@ class RouteFileGenerator {
       }
     }
     switch (pick(0, 2)) {
-      case 0: break;
-      case 1: a += " arrivalSpeed=\"current\""; break;
+      case 0:
+        break;
+      case 1:
+        a += " arrivalSpeed=\"current\"";
+        break;
       default: {
         const double v = pick(0, 30) * 0.5;
         a += " arrivalSpeed=\"" + number(v) + "\"";
@@ -184,10 +197,13 @@ TEST(EgoTrip, MissingEgoNamesTheFiles) {
                                   "<routes><!-- <vehicle id=\"ego\" depart=\"0\"/> -->"
                                   "<vehicle id=\"egon\" depart=\"0\"/><flow id=\"ego\" number=\"2\""
                                   " begin=\"0\" end=\"10\"/></routes>");
-  const std::string b = dir.write("b.rou.xml", "<routes><person id=\"ego\" depart=\"0\"/></routes>");
+  const std::string b =
+      dir.write("b.rou.xml", "<routes><person id=\"ego\" depart=\"0\"/></routes>");
   const std::string e = error_of(ini_scenario({a, b}));
-  EXPECT_EQ(e, "/scenarios/test.ini: ego.id 'ego': no <vehicle> or <trip> with this id, nor a "
-               "<flow> making it, in the route files (" + a + ", " + b + ")");
+  EXPECT_EQ(e,
+            "/scenarios/test.ini: ego.id 'ego': no <vehicle> or <trip> with this id, nor a "
+            "<flow> making it, in the route files (" +
+                a + ", " + b + ")");
   // A flow makes only the vehicles of its schedule: ego.2 of a 2-vehicle flow does not exist.
   Scenario s = ini_scenario({a});
   s.ego_id = "ego.2";
@@ -201,8 +217,9 @@ TEST(EgoTrip, MissingEgoNamesTheFiles) {
 // The departure must lie in the run; the messages of the co-simulation's former check.
 TEST(EgoTrip, DepartOutsideTheRunIsAnInputError) {
   TempDir dir;
-  const std::string r = dir.write("ego.rou.xml", "<routes><vehicle id=\"ego\" depart=\"10\">"
-                                                 "<route edges=\"a\"/></vehicle></routes>");
+  const std::string r = dir.write("ego.rou.xml",
+                                  "<routes><vehicle id=\"ego\" depart=\"10\">"
+                                  "<route edges=\"a\"/></vehicle></routes>");
   EXPECT_EQ(error_of(ini_scenario({r}, 3.0)),
             "/scenarios/test.ini: ego.id 'ego' departs at 10 s in " + r +
                 ", not before the end of the run (sim.duration = 3 s)");
@@ -219,9 +236,10 @@ TEST(EgoTrip, DepartOutsideTheRunIsAnInputError) {
 TEST(EgoTrip, FlowVehiclesAreCountedFromTheBegin) {
   TempDir dir;
   const std::string r = dir.write(
-      "f.rou.xml", "<routes><flow id=\"f\" begin=\"0\" end=\"20\" period=\"4\"/>"
-                   "<flow id=\"g\" begin=\"0\" end=\"20\" number=\"4\"/>"
-                   "<flow id=\"p\" begin=\"0\" end=\"20\" probability=\"0.2\" number=\"5\"/></routes>");
+      "f.rou.xml",
+      "<routes><flow id=\"f\" begin=\"0\" end=\"20\" period=\"4\"/>"
+      "<flow id=\"g\" begin=\"0\" end=\"20\" number=\"4\"/>"
+      "<flow id=\"p\" begin=\"0\" end=\"20\" probability=\"0.2\" number=\"5\"/></routes>");
   Scenario s = ini_scenario({r});
   s.begin_s = 10.0;
   s.ego_id = "f.0";
@@ -246,8 +264,9 @@ TEST(EgoTrip, SumocfgFilesIncludeAdditionalFiles) {
   s.sumocfg = s.file;
   s.sumocfg_settings.route_files = {dir.write("r.rou.xml", "<routes/>")};
   s.sumocfg_settings.additional_files = {
-      dir.write("v.add.xml", "<additional><vehicle id=\"ego\" depart=\"1\" arrivalLane=\"2\"/>"
-                             "</additional>")};
+      dir.write("v.add.xml",
+                "<additional><vehicle id=\"ego\" depart=\"1\" arrivalLane=\"2\"/>"
+                "</additional>")};
   const EgoTrip t = read_ego_trip(s);
   EXPECT_EQ(t.file, dir.path("v.add.xml"));
   EXPECT_EQ(t.arrival_lane, 2);
@@ -261,15 +280,17 @@ TEST(EgoTrip, GzippedFilesAreNotScanned) {
   const EgoTrip t = read_ego_trip(ini_scenario({plain, gz}));
   EXPECT_TRUE(t.file.empty());
   EXPECT_FALSE(t.depart_s || t.arrival_pos_m || t.arrival_lane || t.arrival_speed_mps);
-  const std::string ego = dir.write("e.rou.xml", "<routes><trip id=\"ego\" depart=\"3\"/></routes>");
+  const std::string ego =
+      dir.write("e.rou.xml", "<routes><trip id=\"ego\" depart=\"3\"/></routes>");
   EXPECT_EQ(read_ego_trip(ini_scenario({gz, ego})).file, ego);
 }
 
 // A file that is not well-formed XML: named, with the line.
 TEST(EgoTrip, MalformedRouteFileIsNamed) {
   TempDir dir;
-  const std::string bad = dir.write("bad.rou.xml", "<routes>\n<vehicle id=\"ego\"\n depart=0/>\n"
-                                                 "</routes>\n");
+  const std::string bad = dir.write("bad.rou.xml",
+                                    "<routes>\n<vehicle id=\"ego\"\n depart=0/>\n"
+                                    "</routes>\n");
   EXPECT_CONTAINS(error_of(ini_scenario({bad})), bad + ": not well-formed XML (line 3): ");
 }
 

@@ -100,8 +100,7 @@ TEST(ScenarioFuzzRegression, SumocfgValueOverSeveralLinesGivesAOneLineError) {
   ASSERT_TRUE(fs::is_regular_file(file)) << file;
   const std::string message = load_like_the_fuzzer(test::slurp(file));
   EXPECT_EQ(message.find('\n'), std::string::npos) << message;
-  EXPECT_NE(message.find("fuzz.sumocfg: not well-formed XML (line "), std::string::npos)
-      << message;
+  EXPECT_NE(message.find("fuzz.sumocfg: not well-formed XML (line "), std::string::npos) << message;
 }
 
 // A .sumocfg with a 150 kB attribute: the std::regex that read its values recursed per character

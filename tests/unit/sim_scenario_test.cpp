@@ -498,12 +498,12 @@ std::string write_cfg(const TempDir& dir, const std::string& name, const std::st
 // own; SUMO is given only what the co-simulation needs differently.
 TEST(Scenario, SumocfgKeepsItsOwnSettings) {
   TempDir dir;
-  const std::string cfg = write_cfg(
-      dir, "city.sumocfg",
-      "  <!-- <begin value=\"1\"/> a comment is no setting -->\n"
-      "  <time><begin value=\"14400\"/><end value=\"14460\"/><step-length value=\"0.025\"/></time>\n"
-      "  <processing><time-to-teleport value=\"120\"/></processing>\n"
-      "  <random_number><seed v=\"42\"/></random_number>\n");
+  const std::string cfg = write_cfg(dir, "city.sumocfg",
+                                    "  <!-- <begin value=\"1\"/> a comment is no setting -->\n"
+                                    "  <time><begin value=\"14400\"/><end "
+                                    "value=\"14460\"/><step-length value=\"0.025\"/></time>\n"
+                                    "  <processing><time-to-teleport value=\"120\"/></processing>\n"
+                                    "  <random_number><seed v=\"42\"/></random_number>\n");
   const Scenario s = load_scenario(cfg);
   EXPECT_EQ(s.begin_s, 14400.0);
   EXPECT_EQ(s.duration_s, 60.0);
@@ -575,16 +575,16 @@ TEST(Scenario, SumocfgStepLengthDividesThePlanningPeriodOrANoticeSaysWhy) {
     int steps;
   };
   const std::vector<Case> cases = {
-      {"0.05", "", 0.05, 1},  {"0.025", "", 0.025, 2}, {"0.01", "", 0.01, 5},
-      {"0.001", "", 0.001, 50}, {"1", "", 0.05, 1},    {"", "", 0.05, 1},
-      {"0.03", "", 0.05, 1},  {"0.1", "", 0.05, 1},    {"0.0125", "", 0.05, 1},
-      {"0.1", "0.2", 0.1, 2}, {"0.05", "0.1", 0.05, 2}, {"0.04", "0.1", 0.1, 1},
+      {"0.05", "", 0.05, 1},    {"0.025", "", 0.025, 2},  {"0.01", "", 0.01, 5},
+      {"0.001", "", 0.001, 50}, {"1", "", 0.05, 1},       {"", "", 0.05, 1},
+      {"0.03", "", 0.05, 1},    {"0.1", "", 0.05, 1},     {"0.0125", "", 0.05, 1},
+      {"0.1", "0.2", 0.1, 2},   {"0.05", "0.1", 0.05, 2}, {"0.04", "0.1", 0.1, 1},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.step + " / " + c.period);
-    const std::string time =
-        "<time><end value=\"60\"/>" +
-        (c.step.empty() ? "" : "<step-length value=\"" + c.step + "\"/>") + "</time>";
+    const std::string time = "<time><end value=\"60\"/>" +
+                             (c.step.empty() ? "" : "<step-length value=\"" + c.step + "\"/>") +
+                             "</time>";
     const std::string cfg = write_cfg(dir, "s.sumocfg", time);
     Overrides o;
     if (!c.period.empty()) o.emplace_back("sim.step_length", c.period);
@@ -618,10 +618,12 @@ TEST(Scenario, SumocfgThatCannotRunIsAnInputError) {
                   "x.sumocfg: <step-length value>: expected a number, got 'fast'");
   EXPECT_CONTAINS(error_of(cfg("<time><begin value=\"4:xx:00\"/></time>")),
                   "x.sumocfg: <begin value>: expected a number, got '4:xx:00'");
-  EXPECT_CONTAINS(error_of(cfg("<time><end value=\"60\"/></time>"), {{"sim.step_length", "0.0125"}}),
-                  "command line: sim.step_length: must be a whole number of milliseconds");
-  const std::string broken = error_of(dir.write("broken.sumocfg", "<configuration>\n<time>\n"
-                                                                  "<end value=\"5/>\n</time>"));
+  EXPECT_CONTAINS(
+      error_of(cfg("<time><end value=\"60\"/></time>"), {{"sim.step_length", "0.0125"}}),
+      "command line: sim.step_length: must be a whole number of milliseconds");
+  const std::string broken = error_of(dir.write("broken.sumocfg",
+                                                "<configuration>\n<time>\n"
+                                                "<end value=\"5/>\n</time>"));
   EXPECT_CONTAINS(broken, "broken.sumocfg: not well-formed XML (line ");
   EXPECT_EQ(broken.find('\n'), std::string::npos);
   // No end: the default duration, said in a notice.

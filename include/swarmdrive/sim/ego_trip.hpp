@@ -9,6 +9,8 @@
 
 namespace swarmdrive::sim {
 
+// The struct as agreed with the co-simulation's owner, kept as written:
+// clang-format off
 struct EgoTrip {
   std::string file;                         ///< the route file that defines the ego
   std::optional<double> depart_s;           ///< depart (s), if numeric
@@ -16,6 +18,7 @@ struct EgoTrip {
   std::optional<int> arrival_lane;          ///< arrivalLane, if a lane index
   std::optional<double> arrival_speed_mps;  ///< arrivalSpeed (m/s), if numeric
 };
+// clang-format on
 
 /// Finds the ego (scenario.ego_id) in the scenario's route files: for an .ini `routes` (sim.routes
 /// + traffic) and `additional`; for a .sumocfg its route-files and additional-files. The ego is a
@@ -26,8 +29,8 @@ struct EgoTrip {
 /// Gzipped files are not scanned: if the ego is not in the others, the result has an empty
 /// `file` and no values. Throws InputError naming the scenario and the files if the ego is not
 /// defined, and if it departs before the begin (SUMO skips it) or not before the end of the run
-/// ("FILE: ego.id 'ego' departs at 70 s in R, not before the end of the run (sim.duration = 60 s)").
-/// A route file that cannot be read or is not well-formed XML is an InputError naming it.
+/// ("FILE: ego.id 'ego' departs at 70 s in R, not before the end of the run (sim.duration = 60
+/// s)"). A route file that cannot be read or is not well-formed XML is an InputError naming it.
 EgoTrip read_ego_trip(const Scenario& scenario);
 
 }  // namespace swarmdrive::sim

@@ -15,14 +15,14 @@ namespace swarmdrive::sim {
 /// absolute (SUMO resolves them relative to the .sumocfg).
 struct SumocfgSettings {
   std::string net_file;
-  std::vector<std::string> route_files;       ///< <route-files>, in order
-  std::vector<std::string> additional_files;  ///< <additional-files>, in order
-  std::optional<double> begin_s;              ///< <begin> (s); SUMO's default 0
-  std::optional<double> end_s;                ///< <end> (s); SUMO's default -1 = no end
-  std::optional<double> step_length_s;        ///< <step-length> (s); SUMO's default 1
-  std::optional<double> time_to_teleport_s;   ///< <time-to-teleport> (s); SUMO's default 300
-  std::optional<long> seed;                   ///< <seed>; SUMO's default 23423
-  std::optional<double> lateral_resolution_m; ///< <lateral-resolution> (m)
+  std::vector<std::string> route_files;        ///< <route-files>, in order
+  std::vector<std::string> additional_files;   ///< <additional-files>, in order
+  std::optional<double> begin_s;               ///< <begin> (s); SUMO's default 0
+  std::optional<double> end_s;                 ///< <end> (s); SUMO's default -1 = no end
+  std::optional<double> step_length_s;         ///< <step-length> (s); SUMO's default 1
+  std::optional<double> time_to_teleport_s;    ///< <time-to-teleport> (s); SUMO's default 300
+  std::optional<long> seed;                    ///< <seed>; SUMO's default 23423
+  std::optional<double> lateral_resolution_m;  ///< <lateral-resolution> (m)
 };
 
 struct Scenario {
@@ -39,8 +39,8 @@ struct Scenario {
   /// that divides the planning period (in SUMO's whole milliseconds), else planning_period_s
   /// (with a notice). Always divides planning_period_s: see steps_per_plan().
   double step_length_s = 0.05;
-  double begin_s = 0.0;       ///< simulated time at which the run begins (s, >= 0)
-  double duration_s = 60.0;   ///< simulated time from begin_s after which the run ends (s)
+  double begin_s = 0.0;      ///< simulated time at which the run begins (s, >= 0)
+  double duration_s = 60.0;  ///< simulated time from begin_s after which the run ends (s)
   long seed = 1;
   double lateral_resolution_m = 0.0;  ///< SUMO sublane model; 0 = off
   // [ego]
