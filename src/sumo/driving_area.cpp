@@ -11,6 +11,8 @@
 namespace swarmdrive::sumo {
 namespace {
 
+constexpr double kFootprintSample_m = 0.25;  ///< footprint outline checked every this (m)
+
 /// An obstacle's footprint in world coordinates at its first predicted pose.
 Polygon world_footprint(const world::Obstacle& o) {
   return geometry::to_world(o.predicted.front(), o.shape);
@@ -27,21 +29,62 @@ const std::vector<Polygon>& DrivingAreaBuilder::build(const AreaRequest& r) {
     keep_overlapped_passing(area, r.rear_axle, r.shape, opened);
   }
   passing_lanes_ = opened;
-  cached_ = area == key_ && !rings_.empty();
+  cached_ = area == key_ && !rings_.empty() && !patched_;
   if (!cached_) {
     rings_ = area_polygons(area);
     key_ = std::move(area);
   }
+  // The ego must start inside: if SUMO put its footprint partly off the lanes, a box around it
+  // joins the area (recomputed every cycle until the ego is back inside the lanes' area).
+  patched_ = false;
+  if (!footprint_inside(rings_, r.rear_axle, r.shape)) {
+    std::vector<Polygon> strips = area_strips(key_);
+    strips.push_back(ego_patch(r.rear_axle, r.shape));
+    rings_ = lane_union(strips);
+    patched_ = true;
+    cached_ = false;
+  }
   return rings_;
+}
+
+bool DrivingAreaBuilder::footprint_inside(const std::vector<Polygon>& rings,
+                                          const Pose2& rear_axle,
+                                          const geometry::VehicleShape& shape) {
+  if (rings.empty()) return true;  // no lanes in reach: the caller's fallback box holds the ego
+  const Polygon fp = geometry::footprint_polygon(shape, rear_axle);
+  const std::size_t n = fp.vertices.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 a = fp.vertices[i];
+    const Vec2 b = fp.vertices[(i + 1) % n];
+    const int parts = std::max(1, static_cast<int>(std::ceil((b - a).norm() / kFootprintSample_m)));
+    for (int k = 0; k < parts; ++k) {
+      const Vec2 p = a + (b - a) * (static_cast<double>(k) / parts);
+      bool in = false;
+      for (const Polygon& ring : rings) in = in != geometry::contains(ring, p);
+      if (!in) return false;
+    }
+  }
+  return true;
+}
+
+Polygon DrivingAreaBuilder::ego_patch(const Pose2& rear_axle,
+                                      const geometry::VehicleShape& shape) const {
+  const double m = options_.ego_patch_margin_m;
+  const double length = shape.length_m + 2.0 * m + options_.ego_patch_ahead_m;
+  // Centre of the box from (rear bumper − m) to (front bumper + m + ahead), on the ego's axis.
+  const double x = -shape.rear_overhang_m - m + 0.5 * length;
+  const Vec2 c = geometry::to_world(rear_axle, Vec2(x, 0.0));
+  return geometry::oriented_box({c.x(), c.y(), rear_axle.yaw_rad}, length,
+                                shape.width_m + 2.0 * m);
 }
 
 void DrivingAreaBuilder::add_area_lane(std::vector<AreaPiece>& out,
                                        std::unordered_set<std::string>& seen,
                                        const std::string& id, double start_s, double lo, double hi,
-                                       bool join_start, bool join_end) {
+                                       bool join_start, bool join_end, double min_s) {
   if (!seen.insert(id).second) return;
   const double len = net_.polyline(id).length();
-  const double a = std::max(0.0, lo - start_s);
+  const double a = std::max(min_s, lo - start_s);
   const double b = std::min(len, hi - start_s);
   // Slivers left by the reach are dropped; short lanes inside the reach are kept whole (a short
   // junction lane must not leave a gap).
@@ -60,7 +103,9 @@ std::vector<AreaPiece> DrivingAreaBuilder::route_area(const Chain& c,
   for (int k = 0; k < n; ++k) {
     const ChainPiece& p = c.pieces[static_cast<std::size_t>(k)];
     if (p.s0 > hi || p.s0 + p.length < lo) continue;
-    add_area_lane(out, seen, p.lane, p.s0, lo, hi, k > 0, k + 1 < n);
+    // The first piece's lanes run on into the lead-in (before their start) where there is one.
+    const double min_s = k == 0 ? -c.lead_in_m : 0.0;
+    add_area_lane(out, seen, p.lane, p.s0, lo, hi, k > 0, k + 1 < n, min_s);
     if (p.internal) continue;
     // Every lane of this edge that continues the route, and its junction lanes (also behind
     // the ego, so that an ego straddling two lanes stays inside the area).
@@ -77,7 +122,7 @@ std::vector<AreaPiece> DrivingAreaBuilder::route_area(const Chain& c,
         }
       }
       if (!last && onward.empty() && l != p.lane) continue;
-      add_area_lane(out, seen, l, p.s0, lo, hi, k > 0, !onward.empty());
+      add_area_lane(out, seen, l, p.s0, lo, hi, k > 0, !onward.empty(), min_s);
       for (const LinkInfo* link : onward) {
         double s = junction_s;
         for (const std::string& via : net_.via_chain(*link)) {
@@ -213,9 +258,23 @@ void DrivingAreaBuilder::keep_overlapped_passing(std::vector<AreaPiece>& area,
 }
 
 std::vector<Polygon> DrivingAreaBuilder::area_polygons(const std::vector<AreaPiece>& pieces) {
+  return lane_union(area_strips(pieces));
+}
+
+std::vector<Polygon> DrivingAreaBuilder::area_strips(const std::vector<AreaPiece>& pieces) {
   std::vector<Polygon> strips;
   for (const AreaPiece& a : pieces) {
-    const std::vector<Vec2> centre = net_.polyline(a.lane).clip(a.s0, a.s1);
+    const Polyline& line = net_.polyline(a.lane);
+    std::vector<Vec2> centre = line.clip(a.s0, a.s1);
+    // A piece starting before its lane's start (the lead-in) runs on straight along the lane's
+    // first segment: its first point moved back keeps the direction exactly.
+    if (a.s0 < 0.0 && line.valid()) {
+      if (centre.size() >= 2) {
+        centre.front() = line.point_at(a.s0);
+      } else if (a.s1 - a.s0 >= Polyline::kMinSpacing_m) {
+        centre = {line.point_at(a.s0), line.point_at(a.s1)};  // wholly in the lead-in
+      }
+    }
     const LaneInfo& info = net_.lane_info(a.lane);
     const double w = info.width_m + 2.0 * (options_.strip_inflation_m +
                                            (info.internal ? options_.junction_inflation_m : 0.0));
@@ -229,7 +288,7 @@ std::vector<Polygon> DrivingAreaBuilder::area_polygons(const std::vector<AreaPie
         strips.push_back(std::move(piece));
     }
   }
-  return lane_union(strips);
+  return strips;
 }
 
 }  // namespace swarmdrive::sumo

@@ -76,13 +76,20 @@ Chain RouteTracker::build_chain(double behind_need_m, double ahead_need_m) {
   cur.internal = net_.lane_info(lane_).internal;
   std::vector<ChainPiece> back;
   double acc = 0.0;
+  bool route_starts = false;  // no lane leads back along the route
   for (ChainPiece p = cur;
        acc < behind_need_m && static_cast<int>(back.size()) < options_.max_chain_pieces;) {
     auto q = previous_piece(p);
-    if (!q) break;
+    if (!q) {
+      route_starts = true;
+      break;
+    }
     acc += net_.polyline(q->lane).length();
     back.push_back(*q);
     p = *q;
+  }
+  if (route_starts && acc < behind_need_m) {
+    c.lead_in_m = std::min(behind_need_m - acc, options_.lead_in_max_m);
   }
   c.pieces.assign(back.rbegin(), back.rend());
   c.current = static_cast<int>(c.pieces.size());
@@ -94,6 +101,12 @@ Chain RouteTracker::build_chain(double behind_need_m, double ahead_need_m) {
     c.pieces.back().out = n->first;
     acc += net_.polyline(n->second.lane).length();
     c.pieces.push_back(n->second);
+  }
+  const Polyline& first = net_.polyline(c.pieces.front().lane);
+  if (c.lead_in_m > 0.0 && first.valid()) {
+    c.line.append(first.point_at(-c.lead_in_m));  // extrapolated along its first segment
+  } else {
+    c.lead_in_m = 0.0;
   }
   for (ChainPiece& p : c.pieces) {
     const auto& pts = net_.polyline(p.lane).points();

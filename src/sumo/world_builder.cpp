@@ -165,6 +165,8 @@ struct WorldBuilder::Impl {
     stats.passing = area.passing();
     stats.area_lanes = area.lanes();
     stats.area_cached = area.cached();
+    stats.ego_patch = area.patched();
+    stats.lead_in_m = p.chain.lead_in_m;
     stats.area_ms = ms_since(t_area);
     if (snap.area.rings.empty()) snap.area.rings.push_back(fallback_area(p, track.rear_axle));
     snap.area.reference = reference(p, track.rear_axle);

@@ -56,6 +56,9 @@ std::string WorldOptions::validate() const {
   c.positive("reference_spacing_m", reference_spacing_m);
   c.positive("fallback_box_width_m", fallback_box_width_m);
   c.non_negative("min_area_piece_m", min_area_piece_m);
+  c.non_negative("lead_in_max_m", lead_in_max_m);
+  c.non_negative("ego_patch_margin_m", ego_patch_margin_m);
+  c.non_negative("ego_patch_ahead_m", ego_patch_ahead_m);
   c.at_least("localise_edges_ahead", localise_edges_ahead, 1);
   c.non_negative("strip_inflation_m", strip_inflation_m);
   c.non_negative("strip_join_m", strip_join_m);

@@ -3,7 +3,8 @@
 /// around the ego (every lane of a route edge that continues the route, with its junction lanes),
 /// passing lanes around static blockers (the adjacent same-direction lane, else the opposite
 /// lane), the passing lanes the ego still overlaps; the union is reused while its pieces stay the
-/// same.
+/// same. The ego's footprint is always inside: where the lanes stop behind the route's start the
+/// chain's lead-in continues them, and a footprint SUMO put partly off the lanes gets a patch.
 #include <set>
 #include <string>
 #include <unordered_set>
@@ -17,7 +18,8 @@
 
 namespace swarmdrive::sumo {
 
-/// A lane part in the driving area: lane arc lengths [s0, s1] (m).
+/// A lane part in the driving area: lane arc lengths [s0, s1] (m); s0 < 0 for the chain's
+/// lead-in (the lane's first segment extended backwards).
 struct AreaPiece {
   std::string lane;
   double s0 = 0.0;
@@ -67,12 +69,23 @@ class DrivingAreaBuilder {
                                 double s_rear, double s_front, const Vec2& ego_pos);
   /// The strips' union as rings.
   std::vector<Polygon> area_polygons(const std::vector<AreaPiece>& pieces);
+  /// The lane strips of the pieces (simple polygons; a strip that is not simple as pieces).
+  std::vector<Polygon> area_strips(const std::vector<AreaPiece>& pieces);
+
+  /// The ego's footprint rectangle (sampled along its outline) lies inside the rings (even-odd).
+  static bool footprint_inside(const std::vector<Polygon>& rings, const Pose2& rear_axle,
+                               const geometry::VehicleShape& shape);
+  /// The box that joins the area when the footprint is not inside: the footprint widened by
+  /// ego_patch_margin_m per side and lengthened by ego_patch_ahead_m ahead.
+  Polygon ego_patch(const Pose2& rear_axle, const geometry::VehicleShape& shape) const;
+  bool patched() const { return patched_; }  ///< the last build added the ego patch
 
  private:
-  /// Adds lane `id` starting at chain arc length `start_s` (m), clipped to [lo, hi].
+  /// Adds lane `id` starting at chain arc length `start_s` (m), clipped to [lo, hi] and to lane
+  /// arc lengths [min_s, length] (min_s < 0: on into the chain's lead-in).
   void add_area_lane(std::vector<AreaPiece>& out, std::unordered_set<std::string>& seen,
                      const std::string& id, double start_s, double lo, double hi, bool join_start,
-                     bool join_end);
+                     bool join_end, double min_s = 0.0);
   /// Passing lanes for the blockers: the adjacent same-direction lanes of the blocked lane, else
   /// (allow_opposite_lane) its opposite lane, each around the blocker within [lo, hi].
   void add_passing(std::vector<AreaPiece>& area, const Chain& c, const std::string& vclass,
@@ -88,6 +101,7 @@ class DrivingAreaBuilder {
   std::vector<AreaPiece> key_;  ///< the pieces of the cached union
   std::vector<Polygon> rings_;  ///< the cached union
   bool cached_ = false;
+  bool patched_ = false;  ///< rings_ hold the ego patch (not the key's union alone)
   std::set<std::string> passing_lanes_;  ///< the passing lanes open in the last cycle
 };
 

@@ -26,7 +26,11 @@ struct ChainPiece {
 /// The lanes around the ego along the route, and their centre lines joined.
 struct Chain {
   std::vector<ChainPiece> pieces;
-  Polyline line;    ///< the pieces' centre lines, s = 0 at the first piece's start
+  /// The pieces' centre lines, s = 0 at the start of the lead-in (if any), else of the first piece.
+  Polyline line;
+  /// Length of the straight lead-in before the first piece, along its start direction, where
+  /// no lane leads back along the route (m; WorldOptions::lead_in_max_m).
+  double lead_in_m = 0.0;
   int current = 0;  ///< index of the ego's piece
   const ChainPiece& ego_piece() const { return pieces[static_cast<std::size_t>(current)]; }
 };
@@ -42,7 +46,8 @@ class RouteTracker {
   void localise(const VehicleInfo& info, const Vec2& front);
 
   /// The chain from behind_need_m before the current lane's start to ahead_need_m past it (m),
-  /// as far as the route and the links reach.
+  /// as far as the route and the links reach; where they end behind the ego, a straight lead-in
+  /// makes up what is missing (up to lead_in_max_m).
   Chain build_chain(double behind_need_m, double ahead_need_m);
 
   /// The next piece along the route after `p` with the link to it; nullopt at the route's end.

@@ -58,6 +58,8 @@ class WorldBuilder {
     bool area_cached = false;   ///< the union of the previous cycle was reused
     int area_lanes = 0;         ///< lane pieces in the area
     bool passing = false;       ///< a passing lane was added
+    double lead_in_m = 0.0;     ///< straight lead-in behind the route's start (WorldOptions)
+    bool ego_patch = false;     ///< the ego's footprint was off the lanes: a box joined the area
     std::string ego_lane;       ///< the ego's target lane
   };
   const Stats& last_stats() const { return stats_; }

@@ -33,6 +33,15 @@ struct WorldOptions {
   double reference_spacing_m = 2.0;  ///< max point spacing of the reference line (m)
   double fallback_box_width_m = 3.5;  ///< width of the box area when no lane is in reach (m)
   double min_area_piece_m = 0.5;      ///< shorter lane parts at the reach are dropped (m)
+  /// Where no lane leads back along the route (the route starts here: a fringe edge, the ego
+  /// departing at its start) the chain, its lanes' strips and so the reference line and area run
+  /// on straight backwards along the first lane's start direction, as far as area_behind_m (plus
+  /// the quantum and chain margin) needs, but at most this far (m; 0: no lead-in).
+  double lead_in_max_m = 40.0;
+  /// If the ego's footprint is not inside the lanes' area (SUMO inserted or moved it partly off
+  /// its lane), a box around the footprint, widened by this per side, joins the area (m) ...
+  double ego_patch_margin_m = 0.5;
+  double ego_patch_ahead_m = 5.0;  ///< ... reaching this far ahead of its front bumper (m)
   /// SUMO's lane for the ego is accepted if its edge is one of this many route edges from the
   /// current one on (-).
   int localise_edges_ahead = 3;
