@@ -8,6 +8,18 @@
 
 namespace swarmdrive::sumo {
 
+double desired_speed(const std::optional<double>& wish_mps,
+                     const std::optional<SpeedProfile>& vehicle, double lane_limit_mps) {
+  if (wish_mps) return std::min(*wish_mps, lane_limit_mps);
+  return vehicle_limit(wish_mps, vehicle, lane_limit_mps);
+}
+
+double vehicle_limit(const std::optional<double>& wish_mps,
+                     const std::optional<SpeedProfile>& vehicle, double lane_limit_mps) {
+  if (wish_mps || !vehicle) return lane_limit_mps;
+  return std::min(vehicle->max_speed_mps, lane_limit_mps * vehicle->speed_factor);
+}
+
 std::vector<LinkAhead> DrivingModeBuilder::links_ahead(const ModeRequest& r) {
   std::vector<LinkAhead> out;
   const Chain& chain = r.chain;
@@ -34,16 +46,19 @@ std::vector<LinkAhead> DrivingModeBuilder::links_ahead(const ModeRequest& r) {
 world::DrivingMode DrivingModeBuilder::build(const ModeRequest& r) {
   world::DrivingMode mode;
   const LaneInfo& current_lane = net_.lane_info(r.lane);
-  mode.desired_speed_mps = std::min(options_.desired_speed_mps, current_lane.max_speed_mps);
+  const std::optional<double>& wish = options_.desired_speed_mps;
+  mode.desired_speed_mps = desired_speed(wish, profile_, current_lane.max_speed_mps);
 
   std::vector<LimitAhead> limits;
   for (int k = r.chain.current + 1; k < static_cast<int>(r.chain.pieces.size()); ++k) {
     const ChainPiece& p = r.chain.pieces[static_cast<std::size_t>(k)];
     if (p.s0 > r.ref_hi) break;
-    limits.push_back({p.s0 - r.s_front, net_.lane_info(p.lane).max_speed_mps});
+    limits.push_back(
+        {p.s0 - r.s_front, vehicle_limit(wish, profile_, net_.lane_info(p.lane).max_speed_mps)});
   }
   const double comfort_decel = options_.comfort_decel_fraction * r.max_decel_mps2;
-  mode.speed_limit_mps = speed_limit_ahead(current_lane.max_speed_mps, limits, comfort_decel);
+  mode.speed_limit_mps = speed_limit_ahead(
+      vehicle_limit(wish, profile_, current_lane.max_speed_mps), limits, comfort_decel);
 
   Bridge& bridge = net_.bridge();
   const ManeuverEgo me{r.time_s, r.s_front - r.ref_lo, r.speed_mps, r.max_decel_mps2};

@@ -45,7 +45,7 @@ std::string WorldOptions::validate() const {
   c.positive("area_ahead_min_m", area_ahead_min_m);
   c.at_least("prediction_steps", prediction_steps, 1);
   c.positive("prediction_dt_s", prediction_dt_s);
-  c.positive("desired_speed_mps", desired_speed_mps);
+  if (desired_speed_mps) c.positive("desired_speed_mps", *desired_speed_mps);
   c.positive("stop_gap_s", stop_gap_s);
   c.non_negative("area_ahead_time_s", area_ahead_time_s);
   c.non_negative("area_ahead_extra_m", area_ahead_extra_m);

@@ -51,6 +51,12 @@ TEST(SumoWorldOptions, EveryKindOfRangeIsChecked) {
               o.neighbour_radius_m = std::numeric_limits<double>::quiet_NaN();
             }),
             "world.neighbour_radius_m = nan: expected > 0");
+  EXPECT_EQ(error_of([](WorldOptions& o) { o.desired_speed_mps = 0.0; }),
+            "world.desired_speed_mps = 0: expected > 0");
+  EXPECT_EQ(error_of([](WorldOptions& o) { o.desired_speed_mps.reset(); }), "")
+      << "unset: SUMO's rule";
+  EXPECT_EQ(error_of([](WorldOptions& o) { o.lead_in_max_m = -1.0; }),
+            "world.lead_in_max_m = -1: expected >= 0");
   // The first offending field is the one reported.
   EXPECT_EQ(error_of([](WorldOptions& o) {
               o.stop_gap_s = 0.0;

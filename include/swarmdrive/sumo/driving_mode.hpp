@@ -1,8 +1,9 @@
 #pragma once
 /// sumo::DrivingModeBuilder: the snapshot's driving mode — the desired speed (the scenario's,
-/// capped by the lane's limit), the speed limit ahead (lower lane limits anticipated), and the
+/// capped by the lane's limit, else SUMO's rule from the vehicle's maxSpeed and speedFactor), the speed limit ahead (lower lane limits anticipated), and the
 /// stop line from the links ahead on the reference chain, decided by the maneuver layer (signals
 /// in this step's state, stop signs, yield links with the foes approaching them).
+#include <optional>
 #include <string>
 #include <unordered_map>
 
@@ -29,6 +30,17 @@ struct ModeRequest {
   const std::unordered_map<std::string, double>& neighbour_speed;
 };
 
+/// The desired speed (m/s) on a lane whose limit is lane_limit_mps: the scenario's wish capped by
+/// the limit when set; else SUMO's rule min(maxSpeed, limit × speedFactor) with the vehicle's
+/// profile (without a profile: the limit).
+double desired_speed(const std::optional<double>& wish_mps,
+                     const std::optional<SpeedProfile>& vehicle, double lane_limit_mps);
+
+/// A lane limit (m/s) as the vehicle may drive it: unchanged when the scenario sets the desired
+/// speed (or there is no profile), else SUMO's min(maxSpeed, limit × speedFactor).
+double vehicle_limit(const std::optional<double>& wish_mps,
+                     const std::optional<SpeedProfile>& vehicle, double lane_limit_mps);
+
 class DrivingModeBuilder {
  public:
   DrivingModeBuilder(NetworkCache& net, const WorldOptions& options)
@@ -38,6 +50,11 @@ class DrivingModeBuilder {
 
   world::DrivingMode build(const ModeRequest& request);
 
+  /// The ego's speed profile (SUMO's maxSpeed, speedFactor) for SUMO's desired-speed rule, used
+  /// while WorldOptions::desired_speed_mps is unset.
+  void set_speed_profile(const SpeedProfile& profile) { profile_ = profile; }
+  const std::optional<SpeedProfile>& speed_profile() const { return profile_; }
+
   /// The links ahead on the chain up to ref_hi, their stop lines on the reference line and
   /// their signal states of this step.
   std::vector<LinkAhead> links_ahead(const ModeRequest& request);
@@ -46,6 +63,7 @@ class DrivingModeBuilder {
   NetworkCache& net_;
   const WorldOptions& options_;
   ManeuverLayer maneuver_;  ///< per-run memory of stop signs and yield links
+  std::optional<SpeedProfile> profile_;
 };
 
 }  // namespace swarmdrive::sumo

@@ -14,7 +14,10 @@ struct WorldOptions {
   double area_ahead_min_m = 60.0;     ///< ... and at least this far ahead of it (m; more at speed)
   int prediction_steps = 25;          ///< predicted poses per obstacle (the planner's poses)
   double prediction_dt_s = 0.3;       ///< their spacing (s; the planner's Δt)
-  double desired_speed_mps = 13.9;    ///< scenario's wish (m/s), capped by the lane's limit
+  /// The scenario's desired speed (m/s), capped by the lane's limit. Unset: SUMO's rule, per lane
+  /// min(vType maxSpeed, lane limit × the vehicle's speedFactor) (sumo::desired_speed), with the
+  /// lane limits ahead scaled the same way.
+  std::optional<double> desired_speed_mps;
   bool allow_passing = true;          ///< a blocked ego lane may open the adjacent lane
   bool allow_opposite_lane = true;    ///< ... including the opposite-direction lane
   double stop_gap_s = 4.0;            ///< stop sign / yield: go when no foe is nearer in time (s)
