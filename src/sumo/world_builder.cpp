@@ -143,6 +143,8 @@ struct WorldBuilder::Impl {
     if (!subscribed || tracker.ego_id() != track.id) {
       bridge.subscribe_neighbours(track.id, options.neighbour_radius_m);
       subscribed = true;
+      // SUMO's desired-speed rule needs the vehicle's maxSpeed and speedFactor: read once.
+      if (!options.desired_speed_mps) mode.set_speed_profile(bridge.speed_profile(track.id));
     }
 
     const VehicleInfo info = bridge.vehicle(track.id);
