@@ -143,6 +143,8 @@ struct WorldBuilder::Impl {
     if (!subscribed || tracker.ego_id() != track.id) {
       bridge.subscribe_neighbours(track.id, options.neighbour_radius_m);
       subscribed = true;
+      // SUMO's desired-speed rule needs the vehicle's maxSpeed and speedFactor: read once.
+      if (!options.desired_speed_mps) mode.set_speed_profile(bridge.speed_profile(track.id));
     }
 
     const VehicleInfo info = bridge.vehicle(track.id);
@@ -165,6 +167,8 @@ struct WorldBuilder::Impl {
     stats.passing = area.passing();
     stats.area_lanes = area.lanes();
     stats.area_cached = area.cached();
+    stats.ego_patch = area.patched();
+    stats.lead_in_m = p.chain.lead_in_m;
     stats.area_ms = ms_since(t_area);
     if (snap.area.rings.empty()) snap.area.rings.push_back(fallback_area(p, track.rear_axle));
     snap.area.reference = reference(p, track.rear_axle);

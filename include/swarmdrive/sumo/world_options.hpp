@@ -14,7 +14,10 @@ struct WorldOptions {
   double area_ahead_min_m = 60.0;     ///< ... and at least this far ahead of it (m; more at speed)
   int prediction_steps = 25;          ///< predicted poses per obstacle (the planner's poses)
   double prediction_dt_s = 0.3;       ///< their spacing (s; the planner's Δt)
-  double desired_speed_mps = 13.9;    ///< scenario's wish (m/s), capped by the lane's limit
+  /// The scenario's desired speed (m/s), capped by the lane's limit. Unset: SUMO's rule, per lane
+  /// min(vType maxSpeed, lane limit × the vehicle's speedFactor) (sumo::desired_speed), with the
+  /// lane limits ahead scaled the same way.
+  std::optional<double> desired_speed_mps;
   bool allow_passing = true;          ///< a blocked ego lane may open the adjacent lane
   bool allow_opposite_lane = true;    ///< ... including the opposite-direction lane
   double stop_gap_s = 4.0;            ///< stop sign / yield: go when no foe is nearer in time (s)
@@ -33,6 +36,15 @@ struct WorldOptions {
   double reference_spacing_m = 2.0;  ///< max point spacing of the reference line (m)
   double fallback_box_width_m = 3.5;  ///< width of the box area when no lane is in reach (m)
   double min_area_piece_m = 0.5;      ///< shorter lane parts at the reach are dropped (m)
+  /// Where no lane leads back along the route (the route starts here: a fringe edge, the ego
+  /// departing at its start) the chain, its lanes' strips and so the reference line and area run
+  /// on straight backwards along the first lane's start direction, as far as area_behind_m (plus
+  /// the quantum and chain margin) needs, but at most this far (m; 0: no lead-in).
+  double lead_in_max_m = 40.0;
+  /// If the ego's footprint is not inside the lanes' area (SUMO inserted or moved it partly off
+  /// its lane), a box around the footprint, widened by this per side, joins the area (m) ...
+  double ego_patch_margin_m = 0.5;
+  double ego_patch_ahead_m = 5.0;  ///< ... reaching this far ahead of its front bumper (m)
   /// SUMO's lane for the ego is accepted if its edge is one of this many route edges from the
   /// current one on (-).
   int localise_edges_ahead = 3;
