@@ -19,7 +19,8 @@ Polygon world_footprint(const world::Obstacle& o) {
 }  // namespace
 
 const std::vector<Polygon>& DrivingAreaBuilder::build(const AreaRequest& r) {
-  std::vector<AreaPiece> area = route_area(r.chain, r.route, r.vclass, r.lo, r.hi);
+  std::vector<AreaPiece> area = route_area(r.chain, r.route, r.vclass, r.lo, r.hi,
+                                           ego_lanes(r.sumo_lane, r.rear_axle, r.shape));
   std::set<std::string> opened;
   if (options_.allow_passing) {
     const auto blocks = blockers(r.chain, r.obstacles, r.s_rear, r.s_front, r.rear_axle.position());
@@ -50,10 +51,9 @@ void DrivingAreaBuilder::add_area_lane(std::vector<AreaPiece>& out,
   out.push_back({id, a, b, join_start && a <= 1e-9, join_end && b >= len - 1e-9});
 }
 
-std::vector<AreaPiece> DrivingAreaBuilder::route_area(const Chain& c,
-                                                      const std::vector<std::string>& route,
-                                                      const std::string& vclass, double lo,
-                                                      double hi) {
+std::vector<AreaPiece> DrivingAreaBuilder::route_area(
+    const Chain& c, const std::vector<std::string>& route, const std::string& vclass, double lo,
+    double hi, const std::unordered_set<std::string>& ego_lanes) {
   std::vector<AreaPiece> out;
   std::unordered_set<std::string> seen;
   const int n = static_cast<int>(c.pieces.size());
@@ -76,7 +76,7 @@ std::vector<AreaPiece> DrivingAreaBuilder::route_area(const Chain& c,
             onward.push_back(&link);
         }
       }
-      if (!last && onward.empty() && l != p.lane) continue;
+      if (!last && onward.empty() && l != p.lane && ego_lanes.count(l) == 0) continue;
       add_area_lane(out, seen, l, p.s0, lo, hi, k > 0, !onward.empty());
       for (const LinkInfo* link : onward) {
         double s = junction_s;
@@ -177,6 +177,31 @@ void DrivingAreaBuilder::add_passing(std::vector<AreaPiece>& area, const Chain& 
       if (e - a >= options_.min_area_piece_m) area.push_back({o, a, e, false, false});
     }
   }
+}
+
+std::unordered_set<std::string> DrivingAreaBuilder::ego_lanes(const std::string& sumo_lane,
+                                                              const Pose2& rear_axle,
+                                                              const geometry::VehicleShape& shape) {
+  std::unordered_set<std::string> out;
+  if (sumo_lane.empty()) return out;
+  out.insert(sumo_lane);
+  const LaneInfo& own = net_.lane_info(sumo_lane);
+  if (own.internal) return out;
+  const double radius =
+      std::hypot(shape.length_m / 6.0, 0.5 * shape.width_m) + options_.ego_lane_margin_m;
+  for (const std::string& l : net_.lanes(own.edge_id)) {
+    const Polyline& pl = net_.polyline(l);
+    const double reach = 0.5 * net_.lane_info(l).width_m + radius;
+    for (int k = 0; k <= 4; ++k) {
+      const double x = -shape.rear_overhang_m + shape.length_m * k / 4.0;
+      const auto proj = pl.project(geometry::to_world(rear_axle, Vec2(x, 0.0)));
+      if (std::abs(proj.d_m) < reach && proj.s_m >= 0.0 && proj.s_m <= pl.length()) {
+        out.insert(l);
+        break;
+      }
+    }
+  }
+  return out;
 }
 
 void DrivingAreaBuilder::keep_overlapped_passing(std::vector<AreaPiece>& area,

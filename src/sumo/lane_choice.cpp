@@ -4,17 +4,17 @@
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
-
-#include "swarmdrive/common/error.hpp"
+#include <stdexcept>
 
 namespace swarmdrive::sumo {
 namespace {
 
-void require_at_least(const char* key, double value, double min) {
-  if (std::isfinite(value) && value >= min) return;
+/// The first violated range check as "lane_choice.<field> = <value>: expected >= <min>".
+void require_at_least(std::string& error, const char* key, double value, double min) {
+  if (!error.empty() || (std::isfinite(value) && value >= min)) return;
   std::ostringstream os;
-  os << "lane_choice." << key << ": must be a number >= " << min << ", got " << value;
-  throw InputError(os.str());
+  os << "lane_choice." << key << " = " << value << ": expected >= " << min;
+  error = os.str();
 }
 
 /// What choose_lane needs to know about the edge, computed once per decision.
@@ -113,20 +113,22 @@ bool discretionary(LaneReason r) {
 
 }  // namespace
 
-void LaneChoiceOptions::validate() const {
-  require_at_least("change_min_m", change_min_m, 0.0);
-  require_at_least("change_time_s", change_time_s, 0.0);
-  require_at_least("lookahead_min_m", lookahead_min_m, 1e-3);
-  require_at_least("lookahead_time_s", lookahead_time_s, 0.0);
-  require_at_least("route_tolerance_m", route_tolerance_m, 0.0);
-  require_at_least("discretionary_margin", discretionary_margin, 1.0);
-  require_at_least("gap_min_m", gap_min_m, 0.0);
-  require_at_least("gap_time_s", gap_time_s, 0.0);
-  require_at_least("follower_headway_s", follower_headway_s, 0.0);
-  require_at_least("keep_right_free_s", keep_right_free_s, 0.0);
-  require_at_least("overtake_speed_gain_mps", overtake_speed_gain_mps, 0.0);
-  require_at_least("overtake_lookahead_s", overtake_lookahead_s, 0.0);
-  require_at_least("hold_s", hold_s, 0.0);
+std::string LaneChoiceOptions::validate() const {
+  std::string e;
+  require_at_least(e, "change_min_m", change_min_m, 0.0);
+  require_at_least(e, "change_time_s", change_time_s, 0.0);
+  require_at_least(e, "lookahead_min_m", lookahead_min_m, 1e-3);
+  require_at_least(e, "lookahead_time_s", lookahead_time_s, 0.0);
+  require_at_least(e, "route_tolerance_m", route_tolerance_m, 0.0);
+  require_at_least(e, "discretionary_margin", discretionary_margin, 1.0);
+  require_at_least(e, "gap_min_m", gap_min_m, 0.0);
+  require_at_least(e, "gap_time_s", gap_time_s, 0.0);
+  require_at_least(e, "follower_headway_s", follower_headway_s, 0.0);
+  require_at_least(e, "keep_right_free_s", keep_right_free_s, 0.0);
+  require_at_least(e, "overtake_speed_gain_mps", overtake_speed_gain_mps, 0.0);
+  require_at_least(e, "overtake_lookahead_s", overtake_lookahead_s, 0.0);
+  require_at_least(e, "hold_s", hold_s, 0.0);
+  return e;
 }
 
 const char* lane_reason_name(LaneReason reason) {
@@ -201,7 +203,8 @@ void fill_traffic(std::vector<LaneOption>& lanes, double ego_front_s_m, double e
 }
 
 LaneChooser::LaneChooser(const LaneChoiceOptions& options) : options_(options) {
-  options_.validate();
+  const std::string e = options_.validate();
+  if (!e.empty()) throw std::invalid_argument("sumo::LaneChoiceOptions: " + e);
 }
 
 LaneDecision LaneChooser::decide(const std::string& edge, const LaneChoiceInput& in,

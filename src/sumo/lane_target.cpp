@@ -2,15 +2,9 @@
 
 #include <algorithm>
 
+#include "swarmdrive/sumo/network_cache.hpp"
+
 namespace swarmdrive::sumo {
-namespace {
-
-bool allows(const LaneInfo& lane, const std::string& vclass) {
-  return lane.allowed.empty() ||
-         std::find(lane.allowed.begin(), lane.allowed.end(), vclass) != lane.allowed.end();
-}
-
-}  // namespace
 
 LaneTarget::Result LaneTarget::target(const Bridge& bridge, const VehicleInfo& ego,
                                       const std::string& vclass,

@@ -138,6 +138,15 @@ bool RouteTracker::accept_sumo_lane(const VehicleInfo& info) {
   return false;
 }
 
+LaneReason RouteTracker::choose_lane(const VehicleInfo& info,
+                                     const std::vector<VehicleInfo>& neighbours) {
+  if (info.lane_id.empty() || info.lane_id != lane_) return LaneReason::kStay;  // off the route
+  const LaneTarget::Result r =
+      lane_target_.target(net_.bridge(), info, vclass_, neighbours, options_.desired_speed_mps);
+  lane_ = r.lane;
+  return r.reason;
+}
+
 void RouteTracker::localise(const VehicleInfo& info, const Vec2& front) {
   if (ego_id_ != info.id || route_.empty()) {
     ego_id_ = info.id;

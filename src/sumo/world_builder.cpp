@@ -73,9 +73,9 @@ struct WorldBuilder::Impl {
   /// The vehicles around the ego and the static shapes, with predictions; `neighbour_speed`
   /// receives the vehicles' speeds by id.
   std::vector<world::Obstacle> obstacles(const EgoTrack& track, const std::string& sumo_lane,
+                                         const std::vector<VehicleInfo>& neighbours,
                                          std::unordered_map<std::string, double>& neighbour_speed) {
     std::vector<world::Obstacle> out;
-    const std::vector<VehicleInfo> neighbours = bridge.neighbours(track.id);
     const Vec2 rear = track.rear_axle.position();
     const EgoBody body{rear - track.shape.rear_overhang_m * track.rear_axle.heading(),
                        track.rear_axle.yaw_rad, track.shape.width_m};
@@ -149,19 +149,22 @@ struct WorldBuilder::Impl {
     const double front_len = track.shape.length_m - track.shape.rear_overhang_m;
     const Vec2 front = track.rear_axle.position() + front_len * track.rear_axle.heading();
     tracker.localise(info, front);
-    stats.ego_lane = tracker.lane();
 
     const auto t_obs = Clock::now();
     std::unordered_map<std::string, double> neighbour_speed;
-    snap.obstacles = obstacles(track, info.lane_id, neighbour_speed);
+    const std::vector<VehicleInfo> neighbours = bridge.neighbours(track.id);
+    snap.obstacles = obstacles(track, info.lane_id, neighbours, neighbour_speed);
     stats.obstacles_ms = ms_since(t_obs);
+    // The target lane among the lanes of the ego's edge (route, keep right, overtaking).
+    stats.lane_reason = lane_reason_name(tracker.choose_lane(info, neighbours));
+    stats.ego_lane = tracker.lane();
 
     const Placement p = place(track, front);
 
     const auto t_area = Clock::now();
     snap.area.rings = area.build(AreaRequest{p.chain, tracker.route(), tracker.vclass(),
                                              snap.obstacles, track.rear_axle, track.shape,
-                                             p.s_rear, p.s_front, p.q_lo, p.q_hi});
+                                             p.s_rear, p.s_front, p.q_lo, p.q_hi, info.lane_id});
     stats.passing = area.passing();
     stats.area_lanes = area.lanes();
     stats.area_cached = area.cached();

@@ -82,6 +82,11 @@ std::string WorldOptions::validate() const {
   c.non_negative("sees_ahead_m", sees_ahead_m);
   c.positive("foe_speed_max_mps", foe_speed_max_mps);
   c.fraction("comfort_decel_fraction", comfort_decel_fraction);
+  c.non_negative("ego_lane_margin_m", ego_lane_margin_m);
+  if (c.error().empty()) {
+    const std::string e = lane_choice.validate();
+    if (!e.empty()) return "world." + e;
+  }
   return c.error();
 }
 

@@ -6,10 +6,10 @@
 #include <cmath>
 #include <random>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
-#include "swarmdrive/common/error.hpp"
 #include "swarmdrive/sumo/lane_choice.hpp"
 
 namespace swarmdrive::sumo {
@@ -332,20 +332,17 @@ TEST(LaneChoice, FillTrafficFindsLeadersFollowersAndNeighboursAlongside) {
 
 TEST(LaneChoice, OptionsAreValidated) {
   LaneChoiceOptions o;
-  EXPECT_NO_THROW(o.validate());
+  EXPECT_EQ(o.validate(), "");
   o.change_time_s = -1.0;
-  try {
-    o.validate();
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), "lane_choice.change_time_s: must be a number >= 0, got -1");
-  }
+  EXPECT_EQ(o.validate(), "lane_choice.change_time_s = -1: expected >= 0");
+  o.gap_min_m = -2.0;  // the first offending field is named
+  EXPECT_EQ(o.validate(), "lane_choice.change_time_s = -1: expected >= 0");
   o = LaneChoiceOptions{};
   o.discretionary_margin = 0.5;
-  EXPECT_THROW(o.validate(), InputError);
+  EXPECT_EQ(o.validate(), "lane_choice.discretionary_margin = 0.5: expected >= 1");
   o = LaneChoiceOptions{};
   o.hold_s = std::nan("");
-  EXPECT_THROW(LaneChooser{o}, InputError);
+  EXPECT_THROW(LaneChooser{o}, std::invalid_argument);
 }
 
 }  // namespace

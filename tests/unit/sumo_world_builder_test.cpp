@@ -48,6 +48,14 @@ std::vector<Vec2> lane_points(Bridge& bridge, const std::string& lane_id, double
   return out;
 }
 
+/// World options whose target lane is the lane SUMO has the ego on (no keep right, the lane
+/// choice off): for the tests of that lane's area and reference line.
+const WorldOptions kOwnLane = [] {
+  WorldOptions o;
+  o.lane_choice.enabled = false;
+  return o;
+}();
+
 /// The point at arc length s_m (m) of a polyline.
 Vec2 point_on(const std::vector<Vec2>& line, double s_m) {
   return Polyline(line).point_at(s_m);
@@ -128,13 +136,35 @@ TEST(SumoWorldBuilder, FollowersArePredictedToStopBehindTheEgo) {
   EXPECT_FALSE(neighbour->reacts_to_ego);
 }
 
-TEST(SumoWorldBuilder, AreaHoldsTheRouteLanesAndNotTheOppositeLane) {
+TEST(SumoWorldBuilder, KeepsRightOnAFreeRoadWithTheEgosLaneInTheArea) {
+  // The ego stands in east_1 of the straight road, nothing else around: the lane choice keeps
+  // right (the reference lies on east_0), and the area holds the lane the ego is on.
   SumoRun run("straight_test", R"(
     <route id="r" edges="east"/>
     <vehicle id="ego" type="ego_type" route="r" depart="0" departLane="1" departPos="60"
              departSpeed="0"/>)");
   run.steps(2);
   WorldBuilder wb(run.bridge(), WorldOptions{});
+  const EgoTrack ego = track_of(run.bridge());
+  const world::Snapshot snap = wb.build(ego);
+  ASSERT_EQ(world::validate(snap), "");
+  EXPECT_EQ(wb.last_stats().ego_lane, "east_0");
+  EXPECT_EQ(wb.last_stats().lane_reason, "keep_right");
+  for (const Vec2& p : snap.area.reference.points) EXPECT_NEAR(p.y(), -5.25, 1e-9);
+  for (const std::string l : {"east_0", "east_1"}) {
+    for (const Vec2& p : lane_points(run.bridge(), l, 50.0, 100.0)) {
+      EXPECT_TRUE(inside(snap.area.rings, p)) << l << " " << p.transpose();
+    }
+  }
+}
+
+TEST(SumoWorldBuilder, AreaHoldsTheRouteLanesAndNotTheOppositeLane) {
+  SumoRun run("straight_test", R"(
+    <route id="r" edges="east"/>
+    <vehicle id="ego" type="ego_type" route="r" depart="0" departLane="1" departPos="60"
+             departSpeed="0"/>)");
+  run.steps(2);
+  WorldBuilder wb(run.bridge(), kOwnLane);
   const EgoTrack ego = track_of(run.bridge());
   const world::Snapshot snap = wb.build(ego);
   ASSERT_EQ(world::validate(snap), "");
@@ -381,7 +411,7 @@ TEST(SumoWorldBuilder, RedLightGivesTheStopLineAtTheLaneEnd) {
              departSpeed="0"/>)",
               {"--begin", "40"});
   run.steps(2);
-  WorldBuilder wb(run.bridge(), WorldOptions{});
+  WorldBuilder wb(run.bridge(), kOwnLane);
   const EgoTrack ego = track_of(run.bridge());
   const world::Snapshot snap = wb.build(ego);
   ASSERT_EQ(world::validate(snap), "");

@@ -46,6 +46,7 @@ struct AreaRequest {
   double s_front = 0.0;  ///< its front bumper on the chain (m)
   double lo = 0.0;       ///< the area's reach on the chain (m), quantised
   double hi = 0.0;
+  std::string sumo_lane;  ///< the lane SUMO has the ego on ("" off the network)
 };
 
 class DrivingAreaBuilder {
@@ -59,9 +60,16 @@ class DrivingAreaBuilder {
   int lanes() const { return static_cast<int>(key_.size()); }  ///< lane pieces in the area
   bool passing() const { return !passing_lanes_.empty(); }     ///< a passing lane is open
 
-  /// The route's lanes along the chain within chain arc lengths [lo, hi] (m).
+  /// The route's lanes along the chain within chain arc lengths [lo, hi] (m), and the lanes of
+  /// their edges in `ego_lanes` (where the ego is, though they may leave the route).
   std::vector<AreaPiece> route_area(const Chain& c, const std::vector<std::string>& route,
-                                    const std::string& vclass, double lo, double hi);
+                                    const std::string& vclass, double lo, double hi,
+                                    const std::unordered_set<std::string>& ego_lanes = {});
+  /// `sumo_lane` and every lane of its edge that the ego's 3-circle cover, widened by
+  /// ego_lane_margin_m, reaches into at one of five points of its axis: the lanes the ego is on
+  /// (the one it leaves and the one it enters while it changes lanes).
+  std::unordered_set<std::string> ego_lanes(const std::string& sumo_lane, const Pose2& rear_axle,
+                                            const geometry::VehicleShape& shape);
   /// The static obstacles that block the chain's lane near the ego.
   std::vector<Blocker> blockers(const Chain& c, const std::vector<world::Obstacle>& obstacles,
                                 double s_rear, double s_front, const Vec2& ego_pos);

@@ -58,9 +58,9 @@ struct LaneChoiceOptions {
   /// the route overrides it at once.
   double hold_s = 3.0;
 
-  /// Throws swarmdrive::InputError naming the first invalid field and its value
-  /// (e.g. "lane_choice.change_time_s: must be >= 0, got -1").
-  void validate() const;
+  /// "" if every field is in range, else the first offending field, its value and what is
+  /// expected (e.g. "lane_choice.change_time_s = -1: expected >= 0").
+  std::string validate() const;
 };
 
 constexpr double kNoVehicle = std::numeric_limits<double>::infinity();
@@ -127,6 +127,7 @@ void fill_traffic(std::vector<LaneOption>& lanes, double ego_front_s_m, double e
 /// overrides it); the memory is per edge (a new edge starts afresh).
 class LaneChooser {
  public:
+  /// Throws std::invalid_argument with validate()'s message unless `options` are valid.
   explicit LaneChooser(const LaneChoiceOptions& options = {});
 
   /// The decision for the ego on `edge` at simulation time `time_s`.

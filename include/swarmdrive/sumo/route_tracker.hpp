@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "swarmdrive/sumo/lane_target.hpp"
 #include "swarmdrive/sumo/network_cache.hpp"
 #include "swarmdrive/sumo/world_options.hpp"
 
@@ -33,13 +34,19 @@ struct Chain {
 
 class RouteTracker {
  public:
-  RouteTracker(NetworkCache& net, const WorldOptions& options) : net_(net), options_(options) {}
+  RouteTracker(NetworkCache& net, const WorldOptions& options)
+      : net_(net), options_(options), lane_target_(options.lane_choice) {}
 
   /// Takes (first call, or another ego) or updates the route from SUMO's view of the ego and
   /// finds the ego's target lane from SUMO's lane or, if that is off the route, by following the
   /// previous target lane along the route past `front` (the ego's front bumper). Throws
   /// swarmdrive::SimulationError if the ego has no route or is not near its route edge.
   void localise(const VehicleInfo& info, const Vec2& front);
+
+  /// After localise(): while SUMO has the ego on a lane of its route edge, the target lane becomes
+  /// the lane choice's pick among that edge's lanes (SUMO's best lanes, permissions, the
+  /// `neighbours` next to the ego; lane_target.hpp); returns why. Otherwise the target stays.
+  LaneReason choose_lane(const VehicleInfo& info, const std::vector<VehicleInfo>& neighbours);
 
   /// The chain from behind_need_m before the current lane's start to ahead_need_m past it (m),
   /// as far as the route and the links reach.
@@ -67,6 +74,7 @@ class RouteTracker {
   int edge_index_ = 0;
   std::string lane_;
   std::string vclass_ = "passenger";
+  LaneTarget lane_target_;  ///< the lane choice, with its memory (held choices)
 };
 
 }  // namespace swarmdrive::sumo

@@ -59,6 +59,8 @@ class WorldBuilder {
     int area_lanes = 0;         ///< lane pieces in the area
     bool passing = false;       ///< a passing lane was added
     std::string ego_lane;       ///< the ego's target lane
+    /// Why the lane choice picked it: "stay", "route", "keep_right", "overtake" (lane_choice.hpp).
+    std::string lane_reason = "stay";
   };
   const Stats& last_stats() const { return stats_; }
 

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "swarmdrive/sumo/lane_choice.hpp"
+
 namespace swarmdrive::sumo {
 
 struct WorldOptions {
@@ -81,6 +83,14 @@ struct WorldOptions {
   double foe_speed_max_mps = 20.0;  ///< foes are queried within stop_gap_s · this of a link (m/s)
   /// Lower speed limits ahead are anticipated at this fraction of the ego's max deceleration (-).
   double comfort_decel_fraction = 0.5;
+
+  // --- lane choice
+  /// The target lane among the lanes of the ego's edge: route-required lane changes from SUMO's
+  /// best lanes, keep right, overtaking (lane_choice.hpp); enabled = false keeps the ego's lane.
+  LaneChoiceOptions lane_choice;
+  /// The area holds every lane of the ego's edge that its 3-circle cover, widened by this,
+  /// reaches into (the lane it leaves while it changes lanes) (m).
+  double ego_lane_margin_m = 0.3;
 
   /// "" if every field is in range, else the first offending field, its value and what is
   /// expected (e.g. "world.area_quantum_m = 0: expected > 0").
