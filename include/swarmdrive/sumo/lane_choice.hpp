@@ -124,7 +124,8 @@ void fill_traffic(std::vector<LaneOption>& lanes, double ego_front_s_m, double e
                   const std::vector<LaneVehicle>& vehicles);
 
 /// choose_lane with memory: a keep-right or overtaking choice is held for hold_s (a route choice
-/// overrides it); the memory is per edge (a new edge starts afresh).
+/// overrides it), and no other such choice is made within hold_s of the last change of target.
+/// A new edge forgets the held lane (lane indices differ between edges), not the time.
 class LaneChooser {
  public:
   /// Throws std::invalid_argument with validate()'s message unless `options` are valid.
