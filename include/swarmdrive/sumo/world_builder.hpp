@@ -61,6 +61,8 @@ class WorldBuilder {
     double lead_in_m = 0.0;     ///< straight lead-in behind the route's start (WorldOptions)
     bool ego_patch = false;     ///< the ego's footprint was off the lanes: a box joined the area
     std::string ego_lane;       ///< the ego's target lane
+    /// Why the lane choice picked it: "stay", "route", "keep_right", "overtake" (lane_choice.hpp).
+    std::string lane_reason = "stay";
   };
   const Stats& last_stats() const { return stats_; }
 
