@@ -152,10 +152,11 @@ bool RouteTracker::accept_sumo_lane(const VehicleInfo& info) {
 }
 
 LaneReason RouteTracker::choose_lane(const VehicleInfo& info,
-                                     const std::vector<VehicleInfo>& neighbours) {
+                                     const std::vector<VehicleInfo>& neighbours,
+                                     double desired_speed_mps) {
   if (info.lane_id.empty() || info.lane_id != lane_) return LaneReason::kStay;  // off the route
   const LaneTarget::Result r =
-      lane_target_.target(net_.bridge(), info, vclass_, neighbours, options_.desired_speed_mps);
+      lane_target_.target(net_.bridge(), info, vclass_, neighbours, desired_speed_mps);
   lane_ = r.lane;
   return r.reason;
 }

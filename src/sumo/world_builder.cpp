@@ -158,7 +158,12 @@ struct WorldBuilder::Impl {
     snap.obstacles = obstacles(track, info.lane_id, neighbours, neighbour_speed);
     stats.obstacles_ms = ms_since(t_obs);
     // The target lane among the lanes of the ego's edge (route, keep right, overtaking).
-    stats.lane_reason = lane_reason_name(tracker.choose_lane(info, neighbours));
+    // Its desired speed is the one the driving mode gives on the ego's current lane.
+    const double lane_limit_mps =
+        info.lane_id.empty() ? 0.0 : bridge.lane(info.lane_id).max_speed_mps;
+    const double desired_mps =
+        desired_speed(options.desired_speed_mps, mode.speed_profile(), lane_limit_mps);
+    stats.lane_reason = lane_reason_name(tracker.choose_lane(info, neighbours, desired_mps));
     stats.ego_lane = tracker.lane();
 
     const Placement p = place(track, front);
