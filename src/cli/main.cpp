@@ -16,6 +16,7 @@
 
 #include "run_command.hpp"
 #include "swarmdrive/common/error.hpp"
+#include "swarmdrive/common/exit_code.hpp"
 #include "swarmdrive/planner/plan_json.hpp"
 #include "swarmdrive/planner/planner.hpp"
 #include "swarmdrive/sim/options_binding.hpp"
@@ -35,9 +36,9 @@ namespace {
 
 namespace po = boost::program_options;
 
-constexpr int kExitOk = 0;
-constexpr int kExitInput = 2;     ///< usage, options, config or snapshot file
-constexpr int kExitInternal = 3;  ///< internal error or simulation failure
+constexpr int kExitOk = to_int(ExitCode::kOk);
+constexpr int kExitInput = to_int(ExitCode::kInvalidInput);  ///< usage, options, config, snapshot
+constexpr int kExitInternal = to_int(ExitCode::kFailure);    ///< internal or simulation failure
 
 constexpr const char* kUsage =
     "usage: swarmdrive --help | --version\n"

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "swarmdrive/common/error.hpp"
+#include "swarmdrive/common/exit_code.hpp"
 #include "swarmdrive/sim/cosimulation.hpp"
 #include "swarmdrive/sim/options_binding.hpp"
 #include "swarmdrive/sim/scenario.hpp"
@@ -208,7 +209,7 @@ int run_scenario_command(const std::vector<std::string>& all_args) {
   po::notify(vm);
   if (help) {
     std::cout << "usage:\n" << run_usage() << '\n' << d;
-    return 0;
+    return to_int(ExitCode::kOk);
   }
   if (!ego.empty()) overrides.emplace_back("ego.id", ego);
   if (!duration.empty()) overrides.emplace_back("sim.duration", duration);
@@ -250,7 +251,7 @@ int run_scenario_command(const std::vector<std::string>& all_args) {
 
   const sim::Summary s = sim::run_cosimulation(scenario, run);
   std::vector<double> ms = s.plan_ms;
-  std::cout << scenario.name << " (driver " << s.driver << "): " << s.outcome
+  std::cout << scenario.name << " (driver " << s.driver << "): " << sim::outcome_name(s.outcome)
             << (s.goal_reached ? ", goal reached" : "");
   if (s.travel_time_s) std::cout << " in " << fixed(*s.travel_time_s, 2) << " s";
   std::cout << " after " << fixed(s.sim_time_s, 2) << " s; " << s.cycles << " cycles, mean speed "
@@ -264,15 +265,12 @@ int run_scenario_command(const std::vector<std::string>& all_args) {
   }
   std::cout << ", real-time factor " << fixed(s.wall_s > 0 ? s.sim_time_s / s.wall_s : 0.0, 1);
   for (const sim::SafetyEvent& e : s.events) {  // what the safety monitor found, one line each
-    std::cout << "\n  " << e.kind << (e.other_id.empty() ? "" : " with " + e.other_id) << " at "
+    std::cout << "\n  " << sim::outcome_name(e.kind) << (e.other_id.empty() ? "" : " with " + e.other_id) << " at "
               << fixed(e.time_s, 2) << "-" << fixed(e.end_time_s, 2) << " s, max overlap "
               << fixed(e.max_overlap_m2, 3) << " m²";
   }
   std::cout << '\n' << timing_line(s) << "\n  outputs: " << run.out_dir << '\n';
-  int code = sim::kExitSimulationFailure;
-  if (s.outcome == "completed") code = sim::kExitCompleted;
-  if (s.outcome == "collision" || s.outcome == "left_driving_area") code = sim::kExitViolation;
-  if (s.outcome == "interrupted") return 130;  // no plots after Ctrl-C
+  if (s.outcome == sim::Outcome::kInterrupted) return to_int(ExitCode::kInterrupted);  // no plots
   if (plots) {
     if (const std::string failed = make_plots(run.out_dir); !failed.empty()) {
       std::cerr << "swarmdrive: warning: --plots: " << failed << " (the run itself is unaffected)"
@@ -281,7 +279,7 @@ int run_scenario_command(const std::vector<std::string>& all_args) {
       std::cout << "  plots: " << (fs::path(run.out_dir) / "plots").string() << '\n';
     }
   }
-  return code;
+  return to_int(sim::exit_code(s.outcome));
 }
 
 }  // namespace swarmdrive::cli

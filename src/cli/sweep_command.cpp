@@ -21,6 +21,7 @@
 #include <thread>
 
 #include "swarmdrive/common/error.hpp"
+#include "swarmdrive/common/exit_code.hpp"
 #include "swarmdrive/sim/options_binding.hpp"
 #include "swarmdrive/sim/scenario.hpp"
 #include "swarmdrive/sweep/grid.hpp"
@@ -41,9 +42,9 @@ namespace po = boost::program_options;
 namespace fs = std::filesystem;
 
 constexpr int kStyle = po::command_line_style::unix_style ^ po::command_line_style::allow_guessing;
-constexpr int kExitOk = 0;
-constexpr int kExitJobsFailed = 3;
-constexpr int kExitInterrupted = 130;
+constexpr int kExitOk = to_int(ExitCode::kOk);
+constexpr int kExitJobsFailed = to_int(ExitCode::kFailure);  ///< a job did not run
+constexpr int kExitInterrupted = to_int(ExitCode::kInterrupted);
 /// Test hook (docs/sweeps.md): the program each job runs instead of this executable.
 constexpr const char* kChildEnv = "SWARMDRIVE_SWEEP_CHILD";
 

@@ -1,39 +1,29 @@
+// sim::CoSimulation: the run as named phases — start SUMO, wait for the ego, take it over, then
+// per cycle: snapshot → drive → step → observe → check → record → end?
 #include "swarmdrive/sim/cosimulation.hpp"
-
-#include <unistd.h>
 
 #include <algorithm>
 #include <array>
 #include <atomic>
 #include <charconv>
-#include <chrono>
 #include <cmath>
 #include <csignal>
-#include <cstdio>
-#include <exception>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <limits>
-#include <nlohmann/json.hpp>
+#include <memory>
 #include <optional>
-#include <regex>
-#include <sstream>
 
 #include "swarmdrive/common/error.hpp"
-#include "swarmdrive/geometry/footprint.hpp"
-#include "swarmdrive/planner/plan_json.hpp"
-#include "swarmdrive/planner/planner.hpp"
 #include "swarmdrive/sim/ego_motion.hpp"
-#include "swarmdrive/sim/ego_placement.hpp"
-#include "swarmdrive/sim/gui_overlay.hpp"
-#include "swarmdrive/sim/observed_motion.hpp"
+#include "swarmdrive/sim/input_checks.hpp"
 #include "swarmdrive/sim/off_network.hpp"
 #include "swarmdrive/sim/phase_timer.hpp"
+#include "swarmdrive/sim/run_folder.hpp"
 #include "swarmdrive/sim/safety_monitor.hpp"
+#include "swarmdrive/sim/startup_stderr.hpp"
 #include "swarmdrive/sumo/bridge.hpp"
 #include "swarmdrive/sumo/world_builder.hpp"
-#include "swarmdrive/world/snapshot_json.hpp"
 
 #ifndef SWARMDRIVE_VERSION
 #define SWARMDRIVE_VERSION "0.1.0"
@@ -43,7 +33,6 @@ namespace swarmdrive::sim {
 namespace {
 
 namespace fs = std::filesystem;
-using geometry::Pose2;
 
 std::atomic<int> g_signal{0};
 extern "C" void on_signal(int sig) {
@@ -78,196 +67,7 @@ std::string format_number(double v) {
   return {buf.data(), r.ptr};
 }
 
-std::string read_file_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
-
-bool is_gzip(const std::string& bytes) {
-  return bytes.size() >= 2 && static_cast<unsigned char>(bytes[0]) == 0x1f &&
-         static_cast<unsigned char>(bytes[1]) == 0x8b;
-}
-
-std::string strip_xml_comments(std::string xml) {
-  for (std::size_t open = xml.find("<!--"); open != std::string::npos; open = xml.find("<!--")) {
-    const std::size_t close = xml.find("-->", open + 4);
-    xml.erase(open, close == std::string::npos ? std::string::npos : close + 3 - open);
-  }
-  return xml;
-}
-
-/// SUMO loads any XML file as a network and ignores unknown elements (a routes file given as
-/// sim.net loads as an empty net, and SUMO then complains about the routes' edges): check the
-/// root element first, so the message names the net file.
-void check_net_file(const Scenario& scenario) {
-  if (!scenario.sumocfg.empty() || scenario.net.empty()) return;
-  std::ifstream in(scenario.net, std::ios::binary);
-  std::string head(64 * 1024, '\0');
-  in.read(head.data(), static_cast<std::streamsize>(head.size()));
-  head.resize(static_cast<std::size_t>(in.gcount()));
-  if (is_gzip(head)) return;  // SUMO reads .net.xml.gz: not checked here
-  head = strip_xml_comments(head);
-  std::smatch m;
-  static const std::regex root(R"(<([A-Za-z_][\w.:-]*))");
-  if (!std::regex_search(head, m, root)) {
-    throw InputError(scenario.file + ": sim.net: " + scenario.net +
-                     ": not a SUMO network (no XML root element)");
-  }
-  if (m[1].str() != "net") {
-    throw InputError(scenario.file + ": sim.net: " + scenario.net +
-                     ": not a SUMO network (root element <" + m[1].str() + ">, expected <net>)");
-  }
-}
-
-/// For a .ini scenario: the ego must be a <vehicle> or <trip> of the route files and depart
-/// before the end of the run (checked once SUMO accepted the files, so XML errors come first).
-void check_ego_in_routes(const Scenario& scenario) {
-  if (!scenario.sumocfg.empty()) return;
-  std::string files;
-  for (const std::string& r : scenario.routes) files += (files.empty() ? "" : ", ") + r;
-  for (const std::string& r : scenario.routes) {
-    const std::string raw = read_file_text(r);
-    if (is_gzip(raw)) return;  // a gzipped route file (SUMO reads them) is not scanned
-    const std::string xml = strip_xml_comments(raw);
-    static const std::regex element(R"(<(vehicle|trip)\b[^>]*>)");
-    for (auto it = std::sregex_iterator(xml.begin(), xml.end(), element);
-         it != std::sregex_iterator(); ++it) {
-      const std::string tag = it->str();
-      std::smatch m;
-      static const std::regex id_attr(R"re(\bid\s*=\s*"([^"]*)")re");
-      if (!std::regex_search(tag, m, id_attr) || m[1].str() != scenario.ego_id) continue;
-      static const std::regex depart_attr(R"re(\bdepart\s*=\s*"([^"]*)")re");
-      if (std::regex_search(tag, m, depart_attr)) {
-        const std::string text = m[1].str();
-        double depart = 0.0;
-        const auto res = std::from_chars(text.data(), text.data() + text.size(), depart);
-        if (res.ec == std::errc() && res.ptr == text.data() + text.size() &&
-            depart >= scenario.duration_s) {
-          throw InputError(scenario.file + ": ego.id '" + scenario.ego_id + "' departs at " + text +
-                           " s in " + r + ", not before the end of the run (sim.duration = " +
-                           format_number(scenario.duration_s) + " s)");
-        }
-      }
-      return;
-    }
-  }
-  throw InputError(scenario.file + ": ego.id '" + scenario.ego_id +
-                   "': no <vehicle> or <trip> with this id in the route files (" + files + ")");
-}
-
-/// SUMO's start-up error as one line: line breaks folded, the long command line dropped.
-std::string one_line(std::string what) {
-  if (const auto cmd = what.find("; command line: "); cmd != std::string::npos) what.erase(cmd);
-  std::string out;
-  bool space = false;
-  for (const char ch : what) {
-    if (ch == '\n' || ch == '\r' || ch == ' ' || ch == '\t') {
-      space = !out.empty();
-      continue;
-    }
-    if (space) out += ' ';
-    space = false;
-    out += ch;
-  }
-  return out;
-}
-
-/// Sends fd 2 to a temporary file while SUMO starts: a start that fails is reported in one
-/// line (the exception) and SUMO's own lines go to sumo.log; after a good start the captured
-/// text (warnings) is written to stderr as usual.
-class StartupStderr {
- public:
-  StartupStderr() {
-    std::fflush(stderr);
-    file_ = std::tmpfile();
-    if (file_ == nullptr) return;
-    saved_ = ::dup(2);
-    if (saved_ < 0 || ::dup2(::fileno(file_), 2) < 0) restore();
-  }
-  ~StartupStderr() { finish(""); }
-  StartupStderr(const StartupStderr&) = delete;
-  StartupStderr& operator=(const StartupStderr&) = delete;
-  /// Restores stderr and writes the captured text to `log` (appended) or, if empty, stderr.
-  void finish(const std::string& log) {
-    if (file_ == nullptr) return;
-    std::fflush(stderr);
-    std::string text;
-    std::rewind(file_);
-    std::array<char, 4096> buf{};
-    std::size_t n = 0;
-    while ((n = std::fread(buf.data(), 1, buf.size(), file_)) > 0) text.append(buf.data(), n);
-    restore();
-    if (text.empty()) return;
-    if (!log.empty()) {
-      std::ofstream(log, std::ios::app | std::ios::binary) << text;
-    } else {
-      std::fwrite(text.data(), 1, text.size(), stderr);
-      std::fflush(stderr);
-    }
-  }
-
- private:
-  void restore() {
-    if (saved_ >= 0) {
-      ::dup2(saved_, 2);
-      ::close(saved_);
-    }
-    saved_ = -1;
-    if (file_ != nullptr) std::fclose(file_);
-    file_ = nullptr;
-  }
-  std::FILE* file_ = nullptr;
-  int saved_ = -1;
-};
-
-/// Removes the outputs of a run that failed before its first cycle (bad input found by SUMO or
-/// the ego check), so the folder holds no header-only cycles.csv or empty SUMO outputs and a
-/// corrected re-run needs no --overwrite. sumo.log stays: it has SUMO's explanation. Declared
-/// before the Bridge, so it runs after SUMO closed its files.
-class StartupCleanup {
- public:
-  explicit StartupCleanup(std::string dir)
-      : dir_(std::move(dir)), exceptions_(std::uncaught_exceptions()) {}
-  ~StartupCleanup() {
-    if (!armed_ || std::uncaught_exceptions() <= exceptions_) return;
-    std::error_code ec;
-    for (const char* f :
-         {"cycles.csv", "collisions.xml", "tripinfo.xml", "fcd.xml", "summary.json.tmp"}) {
-      fs::remove(fs::path(dir_) / f, ec);
-    }
-  }
-  StartupCleanup(const StartupCleanup&) = delete;
-  StartupCleanup& operator=(const StartupCleanup&) = delete;
-  void disarm() { armed_ = false; }
-
- private:
-  std::string dir_;
-  int exceptions_;
-  bool armed_ = true;
-};
-
-void prepare_out_dir(const RunOptions& options) {
-  const fs::path dir(options.out_dir);
-  std::error_code ec;
-  if (fs::exists(dir / "summary.json", ec) || fs::exists(dir / "cycles.csv", ec)) {
-    if (!options.overwrite) {
-      throw InputError(options.out_dir + ": run folder exists (use --overwrite to replace it)");
-    }
-    for (const char* f :
-         {"summary.json", "cycles.csv", "tripinfo.xml", "collisions.xml", "sumo.log", "fcd.xml"}) {
-      fs::remove(dir / f, ec);
-    }
-    fs::remove_all(dir / "snapshots", ec);
-  }
-  fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir)) {
-    throw InputError(options.out_dir + ": cannot create the run folder (" + ec.message() + ")");
-  }
-}
-
-/// The ego's executed motion and the statistics of the summary.
+/// The ego's executed motion, for the statistics of the summary.
 struct Stats {
   double distance_m = 0.0;
   double max_abs_accel = 0.0;
@@ -275,24 +75,6 @@ struct Stats {
   int samples = 0;
   double driven_s = 0.0;
 };
-
-/// Writes <out>/snapshots/cycle_NNNNNN.json: the snapshot and the plan with both swarms, for
-/// replaying (`swarmdrive plan`) and the scene plots.
-void write_cycle_dump(const std::string& out_dir, int cycle, const world::Snapshot& snapshot,
-                      const planner::Plan& plan) {
-  const fs::path dir = fs::path(out_dir) / "snapshots";
-  fs::create_directories(dir);
-  char name[32];
-  std::snprintf(name, sizeof name, "cycle_%06d.json", cycle);
-  nlohmann::json j = {{"cycle", cycle},
-                      {"snapshot", world::to_json(snapshot)},
-                      {"plan", planner::plan_to_json(plan, true)}};
-  std::ofstream out(dir / name);
-  out << j.dump() << '\n';
-  if (!out) {
-    throw InputError((dir / name).string() + ": cannot write the cycle dump");
-  }
-}
 
 /// The ego's front bumper is on the goal edge and at least 20 m into it (or past its middle on
 /// a short edge).
@@ -305,300 +87,302 @@ bool goal_reached(const sumo::Bridge& bridge, const sumo::VehicleInfo& ego,
   return lane.edge_id == goal_edge && ego.lane_pos_m >= std::min(20.0, 0.5 * lane.length_m);
 }
 
-/// Who drives the ego in this run: swarmdrive's planner (the pose follows each plan and is handed
-/// to SUMO) or SUMO's own driver model (the baseline: the pose is read back from SUMO).
-class EgoDriver {
- public:
-  EgoDriver(Driver driver, const sumo::VehicleInfo& first, double dt_s, double step_s,
-            double time_s)
-      : driver_(driver),
-        planned_(first, dt_s, step_s, time_s),
-        observed_(first, dt_s, step_s, time_s) {}
-  bool planner_drives() const { return driver_ == Driver::kSwarmdrive; }
-  EgoMotion& planned() { return planned_; }
-  /// The ego's state for the world builder.
-  sumo::EgoTrack track() const { return planner_drives() ? planned_.track() : observed_.track(); }
-  const geometry::Pose2& pose() const {
-    return planner_drives() ? planned_.pose() : observed_.pose();
-  }
-  world::Polygon footprint() const {
-    return planner_drives() ? planned_.footprint() : observed_.footprint();
-  }
-  /// Baseline only: takes in SUMO's ego after a step.
-  ObservedMotion::Step observe(const sumo::VehicleInfo& ego, double time_s) {
-    return observed_.observe(ego, time_s);
-  }
-
- private:
-  Driver driver_;
-  EgoMotion planned_;        ///< used when the planner drives
-  ObservedMotion observed_;  ///< used when SUMO drives
+/// Why and how a run ends.
+struct RunEnd {
+  Outcome outcome = Outcome::kCompleted;
+  std::string message;
 };
 
-/// What the ego did in one step, whoever drove it.
-struct StepMotion {
-  double speed_mps = 0.0, accel_mps2 = 0.0, jerk_mps3 = 0.0, yaw_rate_radps = 0.0;
-  double distance_m = 0.0;
-};
-template <class S>
-StepMotion motion_of(const S& s) {
-  return {s.speed_mps, s.accel_mps2, s.jerk_mps3, s.yaw_rate_radps, s.distance_m};
-}
-
-}  // namespace
-
-const char* driver_name(Driver driver) {
-  return driver == Driver::kSumo ? "sumo" : "swarmdrive";
-}
-
-Summary run_cosimulation(const Scenario& scenario, const RunOptions& options) {
-  PhaseTimer timer(Phase::kStartup);
+/// The checks before SUMO starts; returns the run folder, prepared.
+const std::string& checked_out_dir(const Scenario& scenario, const RunOptions& options) {
   if (options.driver == Driver::kSumo && options.snapshot_every > 0) {
     throw InputError(
         "--snapshot-every: needs --driver swarmdrive (SUMO's driver makes no plan to dump)");
   }
   check_net_file(scenario);
-  prepare_out_dir(options);
-  Recorder recorder(options.out_dir);
-  StartupCleanup cleanup(options.out_dir);
-  Summary summary;
-  summary.scenario = scenario.name;
-  summary.seed = scenario.seed;
-  summary.driver = driver_name(options.driver);
-  summary.swarmdrive_version = SWARMDRIVE_VERSION;
-  summary.sumo_version = sumo::Bridge::sumo_version();
-  summary.outcome = "completed";
-  SignalGuard signals;
-  Stats stats;
-  SafetyMonitor monitor;
-  OffNetworkWatch off_network(std::cerr);
+  prepare_out_dir(options.out_dir, options.overwrite);
+  return options.out_dir;
+}
 
-  auto finish = [&](const std::string& outcome, const std::string& message) {
-    timer.enter(Phase::kRecord);
-    summary.outcome = outcome;
-    summary.message = message;
-    summary.collisions = monitor.collisions();
-    summary.min_clearance_m = monitor.min_clearance_m() >= kNoClearance_m
-                                  ? std::numeric_limits<double>::quiet_NaN()
-                                  : monitor.min_clearance_m();
-    summary.events = monitor.events();
-    summary.distance_m = stats.distance_m;
-    summary.mean_speed_mps = stats.driven_s > 0.0 ? stats.distance_m / stats.driven_s : 0.0;
-    summary.max_abs_accel_mps2 = stats.max_abs_accel;
-    summary.rms_jerk_mps3 = stats.samples > 0 ? std::sqrt(stats.sum_jerk2 / stats.samples) : 0.0;
-    summary.off_network_cycles = off_network.cycles();
-    summary.wall_s = timer.lap();
-    summary.timing_s = timer.seconds();
-    recorder.write_summary(summary);
-    return summary;
-  };
+class CoSimulation {
+ public:
+  CoSimulation(const Scenario& scenario, const RunOptions& options);
+  Summary run();
 
-  std::vector<std::string> args = scenario.sumo_args(options.out_dir);
-  if (options.fcd) {
-    args.insert(args.end(), {"--fcd-output", (fs::path(options.out_dir) / "fcd.xml").string()});
+ private:
+  void start_sumo();
+  void wait_for_departure();
+  void take_over_ego();
+  std::optional<RunEnd> run_cycle();
+  std::optional<StepMotion> step_and_observe(std::optional<sumo::VehicleInfo>& sumo_ego);
+  void count_plan(const planner::Plan* plan);
+  void account(const StepMotion& moved);
+  std::vector<SafetyEvent> check_safety(double now_s);
+  void record(double now_s, const StepMotion& moved, const planner::Plan* plan);
+  Outcome violation_or(Outcome otherwise) const;
+  Summary finish(const RunEnd& end);
+
+  const Scenario& scenario_;
+  const RunOptions& options_;
+  PhaseTimer timer_{Phase::kStartup};
+  Recorder recorder_;
+  StartupCleanup cleanup_;  ///< before the bridge: runs after SUMO closed its files
+  Summary summary_;
+  SignalGuard signals_;
+  Stats stats_;
+  SafetyMonitor monitor_;
+  OffNetworkWatch off_network_{std::cerr};
+  sumo::WorldOptions world_options_;
+  std::optional<sumo::Bridge> bridge_;
+  std::optional<sumo::WorldBuilder> world_;
+  std::unique_ptr<EgoDriver> driver_;  ///< after the bridge and world it refers to
+  double step_s_ = 0.0;
+  double depart_s_ = 0.0;
+  int cycle_ = 0;
+  world::Snapshot snapshot_;
+  /// Whether SUMO lists the ego: known after the departure wait, then read once after every step
+  /// (Vehicle::getIDList is the whole vehicle list: not twice per cycle).
+  bool ego_in_sim_ = true;
+};
+
+CoSimulation::CoSimulation(const Scenario& scenario, const RunOptions& options)
+    : scenario_(scenario),
+      options_(options),
+      recorder_(checked_out_dir(scenario, options)),
+      cleanup_(options.out_dir) {
+  summary_.scenario = scenario.name;
+  summary_.seed = scenario.seed;
+  summary_.driver = driver_name(options.driver);
+  summary_.swarmdrive_version = SWARMDRIVE_VERSION;
+  summary_.sumo_version = sumo::Bridge::sumo_version();
+  summary_.outcome = Outcome::kCompleted;
+  world_options_.prediction_steps = scenario.planner.controls();
+  world_options_.prediction_dt_s = scenario.planner.dt_s;
+  world_options_.desired_speed_mps = scenario.desired_speed_mps;
+}
+
+Summary CoSimulation::run() {
+  start_sumo();
+  check_ego_in_routes(scenario_);
+  world_.emplace(*bridge_, world_options_);
+  wait_for_departure();
+  take_over_ego();
+  // A SUMO failure mid-run ends the run with what has been recorded so far (exit code 3).
+  try {
+    while (bridge_->time_s() < scenario_.duration_s - 1e-9) {
+      if (const std::optional<RunEnd> end = run_cycle()) return finish(*end);
+    }
+  } catch (const SimulationError& e) {
+    return finish({Outcome::kSimulationError, e.what()});
   }
+  return finish({violation_or(Outcome::kCompleted),
+                 summary_.goal_reached ? "goal reached" : "duration reached"});
+}
+
+/// A start that fails is SUMO rejecting the scenario's files (malformed XML, unknown edges, ...):
+/// invalid input, named by SUMO's message ("In file ...") and the scenario.
+void CoSimulation::start_sumo() {
   sumo::Bridge::Options bridge_options;
-  bridge_options.args = args;
-  bridge_options.gui = options.gui;
-  if (options.gui) {  // a view big enough for the whole horizon (screenshots have this size)
+  bridge_options.args = scenario_.sumo_args(options_.out_dir);
+  if (options_.fcd) {
+    bridge_options.args.insert(bridge_options.args.end(),
+                               {"--fcd-output", (fs::path(options_.out_dir) / "fcd.xml").string()});
+  }
+  bridge_options.gui = options_.gui;
+  if (options_.gui) {  // a view big enough for the whole horizon (screenshots have this size)
     bridge_options.args.insert(bridge_options.args.end(), {"--window-size", "1280,800"});
   }
-  // A start that fails is SUMO rejecting the scenario's files (malformed XML, unknown edges,
-  // ...): invalid input, named by SUMO's message ("In file ...") and the scenario.
-  std::optional<sumo::Bridge> started;
-  {
-    StartupStderr startup_stderr;
-    try {
-      started.emplace(bridge_options);
-    } catch (const SimulationError& e) {
-      const std::string log = (fs::path(options.out_dir) / "sumo.log").string();
-      startup_stderr.finish(log);
-      const std::string prefix = "sumo: Simulation::start failed: ";
-      const std::string what = e.what();
-      if (what.rfind(prefix, 0) != 0) throw;
-      throw InputError(scenario.file +
-                       ": SUMO rejected the input files: " + one_line(what.substr(prefix.size())));
-    }
+  StartupStderr startup_stderr;
+  try {
+    bridge_.emplace(bridge_options);
+  } catch (const SimulationError& e) {
+    startup_stderr.finish((fs::path(options_.out_dir) / "sumo.log").string());
+    const std::string prefix = "sumo: Simulation::start failed: ";
+    const std::string what = e.what();
+    if (what.rfind(prefix, 0) != 0) throw;
+    throw InputError(scenario_.file +
+                     ": SUMO rejected the input files: " + one_line(what.substr(prefix.size())));
   }
-  sumo::Bridge& bridge = *started;
-  check_ego_in_routes(scenario);
+}
 
-  planner::Planner planner(scenario.planner);
-  const planner::Options& popt = planner.options();
-  sumo::WorldOptions world_options;
-  world_options.prediction_steps = popt.controls();
-  world_options.prediction_dt_s = popt.dt_s;
-  world_options.desired_speed_mps = scenario.desired_speed_mps;
-  sumo::WorldBuilder world(bridge, world_options);
-
-  // --- Wait for the ego to depart.
-  const std::string& ego_id = scenario.ego_id;
+void CoSimulation::wait_for_departure() {
+  const std::string& ego_id = scenario_.ego_id;
+  sumo::Bridge& bridge = *bridge_;
   while (!bridge.has_vehicle(ego_id)) {
-    if (bridge.time_s() >= scenario.duration_s) {
-      throw InputError(scenario.file + ": ego.id '" + ego_id + "' did not depart within the " +
-                       format_number(scenario.duration_s) + " s of the run");
+    if (bridge.time_s() >= scenario_.duration_s) {
+      throw InputError(scenario_.file + ": ego.id '" + ego_id + "' did not depart within the " +
+                       format_number(scenario_.duration_s) + " s of the run");
     }
     if (bridge.min_expected_vehicles() == 0 && bridge.time_s() > 0.0) {
-      throw InputError(scenario.file + ": ego.id '" + ego_id +
+      throw InputError(scenario_.file + ": ego.id '" + ego_id +
                        "' is not in the route files (no such vehicle will depart)");
     }
     bridge.step();
   }
-  const double step = bridge.step_length_s();
-  const double depart_s = bridge.time_s();
-  EgoDriver ego(options.driver, bridge.vehicle(ego_id), popt.dt_s, step, depart_s);
-  // The baseline leaves the ego to SUMO's car-following and lane-changing (its vType).
-  if (ego.planner_drives()) bridge.take_over(ego_id);
-  cleanup.disarm();
-  bridge.subscribe_neighbours(ego_id, world_options.neighbour_radius_m);
-  summary.goal_reached = false;
-  NeighbourLaneVisibility neighbour_lanes(scenario.lateral_resolution_m > 0.0);
-  // --gui: the swarms and the chosen trajectory drawn into sumo-gui (charged to the SUMO phase).
-  std::optional<GuiOverlay> overlay;
-  if (options.gui) {
-    GuiOverlayOptions gui_options;
-    gui_options.screenshot_dir = options.screenshots_dir;
-    gui_options.screenshot_every = options.screenshot_every;
-    overlay.emplace(bridge, ego_id, gui_options);
+}
+
+/// The baseline leaves the ego to SUMO's car-following and lane-changing (its vType); the
+/// planner's driver takes SUMO's control of it over.
+void CoSimulation::take_over_ego() {
+  step_s_ = bridge_->step_length_s();
+  depart_s_ = bridge_->time_s();
+  EgoDriverSetup setup;
+  setup.driver = options_.driver;
+  setup.ego_id = scenario_.ego_id;
+  setup.planner = scenario_.planner;
+  setup.step_s = step_s_;
+  setup.depart_s = depart_s_;
+  setup.sublanes = scenario_.lateral_resolution_m > 0.0;
+  setup.out_dir = options_.out_dir;
+  setup.snapshot_every = options_.snapshot_every;
+  setup.gui = options_.gui;
+  setup.screenshots_dir = options_.screenshots_dir;
+  setup.screenshot_every = options_.screenshot_every;
+  driver_ = make_ego_driver(setup, *bridge_, *world_, timer_);
+  cleanup_.disarm();
+  bridge_->subscribe_neighbours(scenario_.ego_id, world_options_.neighbour_radius_m);
+  summary_.goal_reached = false;
+}
+
+/// One cycle: snapshot → drive → step → observe → check → record; the run's end if it ends.
+std::optional<RunEnd> CoSimulation::run_cycle() {
+  timer_.enter(Phase::kSumo);
+  if (g_signal.load() != 0) {
+    return RunEnd{Outcome::kInterrupted, "signal " + std::to_string(g_signal.load())};
   }
-  OppositeLanePassing opposite_lane;
-
-  // --- The loop: snapshot → plan → move → step → check → record.
-  int cycle = 0;
-  world::Snapshot snapshot;
-  // Whether SUMO lists the ego: known after the departure wait, then read once after every step
-  // (Vehicle::getIDList is the whole vehicle list: not twice per cycle).
-  bool ego_in_sim = true;
-  // A SUMO failure mid-run ends the run with what has been recorded so far (exit code 3).
-  try {
-    while (bridge.time_s() < scenario.duration_s - 1e-9) {
-      timer.enter(Phase::kSumo);
-      if (g_signal.load() != 0) {
-        return finish("interrupted", "signal " + std::to_string(g_signal.load()));
-      }
-      if (!ego_in_sim) {
-        return finish("ego_lost", "the ego left the simulation at t = " +
-                                      std::to_string(bridge.time_s()) + " s");
-      }
-      timer.enter(Phase::kWorld);
-      snapshot = world.build(ego.track());
-
-      // The planner drives: plan, follow the plan to the next step and hand the pose to SUMO.
-      std::optional<planner::Plan> plan;
-      StepMotion moved;
-      if (ego.planner_drives()) {
-        timer.enter(Phase::kPlan);
-        const bool dump = options.snapshot_every > 0 && cycle % options.snapshot_every == 0;
-        plan = planner.plan(snapshot, dump || overlay.has_value());
-        if (dump) {
-          timer.enter(Phase::kRecord);
-          write_cycle_dump(options.out_dir, cycle, snapshot, *plan);
-          timer.enter(Phase::kPlan);
-        }
-        summary.plan_ms.push_back(plan->wall_ms);
-        summary.fallback_cycles += plan->status == planner::PlanStatus::kFallback ? 1 : 0;
-        summary.budget_exceeded_cycles += plan->budget_exceeded ? 1 : 0;
-        const EgoMotion::Step next = ego.planned().advance(*plan, bridge.time_s() + step);
-        moved = motion_of(next);
-        // keepRoute 3: the ego stays mapped onto its route's lanes, inside junctions too (2 would
-        // re-map it onto crossing lanes and rewrite its route, docs/sumo_bridge.md); 2 only while
-        // it passes in the opposite lane, so that oncoming traffic sees it there.
-        const EgoMotion& planned = ego.planned();
-        const geometry::Vec2 centre = geometry::to_world(
-            planned.pose(), geometry::Vec2(planned.shape().centre_offset_m(), 0.0));
-        timer.enter(Phase::kSumo);
-        const OppositeLanePassing::Placement placement =
-            opposite_lane.place(bridge, world, snapshot, centre, planned.shape().width_m);
-        bridge.move_ego(ego_id, next.front, next.speed_mps, placement.keep_route,
-                        placement.edge_hint, placement.lane_hint);
-        if (overlay) {
-          overlay->draw(snapshot, *plan, cycle);
-        }
-      }
-
-      timer.enter(Phase::kSumo);
-      bridge.step();
-      ++cycle;
-      const double now_s = bridge.time_s();
-      if (ego.planner_drives()) opposite_lane.after_step(bridge, world, ego_id);
-      // SUMO's view of the ego after the step ("" lane: off the network).
-      std::optional<sumo::VehicleInfo> sumo_ego;
-      ego_in_sim = bridge.has_vehicle(ego_id);
-      if (ego_in_sim) sumo_ego = bridge.vehicle(ego_id);
-      if (ego.planner_drives()) {
-        if (sumo_ego && neighbour_lanes.update(bridge, *sumo_ego, ego.planned().shape().width_m)) {
-          sumo_ego = bridge.vehicle(ego_id);  // re-inserted onto the neighbour lane
-        }
-      } else {
-        if (!sumo_ego) {  // SUMO's driver ended its trip (arrived) before the goal was seen
-          return finish("ego_lost",
-                        "the ego left the simulation at t = " + std::to_string(now_s) + " s");
-        }
-        moved = motion_of(ego.observe(*sumo_ego, now_s));
-      }
-      if (sumo_ego) off_network.update(ego_id, sumo_ego->lane_id, now_s);
-
-      timer.enter(Phase::kOther);
-      stats.distance_m += moved.distance_m;
-      stats.driven_s += step;
-      stats.max_abs_accel = std::max(stats.max_abs_accel, std::abs(moved.accel_mps2));
-      stats.sum_jerk2 += moved.jerk_mps3 * moved.jerk_mps3;
-      ++stats.samples;
-
-      // Independent safety check at the new time: exact footprints against every neighbour.
-      timer.enter(Phase::kSumo);
-      const std::vector<sumo::VehicleInfo> neighbours = bridge.neighbours(ego_id);
-      timer.enter(Phase::kSafety);
-      std::vector<std::pair<std::string, world::Polygon>> others;
-      others.reserve(neighbours.size());
-      for (const sumo::VehicleInfo& v : neighbours) others.emplace_back(v.id, footprint_of(v));
-      const auto events = monitor.check(now_s, ego.footprint(), others, snapshot.area.rings);
-      const double clearance = monitor.step_min_clearance_m();
-
-      timer.enter(Phase::kRecord);
-      CycleRecord row;
-      row.time_s = now_s;
-      row.x = ego.pose().x;
-      row.y = ego.pose().y;
-      row.yaw_rad = ego.pose().yaw_rad;
-      row.speed_mps = moved.speed_mps;
-      row.accel_mps2 = moved.accel_mps2;
-      row.jerk_mps3 = moved.jerk_mps3;
-      row.yaw_rate_radps = moved.yaw_rate_radps;
-      row.plan = plan ? &*plan : nullptr;
-      row.min_clearance_m = clearance >= kNoClearance_m ? -1.0 : clearance;
-      // Stop lines are the planner's maneuver layer: the baseline's column stays empty.
-      if (ego.planner_drives() && snapshot.mode.stop_line) {
-        row.stop_line = snapshot.mode.stop_line->reason;
-      }
-      row.obstacles = static_cast<int>(snapshot.obstacles.size());
-      recorder.record(row);
-      summary.cycles = cycle;
-      summary.sim_time_s = now_s;
-
-      timer.enter(Phase::kOther);
-      if (!events.empty() && options.stop_on_violation) {
-        return finish(events.front().kind, "stopped on violation at t = " +
-                                               std::to_string(events.front().time_s) + " s");
-      }
-      if (!scenario.goal_edge.empty() && sumo_ego &&
-          goal_reached(bridge, *sumo_ego, scenario.goal_edge)) {
-        summary.goal_reached = true;
-        summary.travel_time_s = now_s - depart_s;
-        break;
-      }
-    }
-  } catch (const SimulationError& e) {
-    return finish("simulation_error", e.what());
+  if (!ego_in_sim_) {
+    return RunEnd{Outcome::kEgoLost, "the ego left the simulation at t = " +
+                                         std::to_string(bridge_->time_s()) + " s"};
   }
-  std::string outcome = "completed";
-  for (const SafetyEvent& e : monitor.events()) {
-    outcome = e.kind;  // collision or left_driving_area
-    if (e.kind == "collision") {
-      break;
-    }
+  timer_.enter(Phase::kWorld);
+  snapshot_ = world_->build(driver_->track());
+  const planner::Plan* plan = driver_->drive(snapshot_, cycle_, bridge_->time_s() + step_s_);
+  count_plan(plan);
+  std::optional<sumo::VehicleInfo> sumo_ego;
+  const std::optional<StepMotion> moved = step_and_observe(sumo_ego);
+  const double now_s = bridge_->time_s();
+  if (!moved) {  // SUMO's driver ended its trip (arrived) before the goal was seen
+    return RunEnd{Outcome::kEgoLost,
+                  "the ego left the simulation at t = " + std::to_string(now_s) + " s"};
   }
-  return finish(outcome, summary.goal_reached ? "goal reached" : "duration reached");
+  if (sumo_ego) off_network_.update(scenario_.ego_id, sumo_ego->lane_id, now_s);
+  account(*moved);
+  const std::vector<SafetyEvent> events = check_safety(now_s);
+  record(now_s, *moved, plan);
+
+  timer_.enter(Phase::kOther);
+  if (!events.empty() && options_.stop_on_violation) {
+    return RunEnd{events.front().kind, "stopped on violation at t = " +
+                                           std::to_string(events.front().time_s) + " s"};
+  }
+  if (!scenario_.goal_edge.empty() && sumo_ego &&
+      goal_reached(*bridge_, *sumo_ego, scenario_.goal_edge)) {
+    summary_.goal_reached = true;
+    summary_.travel_time_s = now_s - depart_s_;
+    return RunEnd{violation_or(Outcome::kCompleted), "goal reached"};
+  }
+  return std::nullopt;
+}
+
+/// SUMO steps; then SUMO's view of the ego ("" lane: off the network; none: not listed) and
+/// what the ego did in the step.
+std::optional<StepMotion> CoSimulation::step_and_observe(
+    std::optional<sumo::VehicleInfo>& sumo_ego) {
+  timer_.enter(Phase::kSumo);
+  bridge_->step();
+  ++cycle_;
+  driver_->after_step();
+  ego_in_sim_ = bridge_->has_vehicle(scenario_.ego_id);
+  if (ego_in_sim_) sumo_ego = bridge_->vehicle(scenario_.ego_id);
+  return driver_->observe(sumo_ego, bridge_->time_s());
+}
+
+void CoSimulation::count_plan(const planner::Plan* plan) {
+  if (plan == nullptr) return;
+  summary_.plan_ms.push_back(plan->wall_ms);
+  summary_.fallback_cycles += plan->status == planner::PlanStatus::kFallback ? 1 : 0;
+  summary_.budget_exceeded_cycles += plan->budget_exceeded ? 1 : 0;
+}
+
+void CoSimulation::account(const StepMotion& moved) {
+  timer_.enter(Phase::kOther);
+  stats_.distance_m += moved.distance_m;
+  stats_.driven_s += step_s_;
+  stats_.max_abs_accel = std::max(stats_.max_abs_accel, std::abs(moved.accel_mps2));
+  stats_.sum_jerk2 += moved.jerk_mps3 * moved.jerk_mps3;
+  ++stats_.samples;
+}
+
+/// Independent safety check at the new time: exact footprints against every neighbour.
+std::vector<SafetyEvent> CoSimulation::check_safety(double now_s) {
+  timer_.enter(Phase::kSumo);
+  const std::vector<sumo::VehicleInfo> neighbours = bridge_->neighbours(scenario_.ego_id);
+  timer_.enter(Phase::kSafety);
+  std::vector<std::pair<std::string, world::Polygon>> others;
+  others.reserve(neighbours.size());
+  for (const sumo::VehicleInfo& v : neighbours) others.emplace_back(v.id, footprint_of(v));
+  return monitor_.check(now_s, driver_->footprint(), others, snapshot_.area.rings);
+}
+
+void CoSimulation::record(double now_s, const StepMotion& moved, const planner::Plan* plan) {
+  timer_.enter(Phase::kRecord);
+  const double clearance = monitor_.step_min_clearance_m();
+  CycleRecord row;
+  row.time_s = now_s;
+  row.x = driver_->pose().x;
+  row.y = driver_->pose().y;
+  row.yaw_rad = driver_->pose().yaw_rad;
+  row.speed_mps = moved.speed_mps;
+  row.accel_mps2 = moved.accel_mps2;
+  row.jerk_mps3 = moved.jerk_mps3;
+  row.yaw_rate_radps = moved.yaw_rate_radps;
+  row.plan = plan;
+  row.min_clearance_m = clearance >= kNoClearance_m ? -1.0 : clearance;
+  if (driver_->follows_stop_lines() && snapshot_.mode.stop_line) {
+    row.stop_line = snapshot_.mode.stop_line->reason;
+  }
+  row.obstacles = static_cast<int>(snapshot_.obstacles.size());
+  recorder_.record(row);
+  summary_.cycles = cycle_;
+  summary_.sim_time_s = now_s;
+}
+
+/// A collision if there was one, else an area exit if there was one, else `otherwise`.
+Outcome CoSimulation::violation_or(Outcome otherwise) const {
+  Outcome outcome = otherwise;
+  for (const SafetyEvent& e : monitor_.events()) {
+    outcome = e.kind;
+    if (e.kind == Outcome::kCollision) break;
+  }
+  return outcome;
+}
+
+Summary CoSimulation::finish(const RunEnd& end) {
+  timer_.enter(Phase::kRecord);
+  summary_.outcome = end.outcome;
+  summary_.message = end.message;
+  summary_.collisions = monitor_.collisions();
+  summary_.min_clearance_m = monitor_.min_clearance_m() >= kNoClearance_m
+                                 ? std::numeric_limits<double>::quiet_NaN()
+                                 : monitor_.min_clearance_m();
+  summary_.events = monitor_.events();
+  summary_.distance_m = stats_.distance_m;
+  summary_.mean_speed_mps = stats_.driven_s > 0.0 ? stats_.distance_m / stats_.driven_s : 0.0;
+  summary_.max_abs_accel_mps2 = stats_.max_abs_accel;
+  summary_.rms_jerk_mps3 =
+      stats_.samples > 0 ? std::sqrt(stats_.sum_jerk2 / stats_.samples) : 0.0;
+  summary_.off_network_cycles = off_network_.cycles();
+  summary_.wall_s = timer_.lap();
+  summary_.timing_s = timer_.seconds();
+  recorder_.write_summary(summary_);
+  return summary_;
+}
+
+}  // namespace
+
+Summary run_cosimulation(const Scenario& scenario, const RunOptions& options) {
+  CoSimulation simulation(scenario, options);
+  return simulation.run();
 }
 
 }  // namespace swarmdrive::sim

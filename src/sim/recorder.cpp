@@ -42,6 +42,11 @@ void append_text(std::string& out, const std::string& s) {
   out += '"';
 }
 
+template <class T>
+nlohmann::json or_null(const std::optional<T>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
 double mean(const std::vector<double>& v) {
   if (v.empty()) return 0.0;
   double sum = 0.0;
@@ -128,9 +133,9 @@ void Recorder::write_summary(const Summary& s) const {
   j["scenario"] = s.scenario;
   j["seed"] = s.seed;
   j["driver"] = s.driver;
-  j["outcome"] = s.outcome;
+  j["outcome"] = outcome_name(s.outcome);
   j["goal_reached"] = s.goal_reached;
-  j["travel_time_s"] = s.travel_time_s ? nlohmann::json(*s.travel_time_s) : nlohmann::json(nullptr);
+  j["travel_time_s"] = or_null(s.travel_time_s);
   j["sim_time_s"] = s.sim_time_s;
   j["distance_m"] = s.distance_m;
   j["mean_speed_mps"] = s.mean_speed_mps;
@@ -138,7 +143,7 @@ void Recorder::write_summary(const Summary& s) const {
   j["min_clearance_m"] = s.min_clearance_m;  // NaN: null
   nlohmann::json events = nlohmann::json::array();
   for (const SafetyEvent& e : s.events) {
-    events.push_back({{"kind", e.kind},
+    events.push_back({{"kind", outcome_name(e.kind)},
                       {"other", e.other_id},
                       {"start_s", e.time_s},
                       {"end_s", e.end_time_s},

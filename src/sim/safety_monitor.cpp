@@ -162,7 +162,7 @@ std::vector<SafetyEvent> SafetyMonitor::check(
     e.end_time_s = time_s;
     e.max_overlap_m2 = std::max(e.max_overlap_m2, overlap);
   };
-  const auto start = [&](const std::string& kind, const std::string& id, double overlap) {
+  const auto start = [&](Outcome kind, const std::string& id, double overlap) {
     events_.push_back({time_s, kind, id, overlap, time_s, overlap});
     started.push_back(events_.back());
     return events_.size() - 1;
@@ -181,7 +181,7 @@ std::vector<SafetyEvent> SafetyMonitor::check(
     if (const auto it = open_contacts_.find(id); it != open_contacts_.end()) {
       update(it->second, overlap);
     } else {
-      open_contacts_.emplace(id, start("collision", id, overlap));
+      open_contacts_.emplace(id, start(Outcome::kCollision, id, overlap));
     }
   }
   // Episodes end when the contact ends or the other is gone.
@@ -207,7 +207,7 @@ std::vector<SafetyEvent> SafetyMonitor::check(
       if (open_exit_) {
         update(*open_exit_, step_outside_m2_);
       } else {
-        open_exit_ = start("left_driving_area", "", step_outside_m2_);
+        open_exit_ = start(Outcome::kLeftDrivingArea, "", step_outside_m2_);
       }
     } else {
       open_exit_.reset();
@@ -220,7 +220,7 @@ std::vector<SafetyEvent> SafetyMonitor::check(
 
 int SafetyMonitor::collisions() const {
   return static_cast<int>(std::count_if(
-      events_.begin(), events_.end(), [](const SafetyEvent& e) { return e.kind == "collision"; }));
+      events_.begin(), events_.end(), [](const SafetyEvent& e) { return e.kind == Outcome::kCollision; }));
 }
 
 }  // namespace swarmdrive::sim

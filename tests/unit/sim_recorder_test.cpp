@@ -28,6 +28,7 @@ using swarmdrive::sim::CycleRecord;
 using swarmdrive::sim::percentile;
 using swarmdrive::sim::Recorder;
 using swarmdrive::sim::Summary;
+using swarmdrive::sim::Outcome;
 namespace fs = std::filesystem;
 namespace planner = swarmdrive::planner;
 
@@ -212,7 +213,7 @@ TEST(Recorder, Summary) {
   Summary s;
   s.scenario = "suburban_main";
   s.seed = 3;
-  s.outcome = "completed";
+  s.outcome = Outcome::kCompleted;
   s.goal_reached = true;
   s.sim_time_s = 42.5;
   s.distance_m = 580.25;
@@ -225,7 +226,7 @@ TEST(Recorder, Summary) {
   s.cycles = 850;
   s.fallback_cycles = 2;
   s.budget_exceeded_cycles = 5;
-  s.events.push_back({12.5, "collision", "car_7", 0.1, 13.0, 0.25});
+  s.events.push_back({12.5, Outcome::kCollision, "car_7", 0.1, 13.0, 0.25});
   s.wall_s = 17.0;
   s.swarmdrive_version = "0.1.0";
   s.sumo_version = "1.15.0";
@@ -269,7 +270,7 @@ TEST(Recorder, Summary) {
   // Rewriting replaces it; an unknown real-time factor is null.
   s.wall_s = 0.0;
   s.plan_ms.clear();
-  s.outcome = "collision";
+  s.outcome = Outcome::kCollision;
   rec.write_summary(s);
   std::ifstream again(dir.path("summary.json"));
   const nlohmann::json k = nlohmann::json::parse(again);

@@ -44,7 +44,7 @@ TEST(SafetyMonitor, SideOverlapIsACollision) {
   SafetyMonitor m;
   const auto events = m.check(1.0, car(0.0, 0.0), {{"car_1", car(1.0, 1.7)}}, {});
   ASSERT_EQ(events.size(), 1u);
-  EXPECT_EQ(events[0].kind, "collision");
+  EXPECT_EQ(events[0].kind, swarmdrive::sim::Outcome::kCollision);
   EXPECT_EQ(events[0].other_id, "car_1");
   EXPECT_EQ(events[0].time_s, 1.0);
   EXPECT_NEAR(events[0].overlap_m2, 3.5 * 0.1, 1e-12);  // 3.5 m long strip, 0.1 m wide
@@ -131,7 +131,7 @@ TEST(SafetyMonitor, LeavingTheDrivingArea) {
   // 0.5 m over the edge: 4.5 × 0.5 m² outside.
   const auto out = m.check(0.2, car(0.0, 1.6), {}, kRoad);
   ASSERT_EQ(out.size(), 1u);
-  EXPECT_EQ(out[0].kind, "left_driving_area");
+  EXPECT_EQ(out[0].kind, swarmdrive::sim::Outcome::kLeftDrivingArea);
   EXPECT_EQ(out[0].other_id, "");
   EXPECT_NEAR(out[0].overlap_m2, 4.5 * 0.5, 1e-12);
   EXPECT_TRUE(m.check(0.3, car(0.0, 1.9), {}, kRoad).empty());  // the same exit

@@ -1,21 +1,15 @@
 #pragma once
 /// sim::CoSimulation: owns the loop. SUMO steps in process; every step the ego's surroundings
-/// become a Snapshot, the planner plans, the ego is moved along the plan and the safety monitor
-/// and recorder take note.
+/// become a Snapshot, the ego's driver (the planner, or SUMO's own model) moves the ego, and the
+/// safety monitor and recorder take note. How the run ended is a sim::Outcome (outcome.hpp).
 #include <string>
 
+#include "swarmdrive/sim/ego_driver.hpp"
+#include "swarmdrive/sim/outcome.hpp"
 #include "swarmdrive/sim/recorder.hpp"
 #include "swarmdrive/sim/scenario.hpp"
 
 namespace swarmdrive::sim {
-
-/// Who drives the ego (`swarmdrive run --driver`).
-enum class Driver {
-  kSwarmdrive,  ///< the PSO planner: SUMO's control of the ego is taken over
-  kSumo,        ///< the baseline: SUMO's own car-following and lane changing (its vType)
-};
-/// "swarmdrive" or "sumo" (summary.json "driver").
-const char* driver_name(Driver driver);
 
 struct RunOptions {
   std::string out_dir;     ///< run folder (created)
@@ -29,17 +23,11 @@ struct RunOptions {
   Driver driver = Driver::kSwarmdrive;
 };
 
-/// Exit codes of `swarmdrive run` (docs/cli.md).
-enum ExitCode : int {
-  kExitCompleted = 0,
-  kExitViolation = 1,
-  kExitInvalidInput = 2,
-  kExitSimulationFailure = 3,
-};
-
-/// Runs the scenario to the end and returns the summary (also written to out_dir). With
+/// Runs the scenario to its end and returns the summary (also written to out_dir). With
 /// Driver::kSumo the ego is left to SUMO and observed: the same world builder (driving area),
-/// safety monitor, goal detection and recorder, no plan (snapshot_every must be 0).
+/// safety monitor, goal detection and recorder, no plan (snapshot_every must be 0). Bad input
+/// throws InputError (before any cycle: the run folder keeps no outputs but sumo.log); a SUMO
+/// failure during the run ends it with Outcome::kSimulationError.
 Summary run_cosimulation(const Scenario& scenario, const RunOptions& options);
 
 }  // namespace swarmdrive::sim

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "swarmdrive/planner/plan.hpp"
+#include "swarmdrive/sim/outcome.hpp"
 #include "swarmdrive/sim/phase_timer.hpp"
 #include "swarmdrive/sim/safety_monitor.hpp"
 
@@ -28,7 +29,7 @@ struct Summary {
   std::string scenario;
   long seed = 0;
   std::string driver = "swarmdrive";  ///< who drove the ego: "swarmdrive" or "sumo" (baseline)
-  std::string outcome;                ///< completed, collision, left_driving_area, ego_lost, ...
+  Outcome outcome = Outcome::kCompleted;  ///< how the run ended (summary.json "outcome")
   bool goal_reached = false;
   /// From the ego's departure (takeover) to reaching the goal (s); none if not reached.
   std::optional<double> travel_time_s;
@@ -44,9 +45,8 @@ struct Summary {
   std::vector<double> plan_ms;  ///< per cycle, for mean/p50/p95/p99/max
   int cycles = 0;
   int fallback_cycles = 0;
-  int budget_exceeded_cycles = 0;
-  std::vector<SafetyEvent> events;  ///< every collision / driving-area exit episode, in order  ///<
-                                    ///< plans cut short by planner.time_budget_ms (anytime result)
+  int budget_exceeded_cycles = 0;  ///< plans cut short by planner.time_budget_ms (anytime result)
+  std::vector<SafetyEvent> events;  ///< every collision / driving-area exit episode, in order
   int off_network_cycles = 0;       ///< cycles with the ego mapped onto no SUMO lane
   double wall_s = 0.0;              ///< for the real-time factor
   std::array<double, kNumPhases> timing_s{};  ///< wall time per Phase (s), sums to wall_s

@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "swarmdrive/sim/outcome.hpp"
 #include "swarmdrive/world/snapshot.hpp"
 
 namespace swarmdrive::sim {
@@ -19,7 +20,7 @@ inline constexpr double kNoClearance_m = 1e9;
 /// then kept up to date while it lasts (end_time_s, max_overlap_m2).
 struct SafetyEvent {
   double time_s = 0.0;
-  std::string kind;             ///< "collision" or "left_driving_area"
+  Outcome kind = Outcome::kCollision;  ///< kCollision or kLeftDrivingArea (the run's outcome)
   std::string other_id;         ///< the other road user ("" for the area)
   double overlap_m2 = 0.0;      ///< overlap area (collision) or area outside the driving area
   double end_time_s = 0.0;      ///< last step of the episode seen so far (s)

@@ -1,0 +1,24 @@
+#pragma once
+/// The exit codes of every swarmdrive command, defined once (docs/cli.md "Exit codes").
+/// `run` maps its sim::Outcome to one of them (sim::exit_code); `plan` and `sweep` use the
+/// general ones (0, 2, 3, 130).
+
+namespace swarmdrive {
+
+/// Process exit codes (the values are part of the command-line interface: never renumber).
+enum class ExitCode : int {
+  kOk = 0,               ///< plan: planned; run: goal reached without violation; sweep: all ran
+  kViolation = 1,        ///< run: collision or ego left the driving area
+  kInvalidInput = 2,     ///< usage, options, scenario/config/snapshot files, SUMO's inputs
+  kFailure = 3,          ///< internal or simulation failure; sweep: a job did not run
+  kStuck = 4,            ///< run: the ego made no progress for --stuck-after seconds
+  kGoalNotReached = 5,   ///< run: the run's end came before the ego reached its destination
+  kInterrupted = 130,    ///< SIGINT/SIGTERM (128 + SIGINT, as a shell reports it)
+};
+
+/// The integer the process returns.
+constexpr int to_int(ExitCode code) {
+  return static_cast<int>(code);
+}
+
+}  // namespace swarmdrive
