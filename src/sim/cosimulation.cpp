@@ -158,7 +158,7 @@ CoSimulation::CoSimulation(const Scenario& scenario, const RunOptions& options)
   summary_.outcome = Outcome::kCompleted;
   world_options_.prediction_steps = scenario.planner.controls();
   world_options_.prediction_dt_s = scenario.planner.dt_s;
-  world_options_.desired_speed_mps = scenario.desired_speed_mps;
+  if (scenario.desired_speed_mps) world_options_.desired_speed_mps = *scenario.desired_speed_mps;
 }
 
 Summary CoSimulation::run() {
@@ -169,7 +169,7 @@ Summary CoSimulation::run() {
   take_over_ego();
   // A SUMO failure mid-run ends the run with what has been recorded so far (exit code 3).
   try {
-    while (bridge_->time_s() < scenario_.duration_s - 1e-9) {
+    while (bridge_->time_s() < scenario_.end_s() - 1e-9) {
       if (const std::optional<RunEnd> end = run_cycle()) return finish(*end);
     }
   } catch (const SimulationError& e) {
@@ -209,7 +209,7 @@ void CoSimulation::wait_for_departure() {
   const std::string& ego_id = scenario_.ego_id;
   sumo::Bridge& bridge = *bridge_;
   while (!bridge.has_vehicle(ego_id)) {
-    if (bridge.time_s() >= scenario_.duration_s) {
+    if (bridge.time_s() >= scenario_.end_s()) {
       throw InputError(scenario_.file + ": ego.id '" + ego_id + "' did not depart within the " +
                        format_number(scenario_.duration_s) + " s of the run");
     }
