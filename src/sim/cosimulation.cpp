@@ -133,7 +133,7 @@ class CoSimulation {
   SafetyMonitor monitor_;
   OffNetworkWatch off_network_{std::cerr};
   sumo::WorldOptions world_options_;
-  std::optional<sumo::Bridge> bridge_;
+  std::unique_ptr<sumo::Bridge> bridge_;
   std::optional<sumo::WorldBuilder> world_;
   std::unique_ptr<EgoDriver> driver_;  ///< after the bridge and world it refers to
   double step_s_ = 0.0;
@@ -194,7 +194,7 @@ void CoSimulation::start_sumo() {
   }
   StartupStderr startup_stderr;
   try {
-    bridge_.emplace(bridge_options);
+    bridge_ = sumo::open_bridge(bridge_options);
   } catch (const SimulationError& e) {
     startup_stderr.finish((fs::path(options_.out_dir) / "sumo.log").string());
     const std::string prefix = "sumo: Simulation::start failed: ";
