@@ -147,111 +147,128 @@ const char* run_usage() {
   return "       swarmdrive run SCENARIO.ini|FILE.sumocfg [--out DIR] [--overwrite] [--ego ID]\n"
          "                      [--duration S] [--seed N] [--density VEH_H_LANE] [--fcd] [--gui]\n"
          "                      [--stop-on-violation] [--snapshot-every N]\n"
-         "                      [--driver swarmdrive|sumo] [--plots]\n"
+         "                      [--driver swarmdrive|sumo] [--plots] [--until-end]\n"
+         "                      [--stuck-after S] [--stuck-progress M] [--arrival-tolerance M]\n"
          "                      [--screenshots DIR] [--screenshot-every N]  (with --gui)\n"
          "                      [--sim.<key> V] [--ego.<key> V] [--traffic.<key> V] "
          "[--planner.<key> V]\n";
 }
 
-int run_scenario_command(const std::vector<std::string>& all_args) {
-  std::vector<std::string> args = all_args;
-  auto overrides = take_overrides(args);
+namespace {
+
+/// The text values of `run`'s own options (checked after the parse, with the scenario).
+struct RunArgs {
   std::vector<std::string> positional;
-  std::string sumocfg;
-  std::string out;
-  std::string ego;
-  std::string duration;
-  std::string seed;
-  std::string density;
+  std::string sumocfg, out, ego, duration, seed, density;
   std::string snapshot_every = "0";
   std::string screenshot_every = "20";
   std::string driver = "swarmdrive";
+  std::string stuck_after = "60";
+  std::string stuck_progress = "1";
+  std::string arrival_tolerance;
   bool plots = false;
-  sim::RunOptions run;
   bool help = false;
+};
+
+po::options_description run_description(RunArgs& a, sim::RunOptions& run) {
   po::options_description d("run options", 110, 60);
   auto add = d.add_options();
-  add("help,h", po::bool_switch(&help), "show this help");
-  add("sumocfg", po::value(&sumocfg)->value_name("FILE"), "run a plain SUMO configuration");
-  add("out", po::value(&out)->value_name("DIR"), "run folder (default runs/<scenario>)");
+  add("help,h", po::bool_switch(&a.help), "show this help");
+  add("sumocfg", po::value(&a.sumocfg)->value_name("FILE"), "run a plain SUMO configuration");
+  add("out", po::value(&a.out)->value_name("DIR"), "run folder (default runs/<scenario>)");
   add("overwrite", po::bool_switch(&run.overwrite), "replace an existing run folder");
-  add("ego", po::value(&ego)->value_name("ID"), "ego vehicle id (shorthand for --ego.id)");
-  add("duration", po::value(&duration)->value_name("S"), "shorthand for --sim.duration");
-  add("seed", po::value(&seed)->value_name("N"), "shorthand for --sim.seed (SUMO and planner)");
-  add("density", po::value(&density)->value_name("X"), "shorthand for --traffic.density");
+  add("ego", po::value(&a.ego)->value_name("ID"), "ego vehicle id (shorthand for --ego.id)");
+  add("duration", po::value(&a.duration)->value_name("S"), "shorthand for --sim.duration");
+  add("seed", po::value(&a.seed)->value_name("N"), "shorthand for --sim.seed (SUMO and planner)");
+  add("density", po::value(&a.density)->value_name("X"), "shorthand for --traffic.density");
   add("fcd", po::bool_switch(&run.fcd), "also write SUMO's fcd output (fcd.xml)");
   add("gui", po::bool_switch(&run.gui),
       "run sumo-gui instead of sumo (needs a display; headless: xvfb-run -a) and draw the "
       "swarms and the chosen trajectory into it");
   add("screenshots", po::value(&run.screenshots_dir)->value_name("DIR"),
       "with --gui: save the view as DIR/cycle_NNNNNN.png every --screenshot-every cycles");
-  add("screenshot-every", po::value(&screenshot_every)->value_name("N"),
+  add("screenshot-every", po::value(&a.screenshot_every)->value_name("N"),
       "cycles between screenshots (default 20 = 1 s at 50 ms)");
   add("stop-on-violation", po::bool_switch(&run.stop_on_violation),
       "end the run at the first collision or area exit");
-  add("snapshot-every", po::value(&snapshot_every)->value_name("N"),
+  add("snapshot-every", po::value(&a.snapshot_every)->value_name("N"),
       "dump snapshot + swarms every N cycles to DIR/snapshots (0: never)");
-  add("driver", po::value(&driver)->value_name("NAME"),
+  add("driver", po::value(&a.driver)->value_name("NAME"),
       "who drives the ego: swarmdrive (the planner, default) or sumo (SUMO's own driver model, "
       "the baseline)");
-  add("plots", po::bool_switch(&plots),
+  add("stuck-after", po::value(&a.stuck_after)->value_name("S"),
+      "end the run as stuck (exit 4) after S s of simulated time without progress (default 60; "
+      "0: never)");
+  add("stuck-progress", po::value(&a.stuck_progress)->value_name("M"),
+      "the distance the ego must drive to count as progress (default 1 m)");
+  add("until-end", po::bool_switch(&run.until_end),
+      "after the ego arrived, keep SUMO's traffic running to the run's end");
+  add("arrival-tolerance", po::value(&a.arrival_tolerance)->value_name("M"),
+      "the ego has arrived when its front bumper is within M m before its arrival position "
+      "(default 3)");
+  add("plots", po::bool_switch(&a.plots),
       "after the run: /usr/bin/python3 scripts/plot_run.py DIR (figures in DIR/plots)");
-  po::options_description hidden;
-  hidden.add_options()("scenario", po::value<std::vector<std::string>>(&positional));
-  po::options_description all;
-  all.add(d).add(hidden);
-  po::positional_options_description pos;
-  pos.add("scenario", -1);
-  const po::parsed_options parsed =
-      po::command_line_parser(args).options(all).positional(pos).style(kStyle).run();
-  po::variables_map vm;
-  po::store(parsed, vm);
-  po::notify(vm);
-  if (help) {
-    std::cout << "usage:\n" << run_usage() << '\n' << d;
-    return to_int(ExitCode::kOk);
+  return d;
+}
+
+/// The shorthand options as scenario-key overrides.
+void add_shorthands(const RunArgs& a, std::vector<std::pair<std::string, std::string>>& overrides) {
+  if (!a.ego.empty()) overrides.emplace_back("ego.id", a.ego);
+  if (!a.duration.empty()) overrides.emplace_back("sim.duration", a.duration);
+  if (!a.seed.empty()) {
+    overrides.emplace_back("sim.seed", a.seed);
+    overrides.emplace_back("planner.seed", a.seed);
   }
-  if (!ego.empty()) overrides.emplace_back("ego.id", ego);
-  if (!duration.empty()) overrides.emplace_back("sim.duration", duration);
-  if (!seed.empty()) {
-    overrides.emplace_back("sim.seed", seed);
-    overrides.emplace_back("planner.seed", seed);
-  }
-  if (!density.empty()) overrides.emplace_back("traffic.density", density);
-  std::string file = sumocfg;
-  if (!sumocfg.empty() && !positional.empty()) {
+  if (!a.density.empty()) overrides.emplace_back("traffic.density", a.density);
+}
+
+std::string scenario_file(const RunArgs& a) {
+  if (!a.sumocfg.empty() && !a.positional.empty()) {
     throw InputError("run: give either SCENARIO or --sumocfg, not both");
   }
-  if (file.empty()) {
-    if (positional.size() != 1) {
-      throw InputError("run: expected one SCENARIO file (.ini or .sumocfg)");
-    }
-    file = positional.front();
+  if (!a.sumocfg.empty()) return a.sumocfg;
+  if (a.positional.size() != 1) {
+    throw InputError("run: expected one SCENARIO file (.ini or .sumocfg)");
   }
-  if (driver == "swarmdrive") {
-    run.driver = sim::Driver::kSwarmdrive;
-  } else if (driver == "sumo") {
-    run.driver = sim::Driver::kSumo;
-  } else {
-    throw InputError("--driver: expected swarmdrive or sumo, got '" + driver + "'");
-  }
-  const sim::Scenario scenario = sim::load_scenario(file, overrides);
-  run.snapshot_every = sim::parse_option_value<int>("--snapshot-every", snapshot_every);
+  return a.positional.front();
+}
+
+sim::Driver driver_of(const std::string& name) {
+  if (name == "swarmdrive") return sim::Driver::kSwarmdrive;
+  if (name == "sumo") return sim::Driver::kSumo;
+  throw InputError("--driver: expected swarmdrive or sumo, got '" + name + "'");
+}
+
+/// A number option >= 0 (finite).
+double non_negative(const std::string& key, const std::string& text) {
+  const double v = sim::parse_option_value<double>(key, text);
+  if (!(v >= 0.0)) throw InputError(key + ": expected a number >= 0, got '" + text + "'");
+  return v;
+}
+
+/// The checks of the run options that need no scenario.
+void finish_run_options(const RunArgs& a, sim::RunOptions& run) {
+  run.snapshot_every = sim::parse_option_value<int>("--snapshot-every", a.snapshot_every);
   if (run.snapshot_every < 0) throw InputError("--snapshot-every: expected an integer >= 0");
   if (run.snapshot_every > 0 && run.driver == sim::Driver::kSumo) {
     throw InputError(
         "--snapshot-every: needs --driver swarmdrive (SUMO's driver makes no plan to dump)");
   }
-  run.screenshot_every = sim::parse_option_value<int>("--screenshot-every", screenshot_every);
+  run.screenshot_every = sim::parse_option_value<int>("--screenshot-every", a.screenshot_every);
   if (run.screenshot_every < 1) throw InputError("--screenshot-every: expected an integer >= 1");
   if (!run.screenshots_dir.empty() && !run.gui) {
     throw InputError("--screenshots: needs --gui (screenshots are taken by sumo-gui)");
   }
-  run.out_dir = out.empty() ? (fs::path("runs") / scenario.name).string() : out;
+  run.stuck_after_s = non_negative("--stuck-after", a.stuck_after);
+  run.stuck_progress_m = non_negative("--stuck-progress", a.stuck_progress);
+  if (!a.arrival_tolerance.empty()) {
+    run.arrival_tolerance_m = non_negative("--arrival-tolerance", a.arrival_tolerance);
+  }
+}
 
-  const sim::Summary s = sim::run_cosimulation(scenario, run);
-  std::vector<double> ms = s.plan_ms;
-  std::cout << scenario.name << " (driver " << s.driver << "): " << sim::outcome_name(s.outcome)
+/// The summary line(s) on stdout.
+void print_summary(const sim::Summary& s, const std::string& scenario, const sim::RunOptions& run) {
+  std::cout << scenario << " (driver " << s.driver << "): " << sim::outcome_name(s.outcome)
             << (s.goal_reached ? ", goal reached" : "");
   if (s.travel_time_s) std::cout << " in " << fixed(*s.travel_time_s, 2) << " s";
   std::cout << " after " << fixed(s.sim_time_s, 2) << " s; " << s.cycles << " cycles, mean speed "
@@ -260,18 +277,54 @@ int run_scenario_command(const std::vector<std::string>& all_args) {
                                               : fixed(s.min_clearance_m, 2) + " m")
             << ", collisions " << s.collisions;
   if (run.driver == sim::Driver::kSwarmdrive) {
-    std::cout << ", plan ms p50 " << fixed(sim::percentile(ms, 50.0), 2) << " p99 "
-              << fixed(sim::percentile(ms, 99.0), 2);
+    std::cout << ", plan ms p50 " << fixed(sim::percentile(s.plan_ms, 50.0), 2) << " p99 "
+              << fixed(sim::percentile(s.plan_ms, 99.0), 2);
   }
   std::cout << ", real-time factor " << fixed(s.wall_s > 0 ? s.sim_time_s / s.wall_s : 0.0, 1);
+  if (s.outcome != sim::Outcome::kCompleted && !s.message.empty()) {
+    std::cout << "\n  " << s.message;  // why it did not complete
+  }
   for (const sim::SafetyEvent& e : s.events) {  // what the safety monitor found, one line each
-    std::cout << "\n  " << sim::outcome_name(e.kind) << (e.other_id.empty() ? "" : " with " + e.other_id) << " at "
-              << fixed(e.time_s, 2) << "-" << fixed(e.end_time_s, 2) << " s, max overlap "
-              << fixed(e.max_overlap_m2, 3) << " m²";
+    std::cout << "\n  " << sim::outcome_name(e.kind)
+              << (e.other_id.empty() ? "" : " with " + e.other_id) << " at " << fixed(e.time_s, 2)
+              << "-" << fixed(e.end_time_s, 2) << " s, max overlap " << fixed(e.max_overlap_m2, 3)
+              << " m²";
   }
   std::cout << '\n' << timing_line(s) << "\n  outputs: " << run.out_dir << '\n';
+}
+
+}  // namespace
+
+int run_scenario_command(const std::vector<std::string>& all_args) {
+  std::vector<std::string> args = all_args;
+  auto overrides = take_overrides(args);
+  RunArgs a;
+  sim::RunOptions run;
+  const po::options_description d = run_description(a, run);
+  po::options_description hidden;
+  hidden.add_options()("scenario", po::value<std::vector<std::string>>(&a.positional));
+  po::options_description all;
+  all.add(d).add(hidden);
+  po::positional_options_description pos;
+  pos.add("scenario", -1);
+  po::variables_map vm;
+  po::store(po::command_line_parser(args).options(all).positional(pos).style(kStyle).run(), vm);
+  po::notify(vm);
+  if (a.help) {
+    std::cout << "usage:\n" << run_usage() << '\n' << d;
+    return to_int(ExitCode::kOk);
+  }
+  add_shorthands(a, overrides);
+  const std::string file = scenario_file(a);
+  run.driver = driver_of(a.driver);
+  const sim::Scenario scenario = sim::load_scenario(file, overrides);
+  finish_run_options(a, run);
+  run.out_dir = a.out.empty() ? (fs::path("runs") / scenario.name).string() : a.out;
+
+  const sim::Summary s = sim::run_cosimulation(scenario, run);
+  print_summary(s, scenario.name, run);
   if (s.outcome == sim::Outcome::kInterrupted) return to_int(ExitCode::kInterrupted);  // no plots
-  if (plots) {
+  if (a.plots) {
     if (const std::string failed = make_plots(run.out_dir); !failed.empty()) {
       std::cerr << "swarmdrive: warning: --plots: " << failed << " (the run itself is unaffected)"
                 << std::endl;

@@ -1,5 +1,5 @@
 // sim::CoSimulation: the run as named phases — start SUMO, wait for the ego, take it over, then
-// per cycle: snapshot → drive → step → observe → check → record → end?
+// per cycle: snapshot → drive → step → observe → check → record → arrived? stuck?
 #include "swarmdrive/sim/cosimulation.hpp"
 
 #include <algorithm>
@@ -16,9 +16,11 @@
 
 #include "swarmdrive/common/error.hpp"
 #include "swarmdrive/sim/ego_motion.hpp"
+#include "swarmdrive/sim/ego_trip.hpp"
 #include "swarmdrive/sim/input_checks.hpp"
 #include "swarmdrive/sim/off_network.hpp"
 #include "swarmdrive/sim/phase_timer.hpp"
+#include "swarmdrive/sim/progress_watch.hpp"
 #include "swarmdrive/sim/run_folder.hpp"
 #include "swarmdrive/sim/safety_monitor.hpp"
 #include "swarmdrive/sim/startup_stderr.hpp"
@@ -76,16 +78,21 @@ struct Stats {
   double driven_s = 0.0;
 };
 
-/// The ego's front bumper is on the goal edge and at least 20 m into it (or past its middle on
-/// a short edge).
-bool goal_reached(const sumo::Bridge& bridge, const sumo::VehicleInfo& ego,
-                  const std::string& goal_edge) {
-  if (ego.lane_id.empty()) {
-    return false;
-  }
-  const sumo::LaneInfo& lane = bridge.lane(ego.lane_id);
-  return lane.edge_id == goal_edge && ego.lane_pos_m >= std::min(20.0, 0.5 * lane.length_m);
+/// The destination of the scenario's ego: ego.goal_edge, else the end of its route with the
+/// arrival attributes of its trip (read_ego_trip).
+Destination destination_of(const Scenario& scenario, const EgoTrip& trip,
+                           const RunOptions& options) {
+  Destination d;
+  d.goal_edge = scenario.goal_edge;
+  d.arrival_pos_m = trip.arrival_pos_m;
+  d.arrival_lane = trip.arrival_lane;
+  d.arrival_speed_mps = trip.arrival_speed_mps;
+  d.tolerance_m = options.arrival_tolerance_m;
+  return d;
 }
+
+/// Road users within this gap (m) ahead of a stuck ego block it (StuckCause::kBlockedByVehicle).
+constexpr double kBlockingGap_m = 5.0;
 
 /// Why and how a run ends.
 struct RunEnd {
@@ -114,12 +121,22 @@ class CoSimulation {
   void wait_for_departure();
   void take_over_ego();
   std::optional<RunEnd> run_cycle();
+  EgoOnRoad on_road(const sumo::VehicleInfo& ego) const;
+  std::optional<RunEnd> check_trip(const std::optional<sumo::VehicleInfo>& sumo_ego,
+                                   const StepMotion& moved, const planner::Plan* plan);
+  RunEnd arrive(double now_s, double speed_mps);
+  RunEnd ego_gone(double now_s);
+  RunEnd stuck(const std::optional<sumo::VehicleInfo>& sumo_ego, const planner::Plan* plan);
+  std::optional<RunEnd> run_traffic_to_end();
+  RunEnd end_of_run() const;
+  std::optional<double> metres_to_go() const;
   std::optional<StepMotion> step_and_observe(std::optional<sumo::VehicleInfo>& sumo_ego);
   void count_plan(const planner::Plan* plan);
   void account(const StepMotion& moved);
   std::vector<SafetyEvent> check_safety(double now_s);
   void record(double now_s, const StepMotion& moved, const planner::Plan* plan);
   Outcome violation_or(Outcome otherwise) const;
+  bool ego_listed_as_arrived() const;
   Summary finish(const RunEnd& end);
 
   const Scenario& scenario_;
@@ -136,6 +153,10 @@ class CoSimulation {
   std::unique_ptr<sumo::Bridge> bridge_;
   std::optional<sumo::WorldBuilder> world_;
   std::unique_ptr<EgoDriver> driver_;  ///< after the bridge and world it refers to
+  Destination destination_;
+  std::optional<ProgressWatch> progress_;
+  std::vector<std::pair<std::string, world::Polygon>> others_;  ///< footprints of the step
+  std::optional<EgoOnRoad> last_on_road_;  ///< SUMO's view of the ego at the last step
   double step_s_ = 0.0;
   double depart_s_ = 0.0;
   int cycle_ = 0;
@@ -156,6 +177,10 @@ CoSimulation::CoSimulation(const Scenario& scenario, const RunOptions& options)
   summary_.swarmdrive_version = SWARMDRIVE_VERSION;
   summary_.sumo_version = sumo::Bridge::sumo_version();
   summary_.outcome = Outcome::kCompleted;
+  summary_.notices = scenario.notices;
+  for (const std::string& notice : scenario.notices) {
+    std::cerr << "swarmdrive: notice: " << notice << '\n';
+  }
   world_options_.prediction_steps = scenario.planner.controls();
   world_options_.prediction_dt_s = scenario.planner.dt_s;
   if (scenario.desired_speed_mps) world_options_.desired_speed_mps = *scenario.desired_speed_mps;
@@ -163,7 +188,8 @@ CoSimulation::CoSimulation(const Scenario& scenario, const RunOptions& options)
 
 Summary CoSimulation::run() {
   start_sumo();
-  check_ego_in_routes(scenario_);
+  // The ego's trip (checked once SUMO accepted the files, so XML errors come first).
+  destination_ = destination_of(scenario_, read_ego_trip(scenario_), options_);
   world_.emplace(*bridge_, world_options_);
   wait_for_departure();
   take_over_ego();
@@ -172,11 +198,10 @@ Summary CoSimulation::run() {
     while (bridge_->time_s() < scenario_.end_s() - 1e-9) {
       if (const std::optional<RunEnd> end = run_cycle()) return finish(*end);
     }
+    return finish(end_of_run());
   } catch (const SimulationError& e) {
     return finish({Outcome::kSimulationError, e.what()});
   }
-  return finish({violation_or(Outcome::kCompleted),
-                 summary_.goal_reached ? "goal reached" : "duration reached"});
 }
 
 /// A start that fails is SUMO rejecting the scenario's files (malformed XML, unknown edges, ...):
@@ -238,10 +263,19 @@ void CoSimulation::take_over_ego() {
   setup.gui = options_.gui;
   setup.screenshots_dir = options_.screenshots_dir;
   setup.screenshot_every = options_.screenshot_every;
+  const sumo::VehicleInfo first = bridge_->vehicle(scenario_.ego_id);
   driver_ = make_ego_driver(setup, *bridge_, *world_, timer_);
   cleanup_.disarm();
   bridge_->subscribe_neighbours(scenario_.ego_id, world_options_.neighbour_radius_m);
   summary_.goal_reached = false;
+  progress_.emplace(options_.stuck_after_s, options_.stuck_progress_m, depart_s_);
+  DestinationReport& report = summary_.destination;
+  report.rule = destination_.goal_edge.empty() ? "route_end" : "goal_edge";
+  report.edge = destination_.goal_edge.empty() && !first.route.empty() ? first.route.back()
+                                                                        : destination_.goal_edge;
+  report.arrival_lane = destination_.arrival_lane;
+  report.arrival_speed_mps = destination_.arrival_speed_mps;
+  report.tolerance_m = destination_.tolerance_m;
 }
 
 /// One cycle: snapshot → drive → step → observe → check → record; the run's end if it ends.
@@ -250,10 +284,7 @@ std::optional<RunEnd> CoSimulation::run_cycle() {
   if (g_signal.load() != 0) {
     return RunEnd{Outcome::kInterrupted, "signal " + std::to_string(g_signal.load())};
   }
-  if (!ego_in_sim_) {
-    return RunEnd{Outcome::kEgoLost, "the ego left the simulation at t = " +
-                                         std::to_string(bridge_->time_s()) + " s"};
-  }
+  if (!ego_in_sim_) return ego_gone(bridge_->time_s());
   timer_.enter(Phase::kWorld);
   snapshot_ = world_->build(driver_->track());
   const planner::Plan* plan = driver_->drive(snapshot_, cycle_, bridge_->time_s() + step_s_);
@@ -261,10 +292,7 @@ std::optional<RunEnd> CoSimulation::run_cycle() {
   std::optional<sumo::VehicleInfo> sumo_ego;
   const std::optional<StepMotion> moved = step_and_observe(sumo_ego);
   const double now_s = bridge_->time_s();
-  if (!moved) {  // SUMO's driver ended its trip (arrived) before the goal was seen
-    return RunEnd{Outcome::kEgoLost,
-                  "the ego left the simulation at t = " + std::to_string(now_s) + " s"};
-  }
+  if (!moved) return ego_gone(now_s);  // SUMO's driver ended its trip
   if (sumo_ego) off_network_.update(scenario_.ego_id, sumo_ego->lane_id, now_s);
   account(*moved);
   const std::vector<SafetyEvent> events = check_safety(now_s);
@@ -275,13 +303,125 @@ std::optional<RunEnd> CoSimulation::run_cycle() {
     return RunEnd{events.front().kind, "stopped on violation at t = " +
                                            std::to_string(events.front().time_s) + " s"};
   }
-  if (!scenario_.goal_edge.empty() && sumo_ego &&
-      goal_reached(*bridge_, *sumo_ego, scenario_.goal_edge)) {
-    summary_.goal_reached = true;
-    summary_.travel_time_s = now_s - depart_s_;
-    return RunEnd{violation_or(Outcome::kCompleted), "goal reached"};
+  return check_trip(sumo_ego, *moved, plan);
+}
+
+EgoOnRoad CoSimulation::on_road(const sumo::VehicleInfo& ego) const {
+  EgoOnRoad road;
+  if (ego.lane_id.empty()) return road;
+  const sumo::LaneInfo& lane = bridge_->lane(ego.lane_id);
+  road.edge_id = lane.edge_id;
+  road.lane_index = lane.index;
+  road.lane_pos_m = ego.lane_pos_m;
+  road.lane_length_m = lane.length_m;
+  const auto last = static_cast<int>(ego.route.size()) - 1;
+  road.on_last_route_edge = !ego.route.empty() && lane.edge_id == ego.route.back() &&
+                            (ego.route_index < 0 || ego.route_index == last);
+  return road;
+}
+
+/// After the cycle's record: has the ego arrived, or is it stuck?
+std::optional<RunEnd> CoSimulation::check_trip(const std::optional<sumo::VehicleInfo>& sumo_ego,
+                                               const StepMotion& moved,
+                                               const planner::Plan* plan) {
+  if (sumo_ego) {
+    last_on_road_ = on_road(*sumo_ego);
+    if (destination_.goal_edge.empty() && !sumo_ego->route.empty()) {
+      summary_.destination.edge = sumo_ego->route.back();  // re-routing moves the destination
+    }
+    if (const auto at = arrival_position_on(destination_, *last_on_road_)) {
+      summary_.destination.arrival_pos_m = *at;
+    }
+    if (has_arrived(destination_, *last_on_road_)) return arrive(bridge_->time_s(), moved.speed_mps);
   }
+  if (progress_->update(bridge_->time_s(), stats_.distance_m)) return stuck(sumo_ego, plan);
   return std::nullopt;
+}
+
+/// The ego reached its destination: it leaves the simulation as SUMO's vehicles do (tripinfo).
+RunEnd CoSimulation::arrive(double now_s, double speed_mps) {
+  summary_.goal_reached = true;
+  summary_.travel_time_s = now_s - depart_s_;
+  summary_.arrival_speed_mps = speed_mps;
+  if (ego_in_sim_) bridge_->arrive(scenario_.ego_id);
+  ego_in_sim_ = false;
+  if (options_.until_end) {
+    if (std::optional<RunEnd> interrupted = run_traffic_to_end()) return *interrupted;
+  }
+  return RunEnd{violation_or(Outcome::kCompleted), "goal reached"};
+}
+
+/// SUMO no longer lists the ego: arrived if SUMO says so (its own driver at the route's end),
+/// else lost.
+RunEnd CoSimulation::ego_gone(double now_s) {
+  if (ego_listed_as_arrived()) return arrive(now_s, driver_->track().speed_mps);
+  return RunEnd{Outcome::kEgoLost,
+                "the ego left the simulation at t = " + std::to_string(now_s) + " s"};
+}
+
+bool CoSimulation::ego_listed_as_arrived() const {
+  const std::vector<std::string> arrived = bridge_->arrived_ids();
+  return std::find(arrived.begin(), arrived.end(), scenario_.ego_id) != arrived.end();
+}
+
+/// No progress for stuck_after_s: where, since when and why (from the last cycle).
+RunEnd CoSimulation::stuck(const std::optional<sumo::VehicleInfo>& sumo_ego,
+                           const planner::Plan* plan) {
+  StuckReport r;
+  r.since_s = progress_->since_s();
+  r.time_s = bridge_->time_s();
+  r.x_m = driver_->pose().x;
+  r.y_m = driver_->pose().y;
+  if (sumo_ego) {
+    r.lane = sumo_ego->lane_id;
+    if (last_on_road_) r.edge = last_on_road_->edge_id;
+  }
+  const geometry::VehicleShape& shape = driver_->shape();
+  r.vehicle = vehicle_ahead(driver_->pose(), shape.length_m - shape.rear_overhang_m,
+                            0.5 * shape.width_m, driver_->footprint(), others_, kBlockingGap_m);
+  if (snapshot_.mode.stop_line) r.stop_line = snapshot_.mode.stop_line->reason;
+  const bool fallback = plan != nullptr && plan->status == planner::PlanStatus::kFallback;
+  r.cause = stuck_cause(fallback, r.vehicle, snapshot_.mode.stop_line, metres_to_go());
+  std::string message = "no progress for " + format_number(options_.stuck_after_s) +
+                        " s (since t = " + format_number(r.since_s) + " s) on lane '" + r.lane +
+                        "': " + std::string(stuck_cause_name(r.cause));
+  if (!r.vehicle.empty()) message += " '" + r.vehicle + "'";
+  if (!r.stop_line.empty()) message += " (stop line: " + r.stop_line + ")";
+  summary_.stuck = r;
+  return RunEnd{violation_or(Outcome::kStuck), message};
+}
+
+/// --until-end: SUMO's traffic runs on without the ego to the run's end.
+std::optional<RunEnd> CoSimulation::run_traffic_to_end() {
+  timer_.enter(Phase::kSumo);
+  while (bridge_->time_s() < scenario_.end_s() - 1e-9) {
+    if (g_signal.load() != 0) {
+      return RunEnd{Outcome::kInterrupted, "signal " + std::to_string(g_signal.load())};
+    }
+    bridge_->step();
+  }
+  summary_.sim_time_s = bridge_->time_s();
+  return std::nullopt;
+}
+
+/// How far the ego's front was from its arrival position at the last step, if it was on the
+/// destination edge.
+std::optional<double> CoSimulation::metres_to_go() const {
+  if (!last_on_road_) return std::nullopt;
+  const std::optional<double> at = arrival_position_on(destination_, *last_on_road_);
+  if (!at) return std::nullopt;
+  return std::max(0.0, *at - last_on_road_->lane_pos_m);
+}
+
+/// The run's end came before the ego arrived.
+RunEnd CoSimulation::end_of_run() const {
+  std::string message = "the run ended at t = " + format_number(bridge_->time_s()) +
+                        " s before the ego reached its destination (edge '" +
+                        summary_.destination.edge + "'";
+  if (const std::optional<double> to_go = metres_to_go()) {
+    message += ", " + format_number(std::round(*to_go * 10.0) / 10.0) + " m to go";
+  }
+  return RunEnd{violation_or(Outcome::kGoalNotReached), message + ")"};
 }
 
 /// SUMO steps; then SUMO's view of the ego ("" lane: off the network; none: not listed) and
@@ -321,7 +461,10 @@ std::vector<SafetyEvent> CoSimulation::check_safety(double now_s) {
   std::vector<std::pair<std::string, world::Polygon>> others;
   others.reserve(neighbours.size());
   for (const sumo::VehicleInfo& v : neighbours) others.emplace_back(v.id, footprint_of(v));
-  return monitor_.check(now_s, driver_->footprint(), others, snapshot_.area.rings);
+  std::vector<SafetyEvent> events =
+      monitor_.check(now_s, driver_->footprint(), others, snapshot_.area.rings);
+  others_ = std::move(others);
+  return events;
 }
 
 void CoSimulation::record(double now_s, const StepMotion& moved, const planner::Plan* plan) {

@@ -47,6 +47,28 @@ nlohmann::json or_null(const std::optional<T>& v) {
   return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
 }
 
+nlohmann::json destination_json(const DestinationReport& d) {
+  return {{"rule", d.rule},
+          {"edge", d.edge},
+          {"arrival_pos_m", or_null(d.arrival_pos_m)},
+          {"arrival_lane", or_null(d.arrival_lane)},
+          {"arrival_speed_mps", or_null(d.arrival_speed_mps)},
+          {"tolerance_m", d.tolerance_m}};
+}
+
+nlohmann::json stuck_json(const std::optional<StuckReport>& s) {
+  if (!s) return nullptr;
+  return {{"since_s", s->since_s},
+          {"time_s", s->time_s},
+          {"x_m", s->x_m},
+          {"y_m", s->y_m},
+          {"edge", s->edge},
+          {"lane", s->lane},
+          {"cause", stuck_cause_name(s->cause)},
+          {"vehicle", s->vehicle.empty() ? nlohmann::json(nullptr) : nlohmann::json(s->vehicle)},
+          {"stop_line", s->stop_line}};
+}
+
 double mean(const std::vector<double>& v) {
   if (v.empty()) return 0.0;
   double sum = 0.0;
@@ -136,6 +158,9 @@ void Recorder::write_summary(const Summary& s) const {
   j["outcome"] = outcome_name(s.outcome);
   j["goal_reached"] = s.goal_reached;
   j["travel_time_s"] = or_null(s.travel_time_s);
+  j["arrival_speed_mps"] = or_null(s.arrival_speed_mps);
+  j["destination"] = destination_json(s.destination);
+  j["stuck"] = stuck_json(s.stuck);
   j["sim_time_s"] = s.sim_time_s;
   j["distance_m"] = s.distance_m;
   j["mean_speed_mps"] = s.mean_speed_mps;
@@ -177,6 +202,7 @@ void Recorder::write_summary(const Summary& s) const {
   j["swarmdrive_version"] = s.swarmdrive_version;
   j["sumo_version"] = s.sumo_version;
   j["message"] = s.message;
+  j["notices"] = s.notices;
 
   const fs::path final_path = fs::path(dir_) / "summary.json";
   const fs::path tmp_path = fs::path(dir_) / "summary.json.tmp";

@@ -281,7 +281,8 @@ const std::vector<ScenarioKey>& scenario_keys() {
       {"sim.seed", "N", true, "SUMO random seed (>= 0)"},
       {"sim.lateral_resolution", "X", false, "SUMO sublane resolution (m; 0: sublane model off)"},
       {"ego.id", "ID", true, "id of the ego vehicle in sim.routes"},
-      {"ego.goal_edge", "ID", true, "edge the ego must reach (front bumper on it)"},
+      {"ego.goal_edge", "ID", false,
+       "edge the ego must reach (front bumper 20 m on it; default: its route's end)"},
       {"ego.desired_speed", "X", false,
        "the planner's desired speed (m/s, > 0; default: SUMO's rule)"},
       {"traffic.density", "X", true, "background traffic density (veh/h/lane, >= 0)"},
@@ -444,7 +445,7 @@ Scenario load_scenario(const std::string& path,
       }
     }
     s.ego_id = trim_copy(v.text("ego.id"));
-    s.goal_edge = trim_copy(v.text("ego.goal_edge"));
+    s.goal_edge = trim_copy(v.text_or("ego.goal_edge", ""));
   }
   apply_sim_values(v, s);
   check_ranges(v, s);

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "swarmdrive/common/exit_code.hpp"
 #include "swarmdrive/sweep/text.hpp"
 
 namespace swarmdrive::sweep {
@@ -108,7 +109,7 @@ Status classify(int wait_status, bool timed_out, bool interrupted, const nlohman
   const bool exited = WIFEXITED(wait_status);
   const int code = exited ? WEXITSTATUS(wait_status) : -1;
   const bool finished = !summary.is_null() && summary.value("outcome", "") != "interrupted";
-  if (exited && (code == 0 || code == 1) && finished) return Status::ok;
+  if (exited && is_driving_outcome(code) && finished) return Status::ok;
   if (timed_out) return Status::timeout;
   if (interrupted || (exited && code == kExitInterrupted)) return Status::interrupted;
   if (WIFSIGNALED(wait_status)) return Status::crashed;

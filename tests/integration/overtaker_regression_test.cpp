@@ -29,9 +29,10 @@ TEST(OvertakerRegression, SideStreetDensity300Seed3EndsWithoutCollision) {
   std::ifstream js(out / "summary.json");
   ASSERT_TRUE(js) << "no summary.json in " << out;
   const nlohmann::json summary = nlohmann::json::parse(js);
-  EXPECT_EQ(WEXITSTATUS(status), 0) << summary.dump(2);
+  // 30 s is before the ego reaches its goal: goal_not_reached, exit 5 (docs/cli.md).
+  EXPECT_EQ(WEXITSTATUS(status), 5) << summary.dump(2);
   EXPECT_EQ(summary.at("collisions").get<int>(), 0) << summary.at("events").dump(2);
-  EXPECT_EQ(summary.at("outcome"), "completed");
+  EXPECT_EQ(summary.at("outcome"), "goal_not_reached");
   EXPECT_DOUBLE_EQ(summary.at("sim_time_s").get<double>(), 30.0);
   // It passed the parked car (x ≈ 35–39.5) within the 30 s and kept its distance doing so.
   EXPECT_GT(summary.at("distance_m").get<double>(), 120.0);

@@ -272,20 +272,21 @@ TEST(ScenarioRun, PlotsRunTheScriptAndAFailureIsOnlyAWarning) {
 
   RunResult ok = run_scenario("suburban_main", "--duration 1 --plots", "plots_ok",
                               "SWARMDRIVE_SCRIPTS_DIR=" + (scripts / "ok").string());
-  EXPECT_EQ(ok.exit_code, 0) << text_of(ok.out_dir.string() + ".err");
+  // 1 s ends before the goal: exit 5 (goal_not_reached), whatever the plots do.
+  EXPECT_EQ(ok.exit_code, 5) << text_of(ok.out_dir.string() + ".err");
   EXPECT_TRUE(fs::exists(ok.out_dir / "plots" / "speed.png"));
   EXPECT_EQ(text_of(ok.out_dir.string() + ".err"), "");
 
   RunResult bad = run_scenario("suburban_main", "--duration 1 --plots", "plots_bad",
                                "SWARMDRIVE_SCRIPTS_DIR=" + (scripts / "bad").string());
-  EXPECT_EQ(bad.exit_code, 0) << "a plotting failure does not change the exit code";
+  EXPECT_EQ(bad.exit_code, 5) << "a plotting failure does not change the exit code";
   const std::string err = text_of(bad.out_dir.string() + ".err");
   EXPECT_NE(err.find("swarmdrive: warning: --plots: /usr/bin/python3 "), std::string::npos) << err;
   EXPECT_NE(err.find("exited with 4"), std::string::npos) << err;
 
   RunResult none = run_scenario("suburban_main", "--duration 1 --plots", "plots_none",
                                 "SWARMDRIVE_SCRIPTS_DIR=" + (scripts / "nowhere").string());
-  EXPECT_EQ(none.exit_code, 0);
+  EXPECT_EQ(none.exit_code, 5);
   EXPECT_NE(text_of(none.out_dir.string() + ".err").find("plot_run.py not found"),
             std::string::npos);
   fs::remove_all(scripts);
@@ -295,7 +296,7 @@ TEST(ScenarioRun, TimeBudgetCutsPlanningShortAndIsCounted) {
   // 0.01 ms: every cycle runs out of budget; the anytime plan still drives without collision.
   const RunResult r =
       run_scenario("suburban_main", "--duration 4 --planner.time_budget_ms 0.01", "budget");
-  ASSERT_EQ(r.exit_code, 0) << r.summary.dump(2);
+  ASSERT_EQ(r.exit_code, 5) << r.summary.dump(2);  // goal_not_reached: 4 s are too short
   EXPECT_EQ(r.summary.at("collisions").get<int>(), 0);
   const int cycles = r.summary.at("cycles").get<int>();
   EXPECT_GT(cycles, 40);
@@ -306,10 +307,10 @@ TEST(ScenarioRun, TimeBudgetCutsPlanningShortAndIsCounted) {
   EXPECT_LE(max_iterations, 1) << "cut short after the first PSO iteration";
 }
 
-TEST(ScenarioRun, EgoThatLeavesTheSimulationEndsTheRunAsEgoLost) {
+TEST(ScenarioRun, EgoThatSumoArrivesAtItsArrivalPosCompletesTheRun) {
   // SUMO's own driver (baseline) ends the ego's trip at arrivalPos 300 m, 100 m after departure:
-  // exit 3, outcome ego_lost, and every cycle up to then is in cycles.csv.
-  const fs::path dir = fs::temp_directory_path() / "swarmdrive_it_ego_lost";
+  // an arrival (goal reached, exit 0), and every cycle up to then is in cycles.csv.
+  const fs::path dir = fs::temp_directory_path() / "swarmdrive_it_sumo_arrival";
   fs::remove_all(dir);
   fs::create_directories(dir);
   std::ofstream(dir / "r.rou.xml")
@@ -327,12 +328,13 @@ TEST(ScenarioRun, EgoThatLeavesTheSimulationEndsTheRunAsEgoLost) {
                           " > /dev/null 2>&1";
   const int status = std::system(cmd.c_str());
   ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 3);
+  EXPECT_EQ(WEXITSTATUS(status), 0);
   std::ifstream js(out / "summary.json");
   ASSERT_TRUE(js);
   const nlohmann::json s = nlohmann::json::parse(js);
-  EXPECT_EQ(s.at("outcome"), "ego_lost");
-  EXPECT_NE(s.at("message").get<std::string>().find("left the simulation"), std::string::npos);
+  EXPECT_EQ(s.at("outcome"), "completed");
+  EXPECT_TRUE(s.at("goal_reached").get<bool>());
+  EXPECT_NEAR(s.at("travel_time_s").get<double>(), 10.0, 0.5) << "100 m at 10 m/s";
   EXPECT_LT(s.at("sim_time_s").get<double>(), 15.0);
   std::ifstream csv(out / "cycles.csv");
   const auto lines = std::count(std::istreambuf_iterator<char>(csv), {}, '\n');
@@ -350,11 +352,11 @@ TEST(ScenarioRun, PlainSumocfgWithPlannerDefaults) {
                           out.string() + " > /dev/null 2>&1";
   const int status = std::system(cmd.c_str());
   ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 0);
+  EXPECT_EQ(WEXITSTATUS(status), 5) << "15 s end before the route's end";
   std::ifstream js(out / "summary.json");
   ASSERT_TRUE(js);
   const nlohmann::json s = nlohmann::json::parse(js);
-  EXPECT_EQ(s.at("outcome"), "completed");
+  EXPECT_EQ(s.at("outcome"), "goal_not_reached");
   EXPECT_GT(s.at("distance_m").get<double>(), 50.0);
 }
 

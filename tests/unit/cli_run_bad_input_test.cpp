@@ -398,7 +398,8 @@ TEST(CliRunBadInput, SumocfgEgoNeverAppears) {
   const Scratch d;
   const std::string cfg = std::string(SWARMDRIVE_SOURCE_DIR) + "/scenarios/multilane.sumocfg";
   const Result r = run(sh(cfg) + " --ego ghost --duration 1 --out " + sh(d.path("out")));
-  expect_error(r, 2, {"multilane.sumocfg", "'ghost'", "did not depart within the 1 s"});
+  // Found in the configuration's route files before the run (sim::read_ego_trip).
+  expect_error(r, 2, {"multilane.sumocfg", "'ghost'", "no <vehicle> or <trip> with this id"});
   expect_no_run_outputs(d.path("out"));
 }
 

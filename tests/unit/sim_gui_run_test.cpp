@@ -1,6 +1,7 @@
 // `swarmdrive run --gui` end to end under xvfb-run: sumo-gui through libtraci, the swarms drawn
 // in, screenshots written, and the same driving as the headless run (skipped without xvfb-run).
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -59,9 +60,12 @@ TEST(SimGuiRun, ScreenshotsOfTheDrawnSwarmAndTheSameRunAsHeadless) {
                           " run " + common + " --out " + quote(gui_out) + " --gui --screenshots " +
                           quote(shots) + " --screenshot-every 10 >/dev/null 2>" +
                           quote(dir.path("gui.err"));
-  ASSERT_EQ(std::system(cmd.c_str()), 0) << slurp(dir.path("gui.err"));
+  // 3 s end before the goal: exit 5, goal_not_reached (docs/cli.md), for both runs.
+  const int status = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(status)) << slurp(dir.path("gui.err"));
+  ASSERT_EQ(WEXITSTATUS(status), 5) << slurp(dir.path("gui.err"));
   const CommandResult headless = run_swarmdrive("run " + common + " --out " + quote(headless_out));
-  ASSERT_EQ(headless.code, 0) << headless.err;
+  ASSERT_EQ(headless.code, 5) << headless.err;
 
   // One screenshot every 10 cycles of the ~2 s after the ego departs.
   int pngs = 0;
@@ -93,7 +97,8 @@ TEST(SimGuiRun, ScreenshotsOfTheDrawnSwarmAndTheSameRunAsHeadless) {
 
   // The GUI changes nothing in the driving: same SUMO run, same plans (libtraci = libsumo).
   const auto g = summary(gui_out), h = summary(headless_out);
-  EXPECT_EQ(g.at("outcome"), "completed");
+  EXPECT_EQ(g.at("outcome"), "goal_not_reached");
+  EXPECT_EQ(h.at("outcome"), "goal_not_reached");
   EXPECT_EQ(g.at("cycles"), h.at("cycles"));
   EXPECT_EQ(g.at("distance_m"), h.at("distance_m"));
   EXPECT_EQ(g.at("min_clearance_m"), h.at("min_clearance_m"));

@@ -357,7 +357,7 @@ TEST(Scenario, DuplicateAndMissingKeys) {
   EXPECT_EQ(error_of_ini(dir, suburban_ini() + "[sim]\nseed = 2\n", {{"sim.seed", "5"}}),
             bad + ": key 'sim.seed' given more than once");
   for (const std::string key :
-       {"net", "step_length", "duration", "seed", "id", "goal_edge", "density"}) {
+       {"net", "step_length", "duration", "seed", "id", "density"}) {
     SCOPED_TRACE(key);
     EXPECT_CONTAINS(error_of_ini(dir, with_line(suburban_ini(), key, "")),
                     ": missing required key '");

@@ -41,6 +41,10 @@ TEST(SweepResults, ClassifyFollowsTheDocumentedTable) {
   const json stopped = {{"outcome", "interrupted"}};
   EXPECT_EQ(classify(exited_with(0), false, false, done), Status::ok);
   EXPECT_EQ(classify(exited_with(1), false, false, {{"outcome", "collision"}}), Status::ok);
+  // stuck (4) and goal_not_reached (5) ran to an outcome too: counted in the report's success.
+  EXPECT_EQ(classify(exited_with(4), false, false, {{"outcome", "stuck"}}), Status::ok);
+  EXPECT_EQ(classify(exited_with(5), false, false, {{"outcome", "goal_not_reached"}}), Status::ok);
+  EXPECT_EQ(classify(exited_with(4), false, false, nullptr), Status::failed);  // no summary
   EXPECT_EQ(classify(exited_with(0), false, false, nullptr), Status::failed);  // no summary
   EXPECT_EQ(classify(exited_with(3), false, false, done), Status::failed);
   EXPECT_EQ(classify(exited_with(2), false, false, nullptr), Status::failed);

@@ -21,4 +21,12 @@ constexpr int to_int(ExitCode code) {
   return static_cast<int>(code);
 }
 
+/// True for the exit codes of a `run` that drove to an outcome — 0 completed, 1 violation, 4 stuck,
+/// 5 goal_not_reached — and so wrote a complete summary.json (a sweep counts the job as run and
+/// reads its outcome; only 0 reached the destination without a violation).
+constexpr bool is_driving_outcome(int code) {
+  return code == to_int(ExitCode::kOk) || code == to_int(ExitCode::kViolation) ||
+         code == to_int(ExitCode::kStuck) || code == to_int(ExitCode::kGoalNotReached);
+}
+
 }  // namespace swarmdrive

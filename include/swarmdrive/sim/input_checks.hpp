@@ -1,6 +1,6 @@
 #pragma once
 /// Checks of a scenario's SUMO inputs that SUMO itself reports badly (or not at all); each throws
-/// InputError naming the scenario file, key and value.
+/// InputError naming the scenario file, key and value. (The ego's trip: sim::read_ego_trip.)
 #include "swarmdrive/sim/scenario.hpp"
 
 namespace swarmdrive::sim {
@@ -10,10 +10,5 @@ namespace swarmdrive::sim {
 /// root element is <net> before SUMO starts, so the message names the net file. A .sumocfg run
 /// and a gzipped net are not checked.
 void check_net_file(const Scenario& scenario);
-
-/// For a .ini scenario: the ego must be a <vehicle> or <trip> of the route files and depart
-/// before the end of the run (checked once SUMO accepted the files, so XML errors come first).
-/// Gzipped route files are not scanned.
-void check_ego_in_routes(const Scenario& scenario);
 
 }  // namespace swarmdrive::sim

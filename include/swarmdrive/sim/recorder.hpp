@@ -10,6 +10,7 @@
 #include "swarmdrive/planner/plan.hpp"
 #include "swarmdrive/sim/outcome.hpp"
 #include "swarmdrive/sim/phase_timer.hpp"
+#include "swarmdrive/sim/progress_watch.hpp"
 #include "swarmdrive/sim/safety_monitor.hpp"
 
 namespace swarmdrive::sim {
@@ -25,6 +26,16 @@ struct CycleRecord {
   int obstacles = 0;
 };
 
+/// summary.json "destination": where the ego's trip ends (sim/destination.hpp).
+struct DestinationReport {
+  std::string rule = "route_end";          ///< "route_end" or "goal_edge" (ego.goal_edge)
+  std::string edge;                        ///< the destination edge (last known)
+  std::optional<double> arrival_pos_m;     ///< arrival position along it (m), once known
+  std::optional<int> arrival_lane;         ///< arrivalLane, if given
+  std::optional<double> arrival_speed_mps; ///< arrivalSpeed, if given (not a condition)
+  double tolerance_m = 0.0;                ///< the arrival test's tolerance (m)
+};
+
 struct Summary {
   std::string scenario;
   long seed = 0;
@@ -33,6 +44,9 @@ struct Summary {
   bool goal_reached = false;
   /// From the ego's departure (takeover) to reaching the goal (s); none if not reached.
   std::optional<double> travel_time_s;
+  std::optional<double> arrival_speed_mps;  ///< the ego's speed when it arrived (m/s)
+  DestinationReport destination;
+  std::optional<StuckReport> stuck;  ///< with outcome "stuck": where, since when and why
   double sim_time_s = 0.0;
   double distance_m = 0.0;
   double mean_speed_mps = 0.0;
@@ -53,6 +67,9 @@ struct Summary {
   std::string swarmdrive_version;
   std::string sumo_version;
   std::string message;  ///< why the run ended (for failures)
+  /// Settings swarmdrive chose differently from the configuration (Scenario::notices), one line
+  /// each; also printed to stderr at the start.
+  std::vector<std::string> notices;
 };
 
 class Recorder {

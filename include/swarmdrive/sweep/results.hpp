@@ -11,7 +11,7 @@
 namespace swarmdrive::sweep {
 
 enum class Status {
-  ok,           ///< run exited 0 or 1 with a complete summary.json (whatever its outcome)
+  ok,           ///< run exited 0, 1, 4 or 5 with a complete summary.json (whatever its outcome)
   failed,       ///< run exited otherwise (2 invalid input, 3 simulation failure, 127 not started)
                 ///< or exited 0/1 without a complete summary.json
   crashed,      ///< killed by a signal the sweep did not send
