@@ -4,10 +4,8 @@
 
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <charconv>
 #include <cmath>
-#include <csignal>
 #include <filesystem>
 #include <iostream>
 #include <limits>
@@ -23,6 +21,7 @@
 #include "swarmdrive/sim/progress_watch.hpp"
 #include "swarmdrive/sim/run_folder.hpp"
 #include "swarmdrive/sim/safety_monitor.hpp"
+#include "swarmdrive/sim/signal_guard.hpp"
 #include "swarmdrive/sim/startup_stderr.hpp"
 #include "swarmdrive/sumo/bridge.hpp"
 #include "swarmdrive/sumo/world_builder.hpp"
@@ -35,32 +34,6 @@ namespace swarmdrive::sim {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::atomic<int> g_signal{0};
-extern "C" void on_signal(int sig) {
-  g_signal.store(sig);
-}
-
-/// Installs SIGINT/SIGTERM handlers for the run and restores the old ones afterwards, so an
-/// interrupted run still flushes and closes its outputs (outcome "interrupted").
-class SignalGuard {
- public:
-  SignalGuard() {
-    g_signal.store(0);
-    old_int_ = std::signal(SIGINT, on_signal);
-    old_term_ = std::signal(SIGTERM, on_signal);
-  }
-  ~SignalGuard() {
-    std::signal(SIGINT, old_int_);
-    std::signal(SIGTERM, old_term_);
-  }
-  SignalGuard(const SignalGuard&) = delete;
-  SignalGuard& operator=(const SignalGuard&) = delete;
-
- private:
-  void (*old_int_)(int) = SIG_DFL;
-  void (*old_term_)(int) = SIG_DFL;
-};
 
 /// Shortest text that parses back to exactly v ("3", "0.05").
 std::string format_number(double v) {
@@ -281,8 +254,8 @@ void CoSimulation::take_over_ego() {
 /// One cycle: snapshot → drive → step → observe → check → record; the run's end if it ends.
 std::optional<RunEnd> CoSimulation::run_cycle() {
   timer_.enter(Phase::kSumo);
-  if (g_signal.load() != 0) {
-    return RunEnd{Outcome::kInterrupted, "signal " + std::to_string(g_signal.load())};
+  if (const int signal = SignalGuard::received(); signal != 0) {
+    return RunEnd{Outcome::kInterrupted, "signal " + std::to_string(signal)};
   }
   if (!ego_in_sim_) return ego_gone(bridge_->time_s());
   timer_.enter(Phase::kWorld);
@@ -395,8 +368,8 @@ RunEnd CoSimulation::stuck(const std::optional<sumo::VehicleInfo>& sumo_ego,
 std::optional<RunEnd> CoSimulation::run_traffic_to_end() {
   timer_.enter(Phase::kSumo);
   while (bridge_->time_s() < scenario_.end_s() - 1e-9) {
-    if (g_signal.load() != 0) {
-      return RunEnd{Outcome::kInterrupted, "signal " + std::to_string(g_signal.load())};
+    if (const int signal = SignalGuard::received(); signal != 0) {
+      return RunEnd{Outcome::kInterrupted, "signal " + std::to_string(signal)};
     }
     bridge_->step();
   }
