@@ -334,7 +334,10 @@ TEST(ScenarioRun, EgoThatSumoArrivesAtItsArrivalPosCompletesTheRun) {
   const nlohmann::json s = nlohmann::json::parse(js);
   EXPECT_EQ(s.at("outcome"), "completed");
   EXPECT_TRUE(s.at("goal_reached").get<bool>());
-  EXPECT_NEAR(s.at("travel_time_s").get<double>(), 10.0, 0.5) << "100 m at 10 m/s";
+  // 100 m from 10 m/s up to the lane's 13.89 m/s, less the 3 m arrival tolerance.
+  EXPECT_GT(s.at("travel_time_s").get<double>(), 6.0);
+  EXPECT_LT(s.at("travel_time_s").get<double>(), 10.0);
+  EXPECT_DOUBLE_EQ(s.at("destination").at("arrival_pos_m").get<double>(), 300.0);
   EXPECT_LT(s.at("sim_time_s").get<double>(), 15.0);
   std::ifstream csv(out / "cycles.csv");
   const auto lines = std::count(std::istreambuf_iterator<char>(csv), {}, '\n');
