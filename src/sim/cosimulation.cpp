@@ -156,7 +156,7 @@ CoSimulation::CoSimulation(const Scenario& scenario, const RunOptions& options)
   }
   world_options_.prediction_steps = scenario.planner.controls();
   world_options_.prediction_dt_s = scenario.planner.dt_s;
-  if (scenario.desired_speed_mps) world_options_.desired_speed_mps = *scenario.desired_speed_mps;
+  world_options_.desired_speed_mps = scenario.desired_speed_mps;  // unset: SUMO's rule
 }
 
 Summary CoSimulation::run() {

@@ -17,6 +17,7 @@
 #include "sumo_test_run.hpp"
 #include "swarmdrive/planner/planner.hpp"
 #include "swarmdrive/sim/ego_motion.hpp"
+#include "swarmdrive/sim/outcome.hpp"
 #include "swarmdrive/sim/safety_monitor.hpp"
 #include "swarmdrive/sumo/bridge.hpp"
 #include "swarmdrive/sumo/world_builder.hpp"
@@ -145,8 +146,8 @@ Drive drive(sumo::Bridge& b, bool lane_choice, double duration_s,
   out.end_time_s = b.time_s();
   out.collisions = monitor.collisions();
   for (const SafetyEvent& e : monitor.events()) {
-    out.area_exits += e.kind == "left_driving_area";
-    out.events += " " + e.kind + "@" + std::to_string(e.time_s);
+    out.area_exits += e.kind == Outcome::kLeftDrivingArea;
+    out.events += " " + std::string(outcome_name(e.kind)) + "@" + std::to_string(e.time_s);
   }
   return out;
 }
