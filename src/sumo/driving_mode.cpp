@@ -37,7 +37,7 @@ std::vector<LinkAhead> DrivingModeBuilder::links_ahead(const ModeRequest& r) {
       if (fresh.to_lane == p.out->to_lane && fresh.via_lane == p.out->via_lane)
         l.state = fresh.state;
     }
-    l.stop_s_m = end_s - r.ref_lo;
+    l.stop_s_m = end_s - r.ref_lo - options_.stop_line_margin_m;
     out.push_back(std::move(l));
   }
   return out;

@@ -47,6 +47,7 @@ std::string WorldOptions::validate() const {
   c.positive("prediction_dt_s", prediction_dt_s);
   if (desired_speed_mps) c.positive("desired_speed_mps", *desired_speed_mps);
   c.positive("stop_gap_s", stop_gap_s);
+  c.non_negative("stop_line_margin_m", stop_line_margin_m);
   c.non_negative("area_ahead_time_s", area_ahead_time_s);
   c.non_negative("area_ahead_extra_m", area_ahead_extra_m);
   c.positive("area_quantum_m", area_quantum_m);

@@ -25,6 +25,10 @@ if len(sys.argv) >= 3 and sys.argv[1] == "--swarmdrive":  # before the skip deco
 SCENARIO = os.path.join(support.ROOT, "scenarios", "suburban_main.ini")
 
 
+# 2 s of simulated time do not reach the scenario's goal: `run` says so (docs/cli.md exit codes).
+GOAL_NOT_REACHED = 5
+
+
 def swarmdrive_run(out, *extra):
     env = dict(os.environ, SUMO_HOME=os.environ.get("SUMO_HOME", "/usr/share/sumo"))
     return subprocess.run([SWARMDRIVE, "run", SCENARIO, "--out", out, "--duration", "2"] +
@@ -36,7 +40,7 @@ class RealRun(support.TempDirMixin, unittest.TestCase):
     def test_planner_run_with_dumps(self):
         out = os.path.join(self.tmp, "run")
         r = swarmdrive_run(out, "--snapshot-every", "15")
-        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(r.returncode, GOAL_NOT_REACHED, r.stderr)
         dumps = sorted(os.listdir(os.path.join(out, "snapshots")))
         self.assertGreaterEqual(len(dumps), 2)
 
@@ -70,7 +74,7 @@ class RealRun(support.TempDirMixin, unittest.TestCase):
     def test_baseline_run_gives_the_motion_figure(self):
         out = os.path.join(self.tmp, "sumo")
         r = swarmdrive_run(out, "--driver", "sumo")
-        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(r.returncode, GOAL_NOT_REACHED, r.stderr)
         r = support.run_script("plot_run.py", out)
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertEqual(os.listdir(os.path.join(out, "plots")), ["motion.png"])

@@ -166,7 +166,9 @@ TEST(SumoWorldBuilder, AreaHoldsTheRouteLanesAndNotTheOppositeLane) {
     <vehicle id="ego" type="ego_type" route="r" depart="0" departLane="1" departPos="60"
              departSpeed="0"/>)");
   run.steps(2);
-  WorldBuilder wb(run.bridge(), kOwnLane);
+  WorldOptions options = kOwnLane;
+  options.desired_speed_mps = 13.9;  // the scenario's wish, capped by the lane's 13.89 m/s
+  WorldBuilder wb(run.bridge(), options);
   const EgoTrack ego = track_of(run.bridge());
   const world::Snapshot snap = wb.build(ego);
   ASSERT_EQ(world::validate(snap), "");

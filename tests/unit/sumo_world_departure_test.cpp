@@ -150,8 +150,10 @@ TEST(SumoWorldDeparture, ASumocfgRunFromTheRouteStartDrivesOff) {
   const auto r = swarmdrive::test::run_swarmdrive(
       "run --sumocfg " + swarmdrive::test::quote(cfg) + " --ego ego --planner.threads 1 --out " +
       swarmdrive::test::quote(out));
-  ASSERT_EQ(r.code, 0) << r.err;
+  // 8 s are not enough to reach the route's end: the run says so (exit 5, goal_not_reached).
+  ASSERT_EQ(r.code, 5) << r.err;
   const auto summary = nlohmann::json::parse(swarmdrive::test::slurp(out + "/summary.json"));
+  EXPECT_EQ(summary.at("outcome").get<std::string>(), "goal_not_reached") << summary.dump();
   EXPECT_GT(summary.at("distance_m").get<double>(), 20.0) << summary.dump();
   EXPECT_LT(summary.at("fallback_cycles").get<int>(), 10) << summary.dump();
 }

@@ -23,6 +23,10 @@ struct WorldOptions {
   bool allow_passing = true;          ///< a blocked ego lane may open the adjacent lane
   bool allow_opposite_lane = true;    ///< ... including the opposite-direction lane
   double stop_gap_s = 4.0;            ///< stop sign / yield: go when no foe is nearer in time (s)
+  /// A stop line lies this far before its lane's end (m): SUMO maps a front bumper standing on
+  /// the lane's very end onto the junction lane, i.e. across the line (a red-light crossing in
+  /// SUMO's FCD; found by scripts/check_fcd.py on the corpus grid_1l_tls_s21).
+  double stop_line_margin_m = 0.5;
   std::vector<std::string> static_shape_types;  ///< SUMO polygon types that are obstacles
 
   // --- reach of the driving area and the reference line
