@@ -77,6 +77,7 @@ nlohmann::json plan_to_json(const planner::Plan& plan, bool include_swarms) {
       {"evaluations", plan.evaluations},
       {"valid_initial", plan.valid_initial},
       {"valid_final", plan.valid_final},
+      {"valid_personal_best", plan.valid_personal_best},
       {"sampling_rounds", plan.sampling_rounds},
       {"warm_started", plan.warm_started},
       {"wall_ms", number(plan.wall_ms)},

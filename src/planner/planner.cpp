@@ -331,6 +331,7 @@ Plan Planner::Impl::plan(const world::Snapshot& snapshot, bool keep_swarms) {
   const PsoResult result = engine.run();
   plan.valid_initial = result.valid_initial;
   plan.valid_final = result.valid_final;
+  plan.valid_personal_best = result.valid_personal_best;
   plan.iterations = result.iterations;
   plan.evaluations = result.evaluations;
   plan.termination = result.termination;
@@ -372,8 +373,13 @@ Plan Planner::Impl::plan(const world::Snapshot& snapshot, bool keep_swarms) {
     c.resize(static_cast<std::size_t>(n));
   }
   for (int k = 0; k < particles; ++k) {
+    // The memory is the particle's personal best where it has a valid one (paper: the swarm's
+    // knowledge, not where it happened to fly last), else its final position.
+    const Eigen::MatrixXd& source =
+        opt.remember_personal_bests && std::isfinite(swarm.best_fitness[k]) ? swarm.best_position
+                                                                           : swarm.position;
     problem.to_controls(
-        std::span<const double>(swarm.position.col(k).data(), static_cast<std::size_t>(d)),
+        std::span<const double>(source.col(k).data(), static_cast<std::size_t>(d)),
         previous_swarm[static_cast<std::size_t>(k)]);
   }
   if (keep_swarms) {

@@ -87,6 +87,10 @@ int Swarm::count_valid() const {
   return static_cast<int>(std::count(valid.begin(), valid.end(), std::uint8_t{1}));
 }
 
+int Swarm::count_valid_best() const {
+  return static_cast<int>((best_fitness.array() < kInf).count());
+}
+
 SwarmEngine::SwarmEngine(const Problem& problem, const PsoOptions& options, ThreadPool& pool)
     : problem_(problem), options_(options), pool_(pool) {
   if (const std::string message = options_.validate(); !message.empty()) {
@@ -173,10 +177,28 @@ SWARMDRIVE_PARTICLE_STEP void SwarmEngine::update_velocity(Eigen::Index i, const
     uniform01_pair(rng, &u1, &u2);  // one draw per particle and iteration
     const double cp = wp * u1;
     const double cg = wg * u2;
+    if (!options_.scale_velocity) {
+      for (int k = 0; k < dim_; ++k) {
+        const double nv = wv * v[k] + cp * (xp[k] - x[k]) + cg * (xg[k] - x[k]);
+        const double low = nv < -vm[k] ? -vm[k] : nv;
+        v[k] = low > vm[k] ? vm[k] : low;
+      }
+      return;
+    }
+    // Per-particle scaling: the whole velocity is shrunk by one factor so that no coordinate
+    // exceeds its limit; the velocity stays a linear combination of smooth control sequences.
+    double excess = 1.0;
     for (int k = 0; k < dim_; ++k) {
       const double nv = wv * v[k] + cp * (xp[k] - x[k]) + cg * (xg[k] - x[k]);
-      const double low = nv < -vm[k] ? -vm[k] : nv;
-      v[k] = low > vm[k] ? vm[k] : low;
+      v[k] = nv;
+      const double r = std::abs(nv) / vm[k];
+      excess = r > excess ? r : excess;
+    }
+    if (excess > 1.0) {
+      const double s = 1.0 / excess;
+      for (int k = 0; k < dim_; ++k) {
+        v[k] *= s;
+      }
     }
     return;
   }
@@ -204,11 +226,12 @@ SWARMDRIVE_PARTICLE_STEP void SwarmEngine::update_position(Eigen::Index i) {
   const double* hi = upper_.data();
   double* x = swarm_.position.col(i).data();
   double* v = swarm_.velocity.col(i).data();
+  const bool keep_at_wall = options_.per_particle_draws && options_.scale_velocity;
   for (int k = 0; k < dim_; ++k) {  // branch-free selects: vectorised by the compiler
     const double moved = x[k] + v[k];
     const double above = moved < lo[k] ? lo[k] : moved;
     const double clamped = above > hi[k] ? hi[k] : above;
-    v[k] = clamped == moved ? v[k] : 0.0;  // absorbing wall
+    v[k] = clamped == moved || keep_at_wall ? v[k] : 0.0;  // absorbing wall unless scaled
     x[k] = clamped;
   }
 }
@@ -361,6 +384,7 @@ PsoResult SwarmEngine::run() {
   r.iterations = iteration;
   r.valid_initial = valid_initial_;
   r.valid_final = swarm_.count_valid();
+  r.valid_personal_best = swarm_.count_valid_best();
   r.found = swarm_.global_best >= 0;
   r.best_fitness = global_best_fitness();
   r.evaluations = evaluations_;

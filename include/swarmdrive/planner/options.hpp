@@ -39,6 +39,8 @@ struct Options {
   PsoOptions pso = [] {
     PsoOptions p;
     p.per_particle_draws = true;
+    p.scale_velocity = true;
+    p.initial_velocity_fraction = 0.0;
     return p;
   }();
   int threads = 1;  ///< evaluation threads; results do not depend on it
@@ -47,6 +49,8 @@ struct Options {
   double drop_fraction = 0.3;   ///< share of still-valid previous particles dropped at random
   int min_valid_initial = 6;    ///< resample until at least this many initial particles are valid
   int max_sampling_rounds = 8;  ///< resampling rounds before giving up (→ fallback if none valid)
+  /// The next cycle starts from each particle's valid personal best (true) or its final position.
+  bool remember_personal_bests = true;
 
   // --- Collision model (paper §Constraints) ---
   int ego_circles = 3;            ///< circles covering the ego footprint

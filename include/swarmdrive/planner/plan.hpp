@@ -30,6 +30,7 @@ struct Plan {
   double total_cost = 0.0;      ///< Σ w_k·C_k
   int valid_initial = 0;        ///< valid particles after initialisation
   int valid_final = 0;          ///< valid particles after optimisation
+  int valid_personal_best = 0;  ///< particles whose personal best is valid after optimisation
   int iterations = 0;
   int evaluations = 0;
   int sampling_rounds = 0;  ///< resampling rounds used to reach min_valid_initial

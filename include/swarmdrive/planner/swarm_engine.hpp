@@ -44,6 +44,11 @@ struct PsoOptions {
   /// Per-particle draws keep the smoothness of trajectories (a linear combination of smooth
   /// control sequences is smooth), which matters for jerk and steering-rate limits.
   bool per_particle_draws = false;
+  /// Only with per_particle_draws (ignored otherwise): false = each |v_d| is clamped to its limit and a particle hitting a
+  /// bound stops in that coordinate (absorbing wall); true = the whole velocity is scaled by one
+  /// factor so that every |v_d| <= its limit, and a particle hitting a bound keeps its velocity
+  /// (the position is clamped), so a smooth control sequence stays smooth.
+  bool scale_velocity = false;
   /// Initial velocities are drawn in ±this fraction of the bound range (0: start at rest).
   double initial_velocity_fraction = 0.05;
   /// Iteration limit (one iteration = one generation of every particle).
@@ -87,6 +92,8 @@ struct Swarm {
   std::vector<std::uint8_t> valid;  ///< N, current position satisfies every constraint
   int global_best = -1;  ///< index of the particle whose personal best is x_g, −1: none
   int count_valid() const;
+  /// Particles whose personal best is valid (best_fitness finite).
+  int count_valid_best() const;
 };
 
 struct PsoResult {
@@ -94,6 +101,7 @@ struct PsoResult {
   int iterations = 0;     ///< iterations run after initialisation
   int valid_initial = 0;  ///< valid particles after initialisation
   int valid_final = 0;    ///< valid particles at the end
+  int valid_personal_best = 0;  ///< particles with a valid personal best at the end
   bool found = false;     ///< a valid particle was ever seen
   double best_fitness = std::numeric_limits<double>::infinity();
   Eigen::VectorXd best_position;  ///< x_g (size d) if found
