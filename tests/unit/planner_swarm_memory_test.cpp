@@ -1,6 +1,6 @@
 // Issue 13: the swarm after optimisation keeps more valid particles than it started with (a
 // property over seeds on the bench snapshots, not one hand-picked case), and the next cycle is
-// seeded from personal bests.
+// seeded from personal bests. Both with planner::issue13_dynamics() (opt-in for now).
 #include <gtest/gtest.h>
 
 #include <string>
@@ -20,7 +20,7 @@ std::pair<double, double> mean_valid(const std::string& name) {
   const world::Snapshot snap = bench(name);
   double initial = 0.0, final_ = 0.0;
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
-    planner::Options o;
+    planner::Options o = planner::issue13_dynamics();
     o.pso.seed = seed;
     const planner::Plan p = planner::Planner(o).plan(snap);
     EXPECT_EQ(p.status, planner::PlanStatus::kOptimised) << name << " seed " << seed;
@@ -52,7 +52,7 @@ TEST(SwarmMemoryTest, DISABLED_ParkedCarsValidCountDoesNotFall) {
 TEST(SwarmMemoryTest, PersonalBestsMemoryChangesTheNextCycleOnly) {
   // Cold plans do not depend on the memory source; the second cycle does.
   const world::Snapshot snap = bench("junction");
-  planner::Options a, b;
+  planner::Options a = planner::issue13_dynamics(), b = planner::issue13_dynamics();
   b.remember_personal_bests = false;
   planner::Planner pa(a), pb(b);
   const planner::Plan a1 = pa.plan(snap), b1 = pb.plan(snap);

@@ -39,8 +39,6 @@ struct Options {
   PsoOptions pso = [] {
     PsoOptions p;
     p.per_particle_draws = true;
-    p.scale_velocity = true;
-    p.initial_velocity_fraction = 0.0;
     return p;
   }();
   int threads = 1;  ///< evaluation threads; results do not depend on it
@@ -49,8 +47,9 @@ struct Options {
   double drop_fraction = 0.3;   ///< share of still-valid previous particles dropped at random
   int min_valid_initial = 6;    ///< resample until at least this many initial particles are valid
   int max_sampling_rounds = 8;  ///< resampling rounds before giving up (→ fallback if none valid)
-  /// The next cycle starts from each particle's valid personal best (true) or its final position.
-  bool remember_personal_bests = true;
+  /// The next cycle starts from each particle's valid personal best (true) or its final position
+  /// (false, the default until issue 13's speed work lands: see issue13_dynamics()).
+  bool remember_personal_bests = false;
 
   // --- Collision model (paper §Constraints) ---
   int ego_circles = 3;            ///< circles covering the ego footprint
@@ -77,5 +76,17 @@ struct Options {
   /// Number of leading controls fixed by the frozen horizon.
   int frozen_controls() const;
 };
+
+/// Issue 13's swarm dynamics (opt-in until its speed work lands; docs/benchmarks.md "Issue 13"):
+/// the swarm starts at rest, its velocity is scaled per particle (no per-dimension clamp, no
+/// absorbing wall) and the next cycle starts from the personal bests. More particles stay valid
+/// (e.g. bench_free_road 48 → 60 instead of 48 → 24), costs are equal or lower on every bench
+/// snapshot, but plans take up to 2.5× longer (valid particles are evaluated in full).
+inline Options issue13_dynamics(Options o = {}) {
+  o.pso.scale_velocity = true;
+  o.pso.initial_velocity_fraction = 0.0;
+  o.remember_personal_bests = true;
+  return o;
+}
 
 }  // namespace swarmdrive::planner
