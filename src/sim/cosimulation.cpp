@@ -1,5 +1,6 @@
 // sim::CoSimulation: the run as named phases — start SUMO, wait for the ego, take it over, then
-// per cycle: snapshot → drive → step → observe → check → record → arrived? stuck?
+// per SUMO step: (once per planning period: snapshot → plan) → drive → step → observe → check →
+// record → arrived? stuck?
 #include "swarmdrive/sim/cosimulation.hpp"
 
 #include <algorithm>
@@ -132,7 +133,10 @@ class CoSimulation {
   std::optional<EgoOnRoad> last_on_road_;  ///< SUMO's view of the ego at the last step
   double step_s_ = 0.0;
   double depart_s_ = 0.0;
-  int cycle_ = 0;
+  int cycle_ = 0;       ///< SUMO steps since the takeover (cycles.csv rows)
+  int plans_ = 0;       ///< planning periods begun since the takeover
+  int steps_per_plan_ = 1;  ///< SUMO steps per planning period (Scenario::steps_per_plan)
+  const planner::Plan* plan_ = nullptr;  ///< the plan being followed (the driver's; null: SUMO's)
   world::Snapshot snapshot_;
   /// Whether SUMO lists the ego: known after the departure wait, then read once after every step
   /// (Vehicle::getIDList is the whole vehicle list: not twice per cycle).
@@ -223,6 +227,7 @@ void CoSimulation::wait_for_departure() {
 /// planner's driver takes SUMO's control of it over.
 void CoSimulation::take_over_ego() {
   step_s_ = bridge_->step_length_s();
+  steps_per_plan_ = scenario_.steps_per_plan();
   depart_s_ = bridge_->time_s();
   EgoDriverSetup setup;
   setup.driver = options_.driver;
@@ -251,17 +256,27 @@ void CoSimulation::take_over_ego() {
   report.tolerance_m = destination_.tolerance_m;
 }
 
-/// One cycle: snapshot → drive → step → observe → check → record; the run's end if it ends.
+/// One SUMO step: at the start of a planning period snapshot → plan, else follow the current
+/// plan; then step → observe → check → record; the run's end if it ends. Every check and a
+/// cycles.csv row at every SUMO step (the plan columns only on the step that planned).
 std::optional<RunEnd> CoSimulation::run_cycle() {
   timer_.enter(Phase::kSumo);
   if (const int signal = SignalGuard::received(); signal != 0) {
     return RunEnd{Outcome::kInterrupted, "signal " + std::to_string(signal)};
   }
   if (!ego_in_sim_) return ego_gone(bridge_->time_s());
-  timer_.enter(Phase::kWorld);
-  snapshot_ = world_->build(driver_->track());
-  const planner::Plan* plan = driver_->drive(snapshot_, cycle_, bridge_->time_s() + step_s_);
-  count_plan(plan);
+  const double t_next_s = bridge_->time_s() + step_s_;
+  const planner::Plan* planned = nullptr;  // made at this step
+  if (cycle_ % steps_per_plan_ == 0) {
+    timer_.enter(Phase::kWorld);
+    snapshot_ = world_->build(driver_->track());
+    planned = driver_->drive(snapshot_, plans_, t_next_s);
+    ++plans_;
+    plan_ = planned;
+    count_plan(planned);
+  } else {
+    driver_->follow(snapshot_, t_next_s);
+  }
   std::optional<sumo::VehicleInfo> sumo_ego;
   const std::optional<StepMotion> moved = step_and_observe(sumo_ego);
   const double now_s = bridge_->time_s();
@@ -269,14 +284,14 @@ std::optional<RunEnd> CoSimulation::run_cycle() {
   if (sumo_ego) off_network_.update(scenario_.ego_id, sumo_ego->lane_id, now_s);
   account(*moved);
   const std::vector<SafetyEvent> events = check_safety(now_s);
-  record(now_s, *moved, plan);
+  record(now_s, *moved, planned);
 
   timer_.enter(Phase::kOther);
   if (!events.empty() && options_.stop_on_violation) {
     return RunEnd{events.front().kind, "stopped on violation at t = " +
                                            std::to_string(events.front().time_s) + " s"};
   }
-  return check_trip(sumo_ego, *moved, plan);
+  return check_trip(sumo_ego, *moved, plan_);
 }
 
 EgoOnRoad CoSimulation::on_road(const sumo::VehicleInfo& ego) const {

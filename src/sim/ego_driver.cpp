@@ -61,20 +61,14 @@ class PlannerDriver final : public EgoDriver {
       write_cycle_dump(setup_.out_dir, cycle, snapshot, *plan_);
       timer_.enter(Phase::kPlan);
     }
-    const EgoMotion::Step next = motion_.advance(*plan_, t_next_s);
-    moved_ = motion_of(next);
-    // keepRoute 3: the ego stays mapped onto its route's lanes, inside junctions too (2 would
-    // re-map it onto crossing lanes and rewrite its route, docs/sumo_bridge.md); 2 only while
-    // it passes in the opposite lane, so that oncoming traffic sees it there.
-    const geometry::Vec2 centre = geometry::to_world(
-        motion_.pose(), geometry::Vec2(motion_.shape().centre_offset_m(), 0.0));
-    timer_.enter(Phase::kSumo);
-    const OppositeLanePassing::Placement placement =
-        opposite_lane_.place(bridge_, world_, snapshot, centre, motion_.shape().width_m);
-    bridge_.move_ego(setup_.ego_id, next.front, next.speed_mps, placement.keep_route,
-                     placement.edge_hint, placement.lane_hint);
+    move_along_plan(snapshot, t_next_s);
     if (overlay_) overlay_->draw(snapshot, *plan_, cycle);
     return &*plan_;
+  }
+
+  void follow(const world::Snapshot& snapshot, double t_next_s) override {
+    timer_.enter(Phase::kPlan);
+    move_along_plan(snapshot, t_next_s);
   }
 
   void after_step() override { opposite_lane_.after_step(bridge_, world_, setup_.ego_id); }
@@ -88,6 +82,22 @@ class PlannerDriver final : public EgoDriver {
   }
 
  private:
+  /// The pose at t_next_s along the current plan, handed to SUMO for its next step.
+  void move_along_plan(const world::Snapshot& snapshot, double t_next_s) {
+    const EgoMotion::Step next = motion_.advance(*plan_, t_next_s);
+    moved_ = motion_of(next);
+    // keepRoute 3: the ego stays mapped onto its route's lanes, inside junctions too (2 would
+    // re-map it onto crossing lanes and rewrite its route, docs/sumo_bridge.md); 2 only while
+    // it passes in the opposite lane, so that oncoming traffic sees it there.
+    const geometry::Vec2 centre = geometry::to_world(
+        motion_.pose(), geometry::Vec2(motion_.shape().centre_offset_m(), 0.0));
+    timer_.enter(Phase::kSumo);
+    const OppositeLanePassing::Placement placement =
+        opposite_lane_.place(bridge_, world_, snapshot, centre, motion_.shape().width_m);
+    bridge_.move_ego(setup_.ego_id, next.front, next.speed_mps, placement.keep_route,
+                     placement.edge_hint, placement.lane_hint);
+  }
+
   EgoDriverSetup setup_;
   sumo::Bridge& bridge_;
   const sumo::WorldBuilder& world_;
@@ -116,6 +126,7 @@ class SumoDriver final : public EgoDriver {
   // Stop lines are the planner's maneuver layer: the baseline's column stays empty.
   bool follows_stop_lines() const override { return false; }
   const planner::Plan* drive(const world::Snapshot&, int, double) override { return nullptr; }
+  void follow(const world::Snapshot&, double) override {}
   void after_step() override {}
 
   std::optional<StepMotion> observe(std::optional<sumo::VehicleInfo>& sumo_ego,

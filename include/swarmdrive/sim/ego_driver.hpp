@@ -1,7 +1,8 @@
 #pragma once
 /// sim::EgoDriver: who drives the ego in a run, behind one interface — swarmdrive's planner (the
 /// pose follows each plan and is handed to SUMO) or SUMO's own driver model (the baseline: the
-/// pose is read back from SUMO). The co-simulation calls the same three hooks every cycle.
+/// pose is read back from SUMO). The co-simulation calls drive() once per planning period and
+/// follow() at the other SUMO steps of the period, after_step() and observe() after every step.
 #include <memory>
 #include <optional>
 #include <string>
@@ -46,6 +47,10 @@ class EgoDriver {
   /// does nothing and returns null.
   virtual const planner::Plan* drive(const world::Snapshot& snapshot, int cycle,
                                      double t_next_s) = 0;
+  /// Before a SUMO step to `t_next_s` without a new plan (the planning period spans several SUMO
+  /// steps): the planner hands SUMO the pose at t_next_s along its last plan; `snapshot` is the
+  /// one that plan was made from. SUMO's driver does nothing.
+  virtual void follow(const world::Snapshot& snapshot, double t_next_s) = 0;
   /// Right after the SUMO step, before SUMO's ego is read.
   virtual void after_step() = 0;
   /// Takes in SUMO's ego after the step (none: SUMO no longer lists it; may be re-read) and
