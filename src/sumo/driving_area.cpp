@@ -82,11 +82,12 @@ Polygon DrivingAreaBuilder::ego_patch(const Pose2& rear_axle,
 void DrivingAreaBuilder::add_area_lane(std::vector<AreaPiece>& out,
                                        std::unordered_set<std::string>& seen,
                                        const std::string& id, double start_s, double lo, double hi,
-                                       bool join_start, bool join_end, double min_s) {
+                                       bool join_start, bool join_end, double min_s,
+                                       double lead_out_m) {
   if (!seen.insert(id).second) return;
   const double len = net_.polyline(id).length();
   const double a = std::max(min_s, lo - start_s);
-  const double b = std::min(len, hi - start_s);
+  const double b = std::min(len + lead_out_m, hi - start_s);
   // Slivers left by the reach are dropped; short lanes inside the reach are kept whole (a short
   // junction lane must not leave a gap).
   const bool whole = a <= 0.0 && b >= len;
@@ -102,10 +103,12 @@ std::vector<AreaPiece> DrivingAreaBuilder::route_area(
   const int n = static_cast<int>(c.pieces.size());
   for (int k = 0; k < n; ++k) {
     const ChainPiece& p = c.pieces[static_cast<std::size_t>(k)];
-    if (p.s0 > hi || p.s0 + p.length < lo) continue;
-    // The first piece's lanes run on into the lead-in (before their start) where there is one.
+    // The first piece's lanes run on into the lead-in (before their start) where there is one,
+    // the last piece's into the lead-out (past their end).
     const double min_s = k == 0 ? -c.lead_in_m : 0.0;
-    add_area_lane(out, seen, p.lane, p.s0, lo, hi, k > 0, k + 1 < n, min_s);
+    const double lead_out = k + 1 == n ? c.lead_out_m : 0.0;
+    if (p.s0 > hi || p.s0 + p.length + lead_out < lo) continue;
+    add_area_lane(out, seen, p.lane, p.s0, lo, hi, k > 0, k + 1 < n, min_s, lead_out);
     if (p.internal) continue;
     // Every lane of this edge that continues the route, and its junction lanes (also behind
     // the ego, so that an ego straddling two lanes stays inside the area).
@@ -122,7 +125,7 @@ std::vector<AreaPiece> DrivingAreaBuilder::route_area(
         }
       }
       if (!last && onward.empty() && l != p.lane && ego_lanes.count(l) == 0) continue;
-      add_area_lane(out, seen, l, p.s0, lo, hi, k > 0, !onward.empty(), min_s);
+      add_area_lane(out, seen, l, p.s0, lo, hi, k > 0, !onward.empty(), min_s, lead_out);
       for (const LinkInfo* link : onward) {
         double s = junction_s;
         for (const std::string& via : net_.via_chain(*link)) {
@@ -298,6 +301,14 @@ std::vector<Polygon> DrivingAreaBuilder::area_strips(const std::vector<AreaPiece
         centre.front() = line.point_at(a.s0);
       } else if (a.s1 - a.s0 >= Polyline::kMinSpacing_m) {
         centre = {line.point_at(a.s0), line.point_at(a.s1)};  // wholly in the lead-in
+      }
+    }
+    // ... and one ending past its lane's end (the lead-out) along the lane's last segment.
+    if (a.s1 > line.length() && line.valid()) {
+      if (centre.size() >= 2) {
+        centre.back() = line.point_at(a.s1);
+      } else if (a.s1 - a.s0 >= Polyline::kMinSpacing_m) {
+        centre = {line.point_at(a.s0), line.point_at(a.s1)};  // wholly in the lead-out
       }
     }
     const LaneInfo& info = net_.lane_info(a.lane);

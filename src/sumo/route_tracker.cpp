@@ -102,6 +102,14 @@ Chain RouteTracker::build_chain(double behind_need_m, double ahead_need_m) {
     acc += net_.polyline(n->second.lane).length();
     c.pieces.push_back(n->second);
   }
+  // The route ends here (its last edge reached, not a missing link): a straight lead-out makes
+  // up what the reach ahead still needs, so that the ego drives through its destination.
+  const ChainPiece& last = c.pieces.back();
+  const bool route_ends =
+      !last.internal && last.edge_index + 1 >= static_cast<int>(route_.size());
+  if (route_ends && acc < ahead_need_m) {
+    c.lead_out_m = std::min(ahead_need_m - acc, options_.lead_out_max_m);
+  }
   const Polyline& first = net_.polyline(c.pieces.front().lane);
   if (c.lead_in_m > 0.0 && first.valid()) {
     c.line.append(first.point_at(-c.lead_in_m));  // extrapolated along its first segment
@@ -114,6 +122,12 @@ Chain RouteTracker::build_chain(double behind_need_m, double ahead_need_m) {
     p.s0 = c.line.length();
     for (std::size_t i = 1; i < pts.size(); ++i) c.line.append(pts[i]);
     p.length = c.line.length() - p.s0;
+  }
+  const Polyline& end = net_.polyline(c.pieces.back().lane);
+  if (c.lead_out_m > 0.0 && end.valid()) {
+    c.line.append(end.point_at(end.length() + c.lead_out_m));  // along its last segment
+  } else {
+    c.lead_out_m = 0.0;
   }
   return c;
 }

@@ -112,7 +112,7 @@ struct WorldBuilder::Impl {
     return p;
   }
 
-  /// The reference line over the area's length; straight on past the end of the route.
+  /// The reference line over the area's length (on past the route's end along the lead-out).
   world::ReferenceLine reference(const Placement& p, const Pose2& rear_axle) const {
     const double ref_lo = std::max(0.0, p.s_rear - p.behind_m);
     const double ref_hi = std::min(p.chain.line.length(), p.q_hi);
@@ -177,6 +177,7 @@ struct WorldBuilder::Impl {
     stats.area_cached = area.cached();
     stats.ego_patch = area.patched();
     stats.lead_in_m = p.chain.lead_in_m;
+    stats.lead_out_m = p.chain.lead_out_m;
     stats.area_ms = ms_since(t_area);
     if (snap.area.rings.empty()) snap.area.rings.push_back(fallback_area(p, track.rear_axle));
     snap.area.reference = reference(p, track.rear_axle);

@@ -58,6 +58,7 @@ std::string WorldOptions::validate() const {
   c.positive("fallback_box_width_m", fallback_box_width_m);
   c.non_negative("min_area_piece_m", min_area_piece_m);
   c.non_negative("lead_in_max_m", lead_in_max_m);
+  c.non_negative("lead_out_max_m", lead_out_max_m);
   c.non_negative("ego_patch_margin_m", ego_patch_margin_m);
   c.non_negative("ego_patch_ahead_m", ego_patch_ahead_m);
   c.at_least("localise_edges_ahead", localise_edges_ahead, 1);

@@ -4,7 +4,8 @@
 /// passing lanes around static blockers (the adjacent same-direction lane, else the opposite
 /// lane), the passing lanes the ego still overlaps; the union is reused while its pieces stay the
 /// same. The ego's footprint is always inside: where the lanes stop behind the route's start the
-/// chain's lead-in continues them, and a footprint SUMO put partly off the lanes gets a patch.
+/// chain's lead-in continues them (past the route's end its lead-out), and a footprint SUMO put
+/// partly off the lanes gets a patch.
 #include <set>
 #include <string>
 #include <unordered_set>
@@ -19,7 +20,8 @@
 namespace swarmdrive::sumo {
 
 /// A lane part in the driving area: lane arc lengths [s0, s1] (m); s0 < 0 for the chain's
-/// lead-in (the lane's first segment extended backwards).
+/// lead-in (the lane's first segment extended backwards), s1 > the lane's length for its lead-out
+/// (the last segment extended forwards).
 struct AreaPiece {
   std::string lane;
   double s0 = 0.0;
@@ -90,10 +92,11 @@ class DrivingAreaBuilder {
 
  private:
   /// Adds lane `id` starting at chain arc length `start_s` (m), clipped to [lo, hi] and to lane
-  /// arc lengths [min_s, length] (min_s < 0: on into the chain's lead-in).
+  /// arc lengths [min_s, length + lead_out_m] (min_s < 0: on into the chain's lead-in;
+  /// lead_out_m > 0: on past the lane's end into the chain's lead-out).
   void add_area_lane(std::vector<AreaPiece>& out, std::unordered_set<std::string>& seen,
                      const std::string& id, double start_s, double lo, double hi, bool join_start,
-                     bool join_end, double min_s = 0.0);
+                     bool join_end, double min_s = 0.0, double lead_out_m = 0.0);
   /// Passing lanes for the blockers: the adjacent same-direction lanes of the blocked lane, else
   /// (allow_opposite_lane) its opposite lane, each around the blocker within [lo, hi].
   void add_passing(std::vector<AreaPiece>& area, const Chain& c, const std::string& vclass,

@@ -27,11 +27,15 @@ struct ChainPiece {
 /// The lanes around the ego along the route, and their centre lines joined.
 struct Chain {
   std::vector<ChainPiece> pieces;
-  /// The pieces' centre lines, s = 0 at the start of the lead-in (if any), else of the first piece.
+  /// The pieces' centre lines, s = 0 at the start of the lead-in (if any), else of the first piece;
+  /// the lead-out (if any) continues the last piece's.
   Polyline line;
   /// Length of the straight lead-in before the first piece, along its start direction, where
   /// no lane leads back along the route (m; WorldOptions::lead_in_max_m).
   double lead_in_m = 0.0;
+  /// Length of the straight lead-out after the last piece, along its end direction, where the
+  /// route ends (its last edge is the last piece; m; WorldOptions::lead_out_max_m).
+  double lead_out_m = 0.0;
   int current = 0;  ///< index of the ego's piece
   const ChainPiece& ego_piece() const { return pieces[static_cast<std::size_t>(current)]; }
 };
@@ -55,7 +59,8 @@ class RouteTracker {
 
   /// The chain from behind_need_m before the current lane's start to ahead_need_m past it (m),
   /// as far as the route and the links reach; where they end behind the ego, a straight lead-in
-  /// makes up what is missing (up to lead_in_max_m).
+  /// makes up what is missing (up to lead_in_max_m); where the route ends ahead of it, a straight
+  /// lead-out (up to lead_out_max_m).
   Chain build_chain(double behind_need_m, double ahead_need_m);
 
   /// The next piece along the route after `p` with the link to it; nullopt at the route's end.

@@ -59,6 +59,7 @@ class WorldBuilder {
     int area_lanes = 0;         ///< lane pieces in the area
     bool passing = false;       ///< a passing lane was added
     double lead_in_m = 0.0;     ///< straight lead-in behind the route's start (WorldOptions)
+    double lead_out_m = 0.0;    ///< straight lead-out past the route's end (WorldOptions)
     bool ego_patch = false;     ///< the ego's footprint was off the lanes: a box joined the area
     std::string ego_lane;       ///< the ego's target lane
     /// Why the lane choice picked it: "stay", "route", "keep_right", "overtake" (lane_choice.hpp).

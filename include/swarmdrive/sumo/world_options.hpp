@@ -47,6 +47,12 @@ struct WorldOptions {
   /// on straight backwards along the first lane's start direction, as far as area_behind_m (plus
   /// the quantum and chain margin) needs, but at most this far (m; 0: no lead-in).
   double lead_in_max_m = 40.0;
+  /// Symmetric at the route's end (its last edge reached: the destination, SUMO's arrivalPos,
+  /// lies on it): the chain, the strips of the last edge's lanes and so the reference line and
+  /// area run on straight along the last lane's end direction as far as the reach ahead needs,
+  /// but at most this far (m; 0: none — the area then ends at the route's end and the planner
+  /// brakes to a stop before it, while SUMO's vehicles drive through their arrivalPos).
+  double lead_out_max_m = 200.0;
   /// If the ego's footprint is not inside the lanes' area (SUMO inserted or moved it partly off
   /// its lane), a box around the footprint, widened by this per side, joins the area (m) ...
   double ego_patch_margin_m = 0.5;
