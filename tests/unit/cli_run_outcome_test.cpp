@@ -86,7 +86,9 @@ TEST(CliRunOutcome, EgoThatReachesItsRouteEndCompletesAndLeaves) {
   EXPECT_EQ(s.at("outcome"), "completed");
   EXPECT_TRUE(s.at("goal_reached").get<bool>());
   ASSERT_TRUE(s.at("travel_time_s").is_number());
-  EXPECT_GT(s.at("travel_time_s").get<double>(), 70.0 / 13.9);
+  // 70 m to the route's end at <= 13.9 m/s, less the arrival tolerance (3 m): the ego now drives
+  // through its destination at speed (the lead-out) instead of braking before it.
+  EXPECT_GT(s.at("travel_time_s").get<double>(), (70.0 - 3.0) / 13.9);
   EXPECT_LT(s.at("sim_time_s").get<double>(), 30.0) << "the run ends when the ego arrives";
   EXPECT_EQ(s.at("destination").at("rule"), "route_end");
   EXPECT_EQ(s.at("destination").at("edge"), "east");

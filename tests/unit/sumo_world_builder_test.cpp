@@ -422,12 +422,14 @@ TEST(SumoWorldBuilder, RedLightGivesTheStopLineAtTheLaneEnd) {
   EXPECT_EQ(wb.last_stats().ego_lane, "W1_J01_1");
   ASSERT_TRUE(snap.mode.stop_line);
   EXPECT_EQ(snap.mode.stop_line->reason, "red");
-  // The stop line is the end of W1_J01_1 at (-7.25, 148.38).
+  // The stop line lies stop_line_margin_m before the end of W1_J01_1 at (-7.25, 148.38) (the
+  // lane runs along +x).
+  const double margin = kOwnLane.stop_line_margin_m;
   const Vec2 at = point_on(snap.area.reference.points, snap.mode.stop_line->s_m);
-  EXPECT_NEAR(at.x(), -7.25, 0.01);
+  EXPECT_NEAR(at.x(), -7.25 - margin, 0.01);
   EXPECT_NEAR(at.y(), 148.38, 0.01);
   // ... and the reference starts 15 m behind the rear axle.
-  EXPECT_NEAR(snap.mode.stop_line->s_m, -7.25 - (ego.rear_axle.x - 15.0), 0.01);
+  EXPECT_NEAR(snap.mode.stop_line->s_m, -7.25 - margin - (ego.rear_axle.x - 15.0), 0.01);
   // Both lanes of the two edges (the area reaches ~30 m into J01_J11) and the straight junction
   // lanes are in the area; the turning lanes and the crossing street are not.
   for (const std::string l : {"W1_J01_0", "W1_J01_1"}) {
@@ -494,7 +496,7 @@ TEST(SumoWorldBuilder, StopSignHoldsUntilAtRestAndTheFoeHasPassed) {
     if (snap.mode.stop_line) {
       EXPECT_EQ(snap.mode.stop_line->reason, "stop_sign");
       const Vec2 at = point_on(snap.area.reference.points, snap.mode.stop_line->s_m);
-      EXPECT_NEAR((at - side.points().back()).norm(), 0.0, 0.01);
+      EXPECT_NEAR((at - side.points().back()).norm(), WorldOptions{}.stop_line_margin_m, 0.01);
       if (t > 1.5) held_with_foe = true;  // rested > 1 s but the foe is still coming
     } else {
       completed_at = t;

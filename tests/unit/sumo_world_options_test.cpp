@@ -57,6 +57,8 @@ TEST(SumoWorldOptions, EveryKindOfRangeIsChecked) {
       << "unset: SUMO's rule";
   EXPECT_EQ(error_of([](WorldOptions& o) { o.lead_in_max_m = -1.0; }),
             "world.lead_in_max_m = -1: expected >= 0");
+  EXPECT_EQ(error_of([](WorldOptions& o) { o.lead_out_max_m = -1.0; }),
+            "world.lead_out_max_m = -1: expected >= 0");
   // The first offending field is the one reported.
   EXPECT_EQ(error_of([](WorldOptions& o) {
               o.stop_gap_s = 0.0;
