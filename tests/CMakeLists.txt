@@ -74,6 +74,8 @@ set_tests_properties(scripts_plot_real_run PROPERTIES LABELS scripts TIMEOUT 600
 add_test(NAME scripts_check_fcd COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_check_fcd.py)
 set_tests_properties(scripts_check_fcd PROPERTIES LABELS scripts TIMEOUT 300
                      ENVIRONMENT SUMO_HOME=/usr/share/sumo)
+add_test(NAME scripts_corpus_report COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_corpus_report.py)
+set_tests_properties(scripts_corpus_report PROPERTIES LABELS scripts TIMEOUT 120)
 
 # x86-64-v3 builds must not fuse multiply-adds in the core (results bit-identical to a build
 # without AVX2/FMA); the SUMO side and the tests are not checked.
