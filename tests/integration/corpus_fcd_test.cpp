@@ -83,17 +83,18 @@ Checked run_and_check(const std::string& scenario, const std::string& driver) {
 /// What both drivers must show by SUMO's account.
 void expect_independent_check_passes(const Checked& c) {
   ASSERT_FALSE(c.check.is_null()) << c.log;
+  const std::string verdict = c.check.value("verdict", "");
   EXPECT_EQ(c.check_exit, 0) << c.log;
   EXPECT_EQ(c.check.at("overlaps").get<int>(), 0) << c.check.at("overlap_episodes").dump();
   EXPECT_EQ(c.check.at("sumo_collisions").get<int>(), 0) << c.check.at("sumo_collision_entries").dump();
   EXPECT_EQ(c.check.at("red_crossings").get<int>(), 0) << c.check.at("crossings").dump();
-  EXPECT_TRUE(c.check.at("reached").get<bool>()) << c.log;
+  EXPECT_TRUE(c.check.at("reached").get<bool>()) << verdict;
   // reached with progress: (nearly) the whole route driven, not a jump onto the last edge
   const double length = c.check.at("route_length_m").get<double>();
   EXPECT_GE(length, 1000.0);
   EXPECT_GE(c.check.at("distance_covered_m").get<double>(),
             length - c.check.at("goal_edge_length_m").get<double>() - 50.0)
-      << c.log;
+      << verdict;
   EXPECT_EQ(c.check.at("unknown_signal_states").get<int>(), 0);
 }
 
@@ -110,7 +111,7 @@ TEST_P(CorpusFcd, PlannerReachesTheGoalWithoutOverlapOrRedLight) {
   const Checked c = run_and_check(GetParam(), "swarmdrive");
   ASSERT_FALSE(c.summary.is_null()) << c.log;
   EXPECT_EQ(c.run_exit, 0) << c.log;
-  EXPECT_TRUE(c.summary.at("goal_reached").get<bool>()) << c.log;
+  EXPECT_TRUE(c.summary.at("goal_reached").get<bool>()) << c.summary.dump();
   expect_independent_check_passes(c);
 }
 
