@@ -41,7 +41,7 @@ MOTORWAY_SPEED = 27.78   # m/s, motorway lanes (100 km/h)
 RAMP_SPEED = 16.67       # m/s, ramps and side roads (60 km/h)
 EGO_DEPART = 60.0        # s: the ego departs once the random traffic has filled the network
 MIN_ROUTE = 1000.0       # m: shortest ego route (sum of the route's edge lengths)
-DENSITIES = (15, 40)     # veh/h per km of lane (randomTrips --insertion-density): low, high
+DENSITIES = (30, 120)    # veh/h per km of lane (randomTrips --insertion-density): low, high
 STEP_LENGTH = 0.05       # s
 LATERAL_RESOLUTION = 0.8  # m: sublane model, as the shipped scenarios (docs/scenarios.md says why)
 
