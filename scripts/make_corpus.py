@@ -17,12 +17,13 @@ Nothing is tuned per network: every network of a kind is made by the same rule, 
 the lane count / junction type of the table below differ. Two runs give byte-identical files
 (time stamps of SUMO's tools are removed).
 
-Usage: scripts/make_corpus.py [--out DIR] [--only NAME ...] [--list]
+Usage: scripts/make_corpus.py [--out DIR] [--only NAME ...] [--jobs N] [--list]
 Needs netgenerate, netconvert, duarouter and $SUMO_HOME/tools/randomTrips.py (SUMO 1.15).
 """
 import argparse
 import json
 import math
+import multiprocessing
 import os
 import random
 import re
@@ -87,12 +88,16 @@ CORPUS = [
 ]
 
 
+class CorpusError(Exception):
+    """A tool failed or a network has no suitable ego route (the message says which)."""
+
+
 def run(cmd, cwd):
     """Runs a SUMO tool; its output goes to the caller's log only on failure."""
     p = subprocess.run(cmd, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                        env=dict(os.environ, SUMO_HOME=SUMO_HOME))
     if p.returncode != 0:
-        sys.exit(f"make_corpus: {' '.join(cmd)} failed (exit {p.returncode}):\n{p.stdout}")
+        raise CorpusError(f"{' '.join(cmd)} failed (exit {p.returncode}):\n{p.stdout}")
     return p.stdout
 
 
@@ -267,7 +272,7 @@ def ego_route(net, seed, fringe, tmp, must_pass=None):
             best = (length, edges)
     if best:
         return best[1]
-    sys.exit(f"make_corpus: no fringe ego route >= {MIN_ROUTE} m among 40 random trips of {net}")
+    raise CorpusError(f"no fringe ego route >= {MIN_ROUTE} m among 40 random trips of {net}")
 
 
 def fringe_edges(net):
@@ -374,11 +379,22 @@ def make_one(out_dir, entry):
             "depart_edge": edges[0], "goal_edge": edges[-1]}
 
 
+def _make_one_args(args):
+    return make_one(*args)
+
+
+def print_made(m):
+    print(f"make_corpus: {m['name']}: {m['kind']}, {m['lanes']} lane(s), {m['junctions']}, "
+          f"seed {m['seed']}, ego route {m['route_length_m']:.0f} m ({m['route_edges']} edges), "
+          f"duration {m['duration_s']:g} s", flush=True)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--out", default=os.path.join(ROOT, "scenarios", "corpus"),
                     help="output folder (default: scenarios/corpus)")
     ap.add_argument("--only", nargs="+", metavar="NAME", help="make only these networks")
+    ap.add_argument("--jobs", type=int, default=1, help="networks made at a time (default 1)")
     ap.add_argument("--list", action="store_true", help="print the corpus table and exit")
     a = ap.parse_args()
     if a.list:
@@ -396,14 +412,14 @@ def main():
     manifest = {}
     if a.only and os.path.exists(manifest_path):
         manifest = {m["name"]: m for m in json.load(open(manifest_path))["networks"]}
-    for e in CORPUS:
-        if a.only and e[0] not in a.only:
-            continue
-        m = make_one(out, e)
-        manifest[e[0]] = m
-        print(f"make_corpus: {m['name']}: {m['kind']}, {m['lanes']} lane(s), {m['junctions']}, "
-              f"seed {m['seed']}, ego route {m['route_length_m']:.0f} m ({m['route_edges']} edges), "
-              f"duration {m['duration_s']:g} s", flush=True)
+    todo = [(out, e) for e in CORPUS if not a.only or e[0] in a.only]
+    try:
+        with multiprocessing.Pool(max(1, a.jobs)) as pool:
+            for m in pool.imap(_make_one_args, todo):
+                manifest[m["name"]] = m
+                print_made(m)
+    except CorpusError as e:
+        sys.exit(f"make_corpus: {e}")
     order = [e[0] for e in CORPUS if e[0] in manifest]
     with open(manifest_path, "w") as f:
         json.dump({"generator": "scripts/make_corpus.py", "densities_veh_h_km": list(DENSITIES),
