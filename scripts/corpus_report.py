@@ -102,8 +102,11 @@ def build_rows(jobs, checks, manifest):
     for j in jobs:
         key = (kind_of(j["scenario"], manifest), int(float(j["density"])), j["driver"])
         groups.setdefault(key, []).append(j)
+    rank = {}  # kinds in the order they first appear (the corpus order)
+    for j in jobs:
+        rank.setdefault(kind_of(j["scenario"], manifest), len(rank))
     rows = []
-    for (kind, density, driver), js in sorted(groups.items(), key=lambda kv: (kv[0][0], kv[0][1], kv[0][2] != "swarmdrive")):
+    for (kind, density, driver), js in sorted(groups.items(), key=lambda kv: (rank[kv[0][0]], kv[0][1], kv[0][2] != "swarmdrive")):
         cs = [checks.get(j["job"]) for j in js]
         checked = [c for c in cs if c]
         times = [float(j["travel_time_s"]) for j, c in zip(js, cs) if c and c["reached"] and j.get("travel_time_s")]
