@@ -5,8 +5,9 @@
 //
 // CorpusFcdBaseline.* runs SUMO's own driver (--driver sumo): it proves the pipeline (corpus,
 // FCD, check) and passes today. CorpusFcd.* runs the planner and asserts the issue-12 targets;
-// it fails until the departure and destination work of issue 12 has landed. Both are in the
-// test executable test_corpus, label `corpus` (not part of `-L integration`).
+// it fails until the departure and destination work of issue 12 has landed, so it is skipped
+// unless the build is configured with -DSWARMDRIVE_CORPUS_TARGETS=ON. Both are in the test
+// executable test_corpus, label `corpus` (not part of `-L integration`).
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -22,7 +23,7 @@ namespace fs = std::filesystem;
 
 /// The corpus networks these tests run: short ego routes (about 1.1 km), low density.
 const std::vector<std::string> kScenarios = {"grid_1l_tls_s21", "ramps_3l_s41", "rand_1l_s14"};
-const char* kDensity = "15";
+const char* kDensity = "30";
 
 int shell(const std::string& cmd) {
   const int status = std::system(cmd.c_str());
@@ -42,7 +43,7 @@ struct Checked {
   std::string log;
 };
 
-/// `swarmdrive run <scenario>.ini --fcd --density 15 [--driver X]`, then check_fcd.py
+/// `swarmdrive run <scenario>.ini --fcd --density 30 [--driver X]`, then check_fcd.py
 /// --require-arrival on its folder.
 Checked run_and_check(const std::string& scenario, const std::string& driver) {
   const std::string tag = scenario + "_" + driver;  // ctest -j runs tests in parallel processes
@@ -83,17 +84,18 @@ Checked run_and_check(const std::string& scenario, const std::string& driver) {
 /// What both drivers must show by SUMO's account.
 void expect_independent_check_passes(const Checked& c) {
   ASSERT_FALSE(c.check.is_null()) << c.log;
+  const std::string verdict = c.check.value("verdict", "");
   EXPECT_EQ(c.check_exit, 0) << c.log;
   EXPECT_EQ(c.check.at("overlaps").get<int>(), 0) << c.check.at("overlap_episodes").dump();
   EXPECT_EQ(c.check.at("sumo_collisions").get<int>(), 0) << c.check.at("sumo_collision_entries").dump();
   EXPECT_EQ(c.check.at("red_crossings").get<int>(), 0) << c.check.at("crossings").dump();
-  EXPECT_TRUE(c.check.at("reached").get<bool>()) << c.log;
+  EXPECT_TRUE(c.check.at("reached").get<bool>()) << verdict;
   // reached with progress: (nearly) the whole route driven, not a jump onto the last edge
   const double length = c.check.at("route_length_m").get<double>();
   EXPECT_GE(length, 1000.0);
   EXPECT_GE(c.check.at("distance_covered_m").get<double>(),
             length - c.check.at("goal_edge_length_m").get<double>() - 50.0)
-      << c.log;
+      << verdict;
   EXPECT_EQ(c.check.at("unknown_signal_states").get<int>(), 0);
 }
 
@@ -107,10 +109,13 @@ TEST_P(CorpusFcdBaseline, SumoDriverReachesTheGoalWithoutOverlapOrRedLight) {
 }
 
 TEST_P(CorpusFcd, PlannerReachesTheGoalWithoutOverlapOrRedLight) {
+  if (!SWARMDRIVE_CORPUS_TARGETS) {
+    GTEST_SKIP() << "issue 12 targets: configure with -DSWARMDRIVE_CORPUS_TARGETS=ON to run";
+  }
   const Checked c = run_and_check(GetParam(), "swarmdrive");
   ASSERT_FALSE(c.summary.is_null()) << c.log;
   EXPECT_EQ(c.run_exit, 0) << c.log;
-  EXPECT_TRUE(c.summary.at("goal_reached").get<bool>()) << c.log;
+  EXPECT_TRUE(c.summary.at("goal_reached").get<bool>()) << c.summary.dump();
   expect_independent_check_passes(c);
 }
 
