@@ -49,17 +49,13 @@ gtest_discover_tests(test_integration DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS integration TIMEOUT 900)
 
 # Corpus runs judged by SUMO's outputs (scripts/check_fcd.py, docs/corpus.md): label `corpus`,
-# not `integration`. CorpusFcdBaseline.* (SUMO's driver) passes today; CorpusFcd.* (the planner)
-# asserts issue 12's targets and is skipped unless SWARMDRIVE_CORPUS_TARGETS is ON (turn it on,
-# or make it the default, once the departure/destination work of issue 12 is merged).
-# Run: ctest --test-dir build/release -L corpus
-option(SWARMDRIVE_CORPUS_TARGETS "Run the planner corpus tests (CorpusFcd.*, issue 12 targets)" OFF)
+# not `integration`. CorpusFcdBaseline.* (SUMO's driver) and CorpusFcd.* (the planner, against
+# issue 12's targets) both run in every ctest. Run alone: ctest --test-dir build/release -L corpus
 add_executable(test_corpus integration/corpus_fcd_test.cpp)
 target_link_libraries(test_corpus PRIVATE nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
 target_compile_definitions(test_corpus PRIVATE SWARMDRIVE_BINARY="$<TARGET_FILE:swarmdrive>"
                            SWARMDRIVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                           SWARMDRIVE_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}"
-                           SWARMDRIVE_CORPUS_TARGETS=$<BOOL:${SWARMDRIVE_CORPUS_TARGETS}>)
+                           SWARMDRIVE_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 add_dependencies(test_corpus swarmdrive)
 gtest_discover_tests(test_corpus DISCOVERY_TIMEOUT 60 PROPERTIES LABELS corpus TIMEOUT 900)
 

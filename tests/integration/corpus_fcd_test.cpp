@@ -4,9 +4,8 @@
 // (FCD), no SUMO collision with the ego, no red-light crossing, and the destination reached.
 //
 // CorpusFcdBaseline.* runs SUMO's own driver (--driver sumo): it proves the pipeline (corpus,
-// FCD, check) and passes today. CorpusFcd.* runs the planner and asserts the issue-12 targets;
-// it fails until the departure and destination work of issue 12 has landed, so it is skipped
-// unless the build is configured with -DSWARMDRIVE_CORPUS_TARGETS=ON. Both are in the test
+// FCD, check). CorpusFcd.* runs the planner and asserts the issue-12 targets (it found a red
+// crossing at a stop line: fixed by WorldOptions::stop_line_margin_m). Both are in the test
 // executable test_corpus, label `corpus` (not part of `-L integration`).
 #include <gtest/gtest.h>
 
@@ -109,9 +108,6 @@ TEST_P(CorpusFcdBaseline, SumoDriverReachesTheGoalWithoutOverlapOrRedLight) {
 }
 
 TEST_P(CorpusFcd, PlannerReachesTheGoalWithoutOverlapOrRedLight) {
-  if (!SWARMDRIVE_CORPUS_TARGETS) {
-    GTEST_SKIP() << "issue 12 targets: configure with -DSWARMDRIVE_CORPUS_TARGETS=ON to run";
-  }
   const Checked c = run_and_check(GetParam(), "swarmdrive");
   ASSERT_FALSE(c.summary.is_null()) << c.log;
   EXPECT_EQ(c.run_exit, 0) << c.log;
