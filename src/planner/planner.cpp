@@ -377,10 +377,9 @@ Plan Planner::Impl::plan(const world::Snapshot& snapshot, bool keep_swarms) {
     // knowledge, not where it happened to fly last), else its final position.
     const Eigen::MatrixXd& source =
         opt.remember_personal_bests && std::isfinite(swarm.best_fitness[k]) ? swarm.best_position
-                                                                           : swarm.position;
-    problem.to_controls(
-        std::span<const double>(source.col(k).data(), static_cast<std::size_t>(d)),
-        previous_swarm[static_cast<std::size_t>(k)]);
+                                                                            : swarm.position;
+    problem.to_controls(std::span<const double>(source.col(k).data(), static_cast<std::size_t>(d)),
+                        previous_swarm[static_cast<std::size_t>(k)]);
   }
   if (keep_swarms) {
     for (int k = 0; k < particles; ++k) {

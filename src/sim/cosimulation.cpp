@@ -133,8 +133,8 @@ class CoSimulation {
   std::optional<EgoOnRoad> last_on_road_;  ///< SUMO's view of the ego at the last step
   double step_s_ = 0.0;
   double depart_s_ = 0.0;
-  int cycle_ = 0;       ///< SUMO steps since the takeover (cycles.csv rows)
-  int plans_ = 0;       ///< planning periods begun since the takeover
+  int cycle_ = 0;           ///< SUMO steps since the takeover (cycles.csv rows)
+  int plans_ = 0;           ///< planning periods begun since the takeover
   int steps_per_plan_ = 1;  ///< SUMO steps per planning period (Scenario::steps_per_plan)
   const planner::Plan* plan_ = nullptr;  ///< the plan being followed (the driver's; null: SUMO's)
   world::Snapshot snapshot_;
@@ -250,7 +250,7 @@ void CoSimulation::take_over_ego() {
   DestinationReport& report = summary_.destination;
   report.rule = destination_.goal_edge.empty() ? "route_end" : "goal_edge";
   report.edge = destination_.goal_edge.empty() && !first.route.empty() ? first.route.back()
-                                                                        : destination_.goal_edge;
+                                                                       : destination_.goal_edge;
   report.arrival_lane = destination_.arrival_lane;
   report.arrival_speed_mps = destination_.arrival_speed_mps;
   report.tolerance_m = destination_.tolerance_m;
@@ -288,8 +288,8 @@ std::optional<RunEnd> CoSimulation::run_cycle() {
 
   timer_.enter(Phase::kOther);
   if (!events.empty() && options_.stop_on_violation) {
-    return RunEnd{events.front().kind, "stopped on violation at t = " +
-                                           std::to_string(events.front().time_s) + " s"};
+    return RunEnd{events.front().kind,
+                  "stopped on violation at t = " + std::to_string(events.front().time_s) + " s"};
   }
   return check_trip(sumo_ego, *moved, plan_);
 }
@@ -310,8 +310,7 @@ EgoOnRoad CoSimulation::on_road(const sumo::VehicleInfo& ego) const {
 
 /// After the cycle's record: has the ego arrived, or is it stuck?
 std::optional<RunEnd> CoSimulation::check_trip(const std::optional<sumo::VehicleInfo>& sumo_ego,
-                                               const StepMotion& moved,
-                                               const planner::Plan* plan) {
+                                               const StepMotion& moved, const planner::Plan* plan) {
   if (sumo_ego) {
     last_on_road_ = on_road(*sumo_ego);
     if (destination_.goal_edge.empty() && !sumo_ego->route.empty()) {
@@ -320,7 +319,8 @@ std::optional<RunEnd> CoSimulation::check_trip(const std::optional<sumo::Vehicle
     if (const auto at = arrival_position_on(destination_, *last_on_road_)) {
       summary_.destination.arrival_pos_m = *at;
     }
-    if (has_arrived(destination_, *last_on_road_)) return arrive(bridge_->time_s(), moved.speed_mps);
+    if (has_arrived(destination_, *last_on_road_))
+      return arrive(bridge_->time_s(), moved.speed_mps);
   }
   if (progress_->update(bridge_->time_s(), stats_.distance_m)) return stuck(sumo_ego, plan);
   return std::nullopt;
@@ -500,8 +500,7 @@ Summary CoSimulation::finish(const RunEnd& end) {
   summary_.distance_m = stats_.distance_m;
   summary_.mean_speed_mps = stats_.driven_s > 0.0 ? stats_.distance_m / stats_.driven_s : 0.0;
   summary_.max_abs_accel_mps2 = stats_.max_abs_accel;
-  summary_.rms_jerk_mps3 =
-      stats_.samples > 0 ? std::sqrt(stats_.sum_jerk2 / stats_.samples) : 0.0;
+  summary_.rms_jerk_mps3 = stats_.samples > 0 ? std::sqrt(stats_.sum_jerk2 / stats_.samples) : 0.0;
   summary_.off_network_cycles = off_network_.cycles();
   summary_.wall_s = timer_.lap();
   summary_.timing_s = timer_.seconds();

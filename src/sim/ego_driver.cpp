@@ -51,8 +51,7 @@ class PlannerDriver final : public EgoDriver {
   const geometry::VehicleShape& shape() const override { return motion_.shape(); }
   bool follows_stop_lines() const override { return true; }
 
-  const planner::Plan* drive(const world::Snapshot& snapshot, int cycle,
-                             double t_next_s) override {
+  const planner::Plan* drive(const world::Snapshot& snapshot, int cycle, double t_next_s) override {
     timer_.enter(Phase::kPlan);
     const bool dump = setup_.snapshot_every > 0 && cycle % setup_.snapshot_every == 0;
     plan_ = planner_.plan(snapshot, dump || overlay_.has_value());
@@ -89,8 +88,8 @@ class PlannerDriver final : public EgoDriver {
     // keepRoute 3: the ego stays mapped onto its route's lanes, inside junctions too (2 would
     // re-map it onto crossing lanes and rewrite its route, docs/sumo_bridge.md); 2 only while
     // it passes in the opposite lane, so that oncoming traffic sees it there.
-    const geometry::Vec2 centre = geometry::to_world(
-        motion_.pose(), geometry::Vec2(motion_.shape().centre_offset_m(), 0.0));
+    const geometry::Vec2 centre =
+        geometry::to_world(motion_.pose(), geometry::Vec2(motion_.shape().centre_offset_m(), 0.0));
     timer_.enter(Phase::kSumo);
     const OppositeLanePassing::Placement placement =
         opposite_lane_.place(bridge_, world_, snapshot, centre, motion_.shape().width_m);

@@ -38,8 +38,8 @@ std::string_view stuck_cause_name(StuckCause cause) {
   return "unknown";
 }
 
-std::string vehicle_ahead(const geometry::Pose2& pose, double front_offset_m,
-                          double half_width_m, const world::Polygon& footprint,
+std::string vehicle_ahead(const geometry::Pose2& pose, double front_offset_m, double half_width_m,
+                          const world::Polygon& footprint,
                           const std::vector<std::pair<std::string, world::Polygon>>& others,
                           double max_gap_m) {
   const double c = std::cos(pose.yaw_rad);

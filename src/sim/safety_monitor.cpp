@@ -219,8 +219,9 @@ std::vector<SafetyEvent> SafetyMonitor::check(
 }
 
 int SafetyMonitor::collisions() const {
-  return static_cast<int>(std::count_if(
-      events_.begin(), events_.end(), [](const SafetyEvent& e) { return e.kind == Outcome::kCollision; }));
+  return static_cast<int>(std::count_if(events_.begin(), events_.end(), [](const SafetyEvent& e) {
+    return e.kind == Outcome::kCollision;
+  }));
 }
 
 }  // namespace swarmdrive::sim

@@ -48,8 +48,7 @@ const std::vector<Polygon>& DrivingAreaBuilder::build(const AreaRequest& r) {
   return rings_;
 }
 
-bool DrivingAreaBuilder::footprint_inside(const std::vector<Polygon>& rings,
-                                          const Pose2& rear_axle,
+bool DrivingAreaBuilder::footprint_inside(const std::vector<Polygon>& rings, const Pose2& rear_axle,
                                           const geometry::VehicleShape& shape) {
   if (rings.empty()) return true;  // no lanes in reach: the caller's fallback box holds the ego
   const Polygon fp = geometry::footprint_polygon(shape, rear_axle);
@@ -75,15 +74,13 @@ Polygon DrivingAreaBuilder::ego_patch(const Pose2& rear_axle,
   // Centre of the box from (rear bumper − m) to (front bumper + m + ahead), on the ego's axis.
   const double x = -shape.rear_overhang_m - m + 0.5 * length;
   const Vec2 c = geometry::to_world(rear_axle, Vec2(x, 0.0));
-  return geometry::oriented_box({c.x(), c.y(), rear_axle.yaw_rad}, length,
-                                shape.width_m + 2.0 * m);
+  return geometry::oriented_box({c.x(), c.y(), rear_axle.yaw_rad}, length, shape.width_m + 2.0 * m);
 }
 
 void DrivingAreaBuilder::add_area_lane(std::vector<AreaPiece>& out,
-                                       std::unordered_set<std::string>& seen,
-                                       const std::string& id, double start_s, double lo, double hi,
-                                       bool join_start, bool join_end, double min_s,
-                                       double lead_out_m) {
+                                       std::unordered_set<std::string>& seen, const std::string& id,
+                                       double start_s, double lo, double hi, bool join_start,
+                                       bool join_end, double min_s, double lead_out_m) {
   if (!seen.insert(id).second) return;
   const double len = net_.polyline(id).length();
   const double a = std::max(min_s, lo - start_s);
@@ -173,8 +170,7 @@ std::vector<Blocker> DrivingAreaBuilder::blockers(const Chain& c,
       if (s_mid >= p.s0 && s_mid <= p.s0 + p.length) piece = k;
     }
     if (piece < 0 || c.pieces[static_cast<std::size_t>(piece)].internal) continue;
-    const double hw =
-        0.5 * net_.lane_info(c.pieces[static_cast<std::size_t>(piece)].lane).width_m;
+    const double hw = 0.5 * net_.lane_info(c.pieces[static_cast<std::size_t>(piece)].lane).width_m;
     const double overlap = std::min(d_max, hw) - std::max(d_min, -hw);
     if (overlap > options_.blocking_overlap_m) out.push_back({s_min, s_max, piece});
   }
@@ -182,9 +178,8 @@ std::vector<Blocker> DrivingAreaBuilder::blockers(const Chain& c,
 }
 
 void DrivingAreaBuilder::add_passing(std::vector<AreaPiece>& area, const Chain& c,
-                                     const std::string& vclass,
-                                     const std::vector<Blocker>& blocks, double lo, double hi,
-                                     std::set<std::string>& opened) {
+                                     const std::string& vclass, const std::vector<Blocker>& blocks,
+                                     double lo, double hi, std::set<std::string>& opened) {
   const double quantum = options_.area_quantum_m;
   const double margin = options_.passing_margin_m;
   std::unordered_set<std::string> seen;

@@ -64,8 +64,8 @@ world::DrivingMode DrivingModeBuilder::build(const ModeRequest& r) {
   const ManeuverEgo me{r.time_s, r.s_front - r.ref_lo, r.speed_mps, r.max_decel_mps2};
   const FoeCheck foe = [&](const LinkAhead& link) {
     if (link.via_lane.empty()) return false;
-    for (const auto& [id, dist] : bridge.foes_approaching(
-             link.via_lane, options_.stop_gap_s * options_.foe_speed_max_mps)) {
+    for (const auto& [id, dist] :
+         bridge.foes_approaching(link.via_lane, options_.stop_gap_s * options_.foe_speed_max_mps)) {
       if (id == r.ego_id) continue;
       double v = 0.0;
       const auto it = r.neighbour_speed.find(id);

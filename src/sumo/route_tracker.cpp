@@ -105,8 +105,7 @@ Chain RouteTracker::build_chain(double behind_need_m, double ahead_need_m) {
   // The route ends here (its last edge reached, not a missing link): a straight lead-out makes
   // up what the reach ahead still needs, so that the ego drives through its destination.
   const ChainPiece& last = c.pieces.back();
-  const bool route_ends =
-      !last.internal && last.edge_index + 1 >= static_cast<int>(route_.size());
+  const bool route_ends = !last.internal && last.edge_index + 1 >= static_cast<int>(route_.size());
   if (route_ends && acc < ahead_need_m) {
     c.lead_out_m = std::min(ahead_need_m - acc, options_.lead_out_max_m);
   }

@@ -51,9 +51,9 @@ struct WorldBuilder::Impl {
   /// The ego on the reference chain: where it is, how far the area and reference line reach.
   struct Placement {
     Chain chain;
-    Vec2 rear;             ///< rear-axle position
-    Vec2 front;            ///< front-bumper position
-    double ahead_m = 0.0;  ///< the area's reach ahead of the rear axle (m)
+    Vec2 rear;              ///< rear-axle position
+    Vec2 front;             ///< front-bumper position
+    double ahead_m = 0.0;   ///< the area's reach ahead of the rear axle (m)
     double behind_m = 0.0;  ///< ... and behind it
     double s_rear = 0.0;    ///< rear axle on the chain (m)
     double s_front = 0.0;   ///< front bumper on the chain (m)
@@ -93,9 +93,9 @@ struct WorldBuilder::Impl {
     Placement p;
     p.rear = track.rear_axle.position();
     p.front = front;
-    p.ahead_m = std::max(options.area_ahead_min_m,
-                         std::max(track.speed_mps, 0.0) * options.area_ahead_time_s +
-                             options.area_ahead_extra_m);
+    p.ahead_m = std::max(
+        options.area_ahead_min_m,
+        std::max(track.speed_mps, 0.0) * options.area_ahead_time_s + options.area_ahead_extra_m);
     p.behind_m = options.area_behind_m;
     const double quantum = options.area_quantum_m;
     const double local_rear = net.polyline(tracker.lane()).project(p.rear).s_m;
@@ -170,8 +170,8 @@ struct WorldBuilder::Impl {
 
     const auto t_area = Clock::now();
     snap.area.rings = area.build(AreaRequest{p.chain, tracker.route(), tracker.vclass(),
-                                             snap.obstacles, track.rear_axle, track.shape,
-                                             p.s_rear, p.s_front, p.q_lo, p.q_hi, info.lane_id});
+                                             snap.obstacles, track.rear_axle, track.shape, p.s_rear,
+                                             p.s_front, p.q_lo, p.q_hi, info.lane_id});
     stats.passing = area.passing();
     stats.area_lanes = area.lanes();
     stats.area_cached = area.cached();
@@ -207,7 +207,9 @@ WorldBuilder::WorldBuilder(Bridge& bridge, const WorldOptions& options)
 
 WorldBuilder::~WorldBuilder() = default;
 
-world::Snapshot WorldBuilder::build(const EgoTrack& ego) { return impl_->build(ego, stats_); }
+world::Snapshot WorldBuilder::build(const EgoTrack& ego) {
+  return impl_->build(ego, stats_);
+}
 
 std::vector<std::string> WorldBuilder::route_ahead(const std::string& ego) const {
   return impl_->route_ahead(ego);

@@ -68,11 +68,10 @@ Checked run_and_check(const std::string& scenario, const std::string& driver) {
   const fs::path routes = corpus / (scenario + ".rou.xml");
   const fs::path traffic = corpus / "traffic" / (scenario + "." + kDensity + ".rou.xml");
   const std::string check_log = out.string() + ".check.log";
-  c.check_exit = shell("/usr/bin/python3 " + std::string(SWARMDRIVE_SOURCE_DIR) +
-                       "/scripts/check_fcd.py " + out.string() + " " +
-                       (corpus / "nets" / (scenario + ".net.xml")).string() + " --routes " +
-                       routes.string() + "," + traffic.string() + " --require-arrival > " +
-                       check_log + " 2>&1");
+  c.check_exit = shell(
+      "/usr/bin/python3 " + std::string(SWARMDRIVE_SOURCE_DIR) + "/scripts/check_fcd.py " +
+      out.string() + " " + (corpus / "nets" / (scenario + ".net.xml")).string() + " --routes " +
+      routes.string() + "," + traffic.string() + " --require-arrival > " + check_log + " 2>&1");
   c.log += text_of(check_log);
   std::ifstream cj(out / "fcd_check.json");
   if (cj) c.check = nlohmann::json::parse(cj);
@@ -86,7 +85,8 @@ void expect_independent_check_passes(const Checked& c) {
   const std::string verdict = c.check.value("verdict", "");
   EXPECT_EQ(c.check_exit, 0) << c.log;
   EXPECT_EQ(c.check.at("overlaps").get<int>(), 0) << c.check.at("overlap_episodes").dump();
-  EXPECT_EQ(c.check.at("sumo_collisions").get<int>(), 0) << c.check.at("sumo_collision_entries").dump();
+  EXPECT_EQ(c.check.at("sumo_collisions").get<int>(), 0)
+      << c.check.at("sumo_collision_entries").dump();
   EXPECT_EQ(c.check.at("red_crossings").get<int>(), 0) << c.check.at("crossings").dump();
   EXPECT_TRUE(c.check.at("reached").get<bool>()) << verdict;
   // reached with progress: (nearly) the whole route driven, not a jump onto the last edge

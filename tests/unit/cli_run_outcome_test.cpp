@@ -39,8 +39,8 @@ std::string blocker(const std::string& id, int lane, double pos) {
   const std::string l = std::to_string(lane);
   const std::string p = std::to_string(pos);
   const std::string start = std::to_string(pos - 4.5);
-  return "  <vehicle id=\"" + id + "\" type=\"car\" route=\"r\" depart=\"0.00\" departLane=\"" +
-         l + "\" departPos=\"" + p + "\" departSpeed=\"0\">\n    <stop lane=\"east_" + l +
+  return "  <vehicle id=\"" + id + "\" type=\"car\" route=\"r\" depart=\"0.00\" departLane=\"" + l +
+         "\" departPos=\"" + p + "\" departSpeed=\"0\">\n    <stop lane=\"east_" + l +
          "\" startPos=\"" + start + "\" endPos=\"" + p + "\" duration=\"100000\"/>\n  </vehicle>\n";
 }
 
@@ -60,8 +60,8 @@ struct TripRun {
                             "\nseed = 1\n\n[ego]\nid = ego\ndesired_speed = 13.9\n\n"
                             "[traffic]\ndensity = 0\nroutes = traffic.rou.xml\n\n"
                             "[planner]\nparticles = 20\niterations = 10\n");
-    result = swarmdrive::test::run_swarmdrive("run " + quote(ini) + " --out " +
-                                              quote(out()) + " " + options);
+    result = swarmdrive::test::run_swarmdrive("run " + quote(ini) + " --out " + quote(out()) + " " +
+                                              options);
     const fs::path file = fs::path(out()) / "summary.json";
     summary = fs::exists(file) ? json::parse(slurp(file)) : json::object();
     EXPECT_TRUE(fs::exists(file)) << "no summary.json: " << result.err;
@@ -112,8 +112,8 @@ TEST(CliRunOutcome, UntilEndKeepsTheTrafficRunningAfterTheArrival) {
 
 TEST(CliRunOutcome, BlockedEgoIsStuckWithWhereSinceWhenAndWhy) {
   // The same trip as the completed one, but two cars stand across both lanes at 360 m.
-  const TripRun r(routes("300", "", blocker("block0", 0, 360.0) + blocker("block1", 1, 360.0)), 60.0,
-              "--stuck-after 8");
+  const TripRun r(routes("300", "", blocker("block0", 0, 360.0) + blocker("block1", 1, 360.0)),
+                  60.0, "--stuck-after 8");
   ASSERT_EQ(r.result.code, 4) << r.result.out << r.result.err;
   const json& s = r.summary;
   EXPECT_EQ(s.at("outcome"), "stuck");

@@ -1,8 +1,8 @@
 // sim::Destination: SUMO's arrival rule for the ego (arrivalPos, arrivalLane, tolerance) and the
 // old ego.goal_edge rule.
-#include "swarmdrive/sim/destination.hpp"
-
 #include <gtest/gtest.h>
+
+#include "swarmdrive/sim/destination.hpp"
 
 namespace {
 
@@ -27,7 +27,7 @@ TEST(SimDestination, ArrivalPositionFollowsSumosArrivalPos) {
   EXPECT_DOUBLE_EQ(arrival_position_m(150.0, 200.0), 150.0);
   EXPECT_DOUBLE_EQ(arrival_position_m(-50.0, 200.0), 150.0);  // negative: from the end
   EXPECT_DOUBLE_EQ(arrival_position_m(0.0, 200.0), 0.0);
-  EXPECT_DOUBLE_EQ(arrival_position_m(500.0, 200.0), 200.0);   // beyond the edge: its end
+  EXPECT_DOUBLE_EQ(arrival_position_m(500.0, 200.0), 200.0);  // beyond the edge: its end
   EXPECT_DOUBLE_EQ(arrival_position_m(-500.0, 200.0), 0.0);
 }
 

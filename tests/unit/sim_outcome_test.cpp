@@ -1,10 +1,10 @@
 // sim::Outcome: one table of summary.json names and exit codes (docs/cli.md, docs/outputs.md).
-#include "swarmdrive/sim/outcome.hpp"
-
 #include <gtest/gtest.h>
 
 #include <set>
 #include <string>
+
+#include "swarmdrive/sim/outcome.hpp"
 
 namespace {
 

@@ -1,9 +1,8 @@
 // sim::ProgressWatch and the stuck cause: no progress for N s is stuck, and why.
-#include "swarmdrive/sim/progress_watch.hpp"
-
 #include <gtest/gtest.h>
 
 #include "swarmdrive/geometry/footprint.hpp"
+#include "swarmdrive/sim/progress_watch.hpp"
 
 namespace {
 
@@ -27,8 +26,8 @@ TEST(SimProgressWatch, StuckAfterTheGivenTimeWithoutProgress) {
 
 TEST(SimProgressWatch, ProgressRestartsTheClockCreepingDoesNot) {
   ProgressWatch w(10.0, 1.0, 0.0);
-  EXPECT_FALSE(w.update(8.0, 0.9));   // 0.9 m: not yet progress
-  EXPECT_FALSE(w.update(9.0, 1.0));   // 1 m since 0 s: progress at 9 s
+  EXPECT_FALSE(w.update(8.0, 0.9));  // 0.9 m: not yet progress
+  EXPECT_FALSE(w.update(9.0, 1.0));  // 1 m since 0 s: progress at 9 s
   EXPECT_DOUBLE_EQ(w.since_s(), 9.0);
   EXPECT_FALSE(w.update(18.9, 1.95));  // 0.95 m more: still creeping
   EXPECT_TRUE(w.update(19.0, 1.99));
@@ -67,9 +66,10 @@ TEST(SimProgressWatch, VehicleAheadIsTheNearestInFrontInTheLane) {
   const Polygon fp = box_at(0.0, 0.0);
   const double front = 3.5;  // rear axle → front bumper
   // Gaps: 9.5 m ahead, 3 m ahead, one behind, one ahead-left in the next lane (1.7 m apart).
-  const std::vector<std::pair<std::string, Polygon>> others = {
-      {"far", box_at(14.0, 0.0)}, {"near", box_at(7.5, 0.3)},
-      {"behind", box_at(-7.0, 0.0)}, {"beside", box_at(6.0, 3.5)}};
+  const std::vector<std::pair<std::string, Polygon>> others = {{"far", box_at(14.0, 0.0)},
+                                                               {"near", box_at(7.5, 0.3)},
+                                                               {"behind", box_at(-7.0, 0.0)},
+                                                               {"beside", box_at(6.0, 3.5)}};
   EXPECT_EQ(vehicle_ahead(ego, front, 0.9, fp, others, 5.0), "near");
   EXPECT_EQ(vehicle_ahead(ego, front, 0.9, fp, {others[0]}, 5.0), "") << "9.5 m: not blocking";
   EXPECT_EQ(vehicle_ahead(ego, front, 0.9, fp, {others[0]}, 12.0), "far");

@@ -25,10 +25,10 @@ namespace {
 using swarmdrive::InputError;
 using swarmdrive::sim::cycle_columns;
 using swarmdrive::sim::CycleRecord;
+using swarmdrive::sim::Outcome;
 using swarmdrive::sim::percentile;
 using swarmdrive::sim::Recorder;
 using swarmdrive::sim::Summary;
-using swarmdrive::sim::Outcome;
 namespace fs = std::filesystem;
 namespace planner = swarmdrive::planner;
 

@@ -356,8 +356,7 @@ TEST(Scenario, DuplicateAndMissingKeys) {
   // Also when the key is overridden (the file itself is wrong).
   EXPECT_EQ(error_of_ini(dir, suburban_ini() + "[sim]\nseed = 2\n", {{"sim.seed", "5"}}),
             bad + ": key 'sim.seed' given more than once");
-  for (const std::string key :
-       {"net", "step_length", "duration", "seed", "id", "density"}) {
+  for (const std::string key : {"net", "step_length", "duration", "seed", "id", "density"}) {
     SCOPED_TRACE(key);
     EXPECT_CONTAINS(error_of_ini(dir, with_line(suburban_ini(), key, "")),
                     ": missing required key '");

@@ -47,16 +47,17 @@ struct StepRun {
 
   explicit StepRun(const std::string& step, const std::string& driver = "swarmdrive") {
     dir.write("ego.rou.xml", kRoutes);
-    const std::string cfg = dir.write(
-        "run.sumocfg",
-        "<configuration>\n  <input>\n    <net-file value=\"" + std::string(SWARMDRIVE_SOURCE_DIR) +
-            "/sumo_nets/straight_test/straight_test.net.xml\"/>\n"
-            "    <route-files value=\"ego.rou.xml\"/>\n  </input>\n"
-            "  <time>\n    <begin value=\"0\"/>\n    <end value=\"40\"/>\n"
-            "    <step-length value=\"" + step + "\"/>\n  </time>\n</configuration>\n");
+    const std::string cfg =
+        dir.write("run.sumocfg", "<configuration>\n  <input>\n    <net-file value=\"" +
+                                     std::string(SWARMDRIVE_SOURCE_DIR) +
+                                     "/sumo_nets/straight_test/straight_test.net.xml\"/>\n"
+                                     "    <route-files value=\"ego.rou.xml\"/>\n  </input>\n"
+                                     "  <time>\n    <begin value=\"0\"/>\n    <end value=\"40\"/>\n"
+                                     "    <step-length value=\"" +
+                                     step + "\"/>\n  </time>\n</configuration>\n");
     const std::string out = dir.path("out");
-    result = swarmdrive::test::run_swarmdrive("run " + quote(cfg) + " --ego ego --seed 1 --driver " +
-                                              driver + " --out " + quote(out));
+    result = swarmdrive::test::run_swarmdrive(
+        "run " + quote(cfg) + " --ego ego --seed 1 --driver " + driver + " --out " + quote(out));
     const fs::path file = fs::path(out) / "summary.json";
     summary = fs::exists(file) ? json::parse(slurp(file)) : json::object();
     EXPECT_TRUE(fs::exists(file)) << "no summary.json: " << result.err;

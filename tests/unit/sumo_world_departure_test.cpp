@@ -19,11 +19,11 @@
 namespace swarmdrive::sumo {
 namespace {
 
+using geometry::Polygon;
 using test::kTypes;
 using test::net;
 using test::SumoRun;
 using test::track_of;
-using geometry::Polygon;
 
 /// The ego departs on east_0 of straight_test (x from 0 to 400 at y = −5.25, no lane before it
 /// on the route) with SUMO's default departPos ("base": the rear bumper at x = 0).
@@ -140,16 +140,16 @@ TEST(SumoWorldDeparture, ASumocfgRunFromTheRouteStartDrivesOff) {
   // As a user would run it: `swarmdrive run --sumocfg` with the ego departing at the start of
   // the route's first edge; before issue 12 it braked as fallback in every cycle (0 m).
   const swarmdrive::test::ScratchDir dir;
-  dir.write("routes.rou.xml", std::string("<routes>") + kTypes + kEgoAtTheRouteStart +
-                                  "</routes>\n");
+  dir.write("routes.rou.xml",
+            std::string("<routes>") + kTypes + kEgoAtTheRouteStart + "</routes>\n");
   const std::string cfg = dir.write(
       "run.sumocfg", "<configuration><input><net-file value=\"" + net("straight_test") +
                          "\"/><route-files value=\"routes.rou.xml\"/></input><time><begin "
                          "value=\"0\"/><end value=\"8\"/></time></configuration>\n");
   const std::string out = dir.path("out");
-  const auto r = swarmdrive::test::run_swarmdrive(
-      "run --sumocfg " + swarmdrive::test::quote(cfg) + " --ego ego --planner.threads 1 --out " +
-      swarmdrive::test::quote(out));
+  const auto r = swarmdrive::test::run_swarmdrive("run --sumocfg " + swarmdrive::test::quote(cfg) +
+                                                  " --ego ego --planner.threads 1 --out " +
+                                                  swarmdrive::test::quote(out));
   // 8 s are not enough to reach the route's end: the run says so (exit 5, goal_not_reached).
   ASSERT_EQ(r.code, 5) << r.err;
   const auto summary = nlohmann::json::parse(swarmdrive::test::slurp(out + "/summary.json"));

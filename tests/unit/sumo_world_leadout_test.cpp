@@ -139,9 +139,9 @@ TEST(SumoWorldLeadOut, ASumocfgRunArrivesAtItsDestinationAtSpeed) {
                          "\"/><route-files value=\"routes.rou.xml\"/></input><time><begin "
                          "value=\"0\"/><end value=\"60\"/></time></configuration>\n");
   const std::string out = dir.path("out");
-  const auto r = swarmdrive::test::run_swarmdrive(
-      "run --sumocfg " + swarmdrive::test::quote(cfg) + " --ego ego --planner.threads 1 --out " +
-      swarmdrive::test::quote(out));
+  const auto r = swarmdrive::test::run_swarmdrive("run --sumocfg " + swarmdrive::test::quote(cfg) +
+                                                  " --ego ego --planner.threads 1 --out " +
+                                                  swarmdrive::test::quote(out));
   ASSERT_EQ(r.code, 0) << r.err;
   const auto summary = nlohmann::json::parse(swarmdrive::test::slurp(out + "/summary.json"));
   EXPECT_TRUE(summary.at("goal_reached").get<bool>()) << summary.dump();

@@ -130,15 +130,16 @@ TEST(SweepGrid, WithoutDensityOrSeedTheScenarioOwnValuesAreUsed) {
 
 TEST(SweepGrid, FcdTruePassesFcdToEveryJobAndChangesNoName) {
   const Scratch s;
-  const std::string sc = "[sweep]\nscenarios = " + kScenarios + "/suburban_main.ini\ndriver = sumo\n";
+  const std::string sc =
+      "[sweep]\nscenarios = " + kScenarios + "/suburban_main.ini\ndriver = sumo\n";
   const Grid plain = expand_grid(parse_sweep_file(sweep_file(s, sc), catalog()));
   const Grid fcd = expand_grid(parse_sweep_file(sweep_file(s, sc + "fcd = true\n"), catalog()));
   ASSERT_EQ(fcd.jobs.size(), 1u);
   EXPECT_EQ(fcd.jobs[0].name, plain.jobs[0].name);
   EXPECT_EQ(fcd.jobs[0].run_args("/o/j"),
             (std::vector<std::string>{"run", kScenarios + "/suburban_main.ini", "--out", "/o/j",
-                                      "--overwrite", "--seed", "1", "--density", "600",
-                                      "--driver", "sumo", "--fcd"}));
+                                      "--overwrite", "--seed", "1", "--density", "600", "--driver",
+                                      "sumo", "--fcd"}));
   const auto& args = plain.jobs[0].run_args("/o/j");
   EXPECT_EQ(std::count(args.begin(), args.end(), "--fcd"), 0);
   const Grid off = expand_grid(parse_sweep_file(sweep_file(s, sc + "fcd = false\n"), catalog()));

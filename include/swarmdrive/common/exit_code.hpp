@@ -7,13 +7,13 @@ namespace swarmdrive {
 
 /// Process exit codes (the values are part of the command-line interface: never renumber).
 enum class ExitCode : int {
-  kOk = 0,               ///< plan: planned; run: goal reached without violation; sweep: all ran
-  kViolation = 1,        ///< run: collision or ego left the driving area
-  kInvalidInput = 2,     ///< usage, options, scenario/config/snapshot files, SUMO's inputs
-  kFailure = 3,          ///< internal or simulation failure; sweep: a job did not run
-  kStuck = 4,            ///< run: the ego made no progress for --stuck-after seconds
-  kGoalNotReached = 5,   ///< run: the run's end came before the ego reached its destination
-  kInterrupted = 130,    ///< SIGINT/SIGTERM (128 + SIGINT, as a shell reports it)
+  kOk = 0,              ///< plan: planned; run: goal reached without violation; sweep: all ran
+  kViolation = 1,       ///< run: collision or ego left the driving area
+  kInvalidInput = 2,    ///< usage, options, scenario/config/snapshot files, SUMO's inputs
+  kFailure = 3,         ///< internal or simulation failure; sweep: a job did not run
+  kStuck = 4,           ///< run: the ego made no progress for --stuck-after seconds
+  kGoalNotReached = 5,  ///< run: the run's end came before the ego reached its destination
+  kInterrupted = 130,   ///< SIGINT/SIGTERM (128 + SIGINT, as a shell reports it)
 };
 
 /// The integer the process returns.

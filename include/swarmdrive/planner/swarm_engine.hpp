@@ -44,10 +44,10 @@ struct PsoOptions {
   /// Per-particle draws keep the smoothness of trajectories (a linear combination of smooth
   /// control sequences is smooth), which matters for jerk and steering-rate limits.
   bool per_particle_draws = false;
-  /// Only with per_particle_draws (ignored otherwise): false = each |v_d| is clamped to its limit and a particle hitting a
-  /// bound stops in that coordinate (absorbing wall); true = the whole velocity is scaled by one
-  /// factor so that every |v_d| <= its limit, and a particle hitting a bound keeps its velocity
-  /// (the position is clamped), so a smooth control sequence stays smooth.
+  /// Only with per_particle_draws (ignored otherwise): false = each |v_d| is clamped to its limit
+  /// and a particle hitting a bound stops in that coordinate (absorbing wall); true = the whole
+  /// velocity is scaled by one factor so that every |v_d| <= its limit, and a particle hitting a
+  /// bound keeps its velocity (the position is clamped), so a smooth control sequence stays smooth.
   bool scale_velocity = false;
   /// Initial velocities are drawn in ±this fraction of the bound range (0: start at rest).
   double initial_velocity_fraction = 0.05;
@@ -98,11 +98,11 @@ struct Swarm {
 
 struct PsoResult {
   Termination termination = Termination::kMaxIterations;
-  int iterations = 0;     ///< iterations run after initialisation
-  int valid_initial = 0;  ///< valid particles after initialisation
-  int valid_final = 0;    ///< valid particles at the end
+  int iterations = 0;           ///< iterations run after initialisation
+  int valid_initial = 0;        ///< valid particles after initialisation
+  int valid_final = 0;          ///< valid particles at the end
   int valid_personal_best = 0;  ///< particles with a valid personal best at the end
-  bool found = false;     ///< a valid particle was ever seen
+  bool found = false;           ///< a valid particle was ever seen
   double best_fitness = std::numeric_limits<double>::infinity();
   Eigen::VectorXd best_position;  ///< x_g (size d) if found
   int evaluations = 0;            ///< problem evaluations, the initial swarm's included

@@ -33,9 +33,9 @@ double arrival_position_m(const std::optional<double>& arrival_pos_m, double edg
 
 /// SUMO's view of the ego that the arrival test needs.
 struct EgoOnRoad {
-  std::string edge_id;       ///< "" when off the network
-  int lane_index = 0;        ///< 0 = rightmost
-  double lane_pos_m = 0.0;   ///< front bumper along the lane (m)
+  std::string edge_id;      ///< "" when off the network
+  int lane_index = 0;       ///< 0 = rightmost
+  double lane_pos_m = 0.0;  ///< front bumper along the lane (m)
   double lane_length_m = 0.0;
   /// On the last edge of its current route (SUMO's route index, so a route that passes its last
   /// edge twice counts only the last time).

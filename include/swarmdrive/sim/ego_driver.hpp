@@ -66,15 +66,15 @@ class EgoDriver {
 struct EgoDriverSetup {
   Driver driver = Driver::kSwarmdrive;
   std::string ego_id;
-  planner::Options planner;      ///< the scenario's planner options
-  double step_s = 0.05;          ///< SUMO step (s)
-  double depart_s = 0.0;         ///< simulation time of the takeover (s)
-  bool sublanes = false;         ///< SUMO runs the sublane model (neighbour-lane visibility)
-  std::string out_dir;           ///< the run folder (cycle dumps)
-  int snapshot_every = 0;        ///< dump snapshot + swarms every N cycles (0: never)
-  bool gui = false;              ///< draw the swarms into sumo-gui
-  std::string screenshots_dir;   ///< with gui: screenshots folder ("" = none)
-  int screenshot_every = 20;     ///< with gui: cycles between screenshots
+  planner::Options planner;     ///< the scenario's planner options
+  double step_s = 0.05;         ///< SUMO step (s)
+  double depart_s = 0.0;        ///< simulation time of the takeover (s)
+  bool sublanes = false;        ///< SUMO runs the sublane model (neighbour-lane visibility)
+  std::string out_dir;          ///< the run folder (cycle dumps)
+  int snapshot_every = 0;       ///< dump snapshot + swarms every N cycles (0: never)
+  bool gui = false;             ///< draw the swarms into sumo-gui
+  std::string screenshots_dir;  ///< with gui: screenshots folder ("" = none)
+  int screenshot_every = 20;    ///< with gui: cycles between screenshots
 };
 
 /// The driver of `setup.driver` for the departed ego (SUMO's control of it is taken over for the

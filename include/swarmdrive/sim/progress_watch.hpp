@@ -39,7 +39,7 @@ enum class StuckCause {
   /// Standing on the destination edge close to (kShortOfDestination_m) but not at its arrival
   /// position (or not on arrivalLane): e.g. the driving area ends before it.
   kShortOfDestination,
-  kUnknown,            ///< none of these (e.g. SUMO's driver standing for its own reasons)
+  kUnknown,  ///< none of these (e.g. SUMO's driver standing for its own reasons)
 };
 /// "no_valid_trajectory", "blocked_by_vehicle", "signal", "right_of_way",
 /// "short_of_destination", "unknown".
@@ -47,20 +47,20 @@ std::string_view stuck_cause_name(StuckCause cause);
 
 /// summary.json "stuck": where, since when and why.
 struct StuckReport {
-  double since_s = 0.0;      ///< last progress (s)
-  double time_s = 0.0;       ///< when the run was declared stuck (s)
+  double since_s = 0.0;         ///< last progress (s)
+  double time_s = 0.0;          ///< when the run was declared stuck (s)
   double x_m = 0.0, y_m = 0.0;  ///< ego rear axle
-  std::string edge, lane;    ///< SUMO's edge and lane of the ego ("" off the network)
+  std::string edge, lane;       ///< SUMO's edge and lane of the ego ("" off the network)
   StuckCause cause = StuckCause::kUnknown;
-  std::string vehicle;       ///< with kBlockedByVehicle: the road user ahead
-  std::string stop_line;     ///< the active stop line's reason ("red", "yield", ...) or ""
+  std::string vehicle;    ///< with kBlockedByVehicle: the road user ahead
+  std::string stop_line;  ///< the active stop line's reason ("red", "yield", ...) or ""
 };
 
 /// The nearest road user ahead of the ego: its footprint within `max_gap_m` of the ego's and its
 /// centre in front of the ego's front bumper, less than a lane (half the ego's width + 1.5 m)
 /// to the side. `pose`: rear axle; `front_offset_m`: rear axle → front bumper. "" if none.
-std::string vehicle_ahead(const geometry::Pose2& pose, double front_offset_m,
-                          double half_width_m, const world::Polygon& footprint,
+std::string vehicle_ahead(const geometry::Pose2& pose, double front_offset_m, double half_width_m,
+                          const world::Polygon& footprint,
                           const std::vector<std::pair<std::string, world::Polygon>>& others,
                           double max_gap_m);
 

@@ -28,18 +28,18 @@ struct CycleRecord {
 
 /// summary.json "destination": where the ego's trip ends (sim/destination.hpp).
 struct DestinationReport {
-  std::string rule = "route_end";          ///< "route_end" or "goal_edge" (ego.goal_edge)
-  std::string edge;                        ///< the destination edge (last known)
-  std::optional<double> arrival_pos_m;     ///< arrival position along it (m), once known
-  std::optional<int> arrival_lane;         ///< arrivalLane, if given
-  std::optional<double> arrival_speed_mps; ///< arrivalSpeed, if given (not a condition)
-  double tolerance_m = 0.0;                ///< the arrival test's tolerance (m)
+  std::string rule = "route_end";           ///< "route_end" or "goal_edge" (ego.goal_edge)
+  std::string edge;                         ///< the destination edge (last known)
+  std::optional<double> arrival_pos_m;      ///< arrival position along it (m), once known
+  std::optional<int> arrival_lane;          ///< arrivalLane, if given
+  std::optional<double> arrival_speed_mps;  ///< arrivalSpeed, if given (not a condition)
+  double tolerance_m = 0.0;                 ///< the arrival test's tolerance (m)
 };
 
 struct Summary {
   std::string scenario;
   long seed = 0;
-  std::string driver = "swarmdrive";  ///< who drove the ego: "swarmdrive" or "sumo" (baseline)
+  std::string driver = "swarmdrive";      ///< who drove the ego: "swarmdrive" or "sumo" (baseline)
   Outcome outcome = Outcome::kCompleted;  ///< how the run ended (summary.json "outcome")
   bool goal_reached = false;
   /// From the ego's departure (takeover) to reaching the goal (s); none if not reached.
@@ -59,7 +59,7 @@ struct Summary {
   std::vector<double> plan_ms;  ///< per cycle, for mean/p50/p95/p99/max
   int cycles = 0;
   int fallback_cycles = 0;
-  int budget_exceeded_cycles = 0;  ///< plans cut short by planner.time_budget_ms (anytime result)
+  int budget_exceeded_cycles = 0;   ///< plans cut short by planner.time_budget_ms (anytime result)
   std::vector<SafetyEvent> events;  ///< every collision / driving-area exit episode, in order
   int off_network_cycles = 0;       ///< cycles with the ego mapped onto no SUMO lane
   double wall_s = 0.0;              ///< for the real-time factor

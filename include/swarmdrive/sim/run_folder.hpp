@@ -11,8 +11,8 @@ namespace swarmdrive::sim {
 
 /// Every file a run writes directly into its folder (snapshots/ is a folder of its own).
 inline constexpr std::array<const char*, 7> kRunFolderFiles = {
-    "summary.json", "summary.json.tmp", "cycles.csv", "tripinfo.xml",
-    "collisions.xml", "fcd.xml", "sumo.log"};
+    "summary.json",   "summary.json.tmp", "cycles.csv", "tripinfo.xml",
+    "collisions.xml", "fcd.xml",          "sumo.log"};
 
 /// Creates the run folder. One with a summary.json or cycles.csv is an earlier run: InputError
 /// naming the folder unless `overwrite`, which removes that run's files (kRunFolderFiles and

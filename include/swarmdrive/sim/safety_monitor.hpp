@@ -21,7 +21,7 @@ inline constexpr double kNoClearance_m = 1e9;
 struct SafetyEvent {
   double time_s = 0.0;
   Outcome kind = Outcome::kCollision;  ///< kCollision or kLeftDrivingArea (the run's outcome)
-  std::string other_id;         ///< the other road user ("" for the area)
+  std::string other_id;                ///< the other road user ("" for the area)
   double overlap_m2 = 0.0;      ///< overlap area (collision) or area outside the driving area
   double end_time_s = 0.0;      ///< last step of the episode seen so far (s)
   double max_overlap_m2 = 0.0;  ///< largest overlap_m2 over the episode so far (m²)

@@ -46,7 +46,7 @@ struct AreaRequest {
   const std::vector<world::Obstacle>& obstacles;
   Pose2 rear_axle;  ///< the ego's rear-axle pose
   const geometry::VehicleShape& shape;
-  double s_rear = 0.0;  ///< the ego's rear axle on the chain (m)
+  double s_rear = 0.0;   ///< the ego's rear axle on the chain (m)
   double s_front = 0.0;  ///< its front bumper on the chain (m)
   double lo = 0.0;       ///< the area's reach on the chain (m), quantised
   double hi = 0.0;
@@ -112,7 +112,7 @@ class DrivingAreaBuilder {
   std::vector<AreaPiece> key_;  ///< the pieces of the cached union
   std::vector<Polygon> rings_;  ///< the cached union
   bool cached_ = false;
-  bool patched_ = false;  ///< rings_ hold the ego patch (not the key's union alone)
+  bool patched_ = false;                 ///< rings_ hold the ego patch (not the key's union alone)
   std::set<std::string> passing_lanes_;  ///< the passing lanes open in the last cycle
 };
 

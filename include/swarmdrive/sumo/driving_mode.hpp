@@ -1,8 +1,9 @@
 #pragma once
 /// sumo::DrivingModeBuilder: the snapshot's driving mode — the desired speed (the scenario's,
-/// capped by the lane's limit, else SUMO's rule from the vehicle's maxSpeed and speedFactor), the speed limit ahead (lower lane limits anticipated), and the
-/// stop line from the links ahead on the reference chain, decided by the maneuver layer (signals
-/// in this step's state, stop signs, yield links with the foes approaching them).
+/// capped by the lane's limit, else SUMO's rule from the vehicle's maxSpeed and speedFactor), the
+/// speed limit ahead (lower lane limits anticipated), and the stop line from the links ahead on the
+/// reference chain, decided by the maneuver layer (signals in this step's state, stop signs, yield
+/// links with the foes approaching them).
 #include <optional>
 #include <string>
 #include <unordered_map>

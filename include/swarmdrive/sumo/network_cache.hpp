@@ -31,7 +31,9 @@ class NetworkCache {
 
   Bridge& bridge() const { return bridge_; }
   const LaneInfo& lane_info(const std::string& id) const { return bridge_.lane(id); }
-  const std::string& edge_of(const std::string& lane_id) const { return lane_info(lane_id).edge_id; }
+  const std::string& edge_of(const std::string& lane_id) const {
+    return lane_info(lane_id).edge_id;
+  }
   const Polyline& polyline(const std::string& id);
   /// The links leaving lane `id` (their states are those of the first query: use Bridge::links
   /// for this step's signal states).

@@ -60,7 +60,7 @@ struct BestLane {
   double occupation_m = 0.0;  ///< summed length of the vehicles on that stretch (m)
   /// Lane changes from this lane to the nearest best lane (+: to the left, −: to the right).
   int best_lane_offset = 0;
-  bool allows_continuation = true;          ///< the lane is a way on along the route
+  bool allows_continuation = true;        ///< the lane is a way on along the route
   std::vector<std::string> continuation;  ///< the lanes that follow on the route, in order
 };
 

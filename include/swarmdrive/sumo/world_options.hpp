@@ -1,6 +1,7 @@
 #pragma once
 /// sumo::WorldOptions: every tuning value of the world builder (SUMO state → world::Snapshot), with
-/// its default, unit and meaning; validated once when a WorldBuilder is made. Units: m, s, m/s, rad.
+/// its default, unit and meaning; validated once when a WorldBuilder is made. Units: m, s, m/s,
+/// rad.
 #include <optional>
 #include <string>
 #include <vector>
@@ -20,9 +21,9 @@ struct WorldOptions {
   /// min(vType maxSpeed, lane limit × the vehicle's speedFactor) (sumo::desired_speed), with the
   /// lane limits ahead scaled the same way.
   std::optional<double> desired_speed_mps;
-  bool allow_passing = true;          ///< a blocked ego lane may open the adjacent lane
-  bool allow_opposite_lane = true;    ///< ... including the opposite-direction lane
-  double stop_gap_s = 4.0;            ///< stop sign / yield: go when no foe is nearer in time (s)
+  bool allow_passing = true;        ///< a blocked ego lane may open the adjacent lane
+  bool allow_opposite_lane = true;  ///< ... including the opposite-direction lane
+  double stop_gap_s = 4.0;          ///< stop sign / yield: go when no foe is nearer in time (s)
   /// A stop line lies this far before its lane's end (m): SUMO maps a front bumper standing on
   /// the lane's very end onto the junction lane, i.e. across the line (a red-light crossing in
   /// SUMO's FCD; found by scripts/check_fcd.py on the corpus grid_1l_tls_s21).
@@ -30,7 +31,7 @@ struct WorldOptions {
   std::vector<std::string> static_shape_types;  ///< SUMO polygon types that are obstacles
 
   // --- reach of the driving area and the reference line
-  double area_ahead_time_s = 7.5;    ///< area ahead = max(area_ahead_min_m, speed·this + extra) (s)
+  double area_ahead_time_s = 7.5;  ///< area ahead = max(area_ahead_min_m, speed·this + extra) (s)
   double area_ahead_extra_m = 20.0;  ///< ... the extra of that (m)
   /// The area's reach is rounded outwards to multiples of this, relative to the current lane's
   /// start, so that its union can be reused while the ego moves within one quantum (m).
@@ -39,7 +40,7 @@ struct WorldOptions {
   int max_chain_pieces = 60;     ///< at most this many lanes in the chain (-)
   /// The ego is located on the chain within its current lane ± this (m).
   double localise_window_m = 40.0;
-  double reference_spacing_m = 2.0;  ///< max point spacing of the reference line (m)
+  double reference_spacing_m = 2.0;   ///< max point spacing of the reference line (m)
   double fallback_box_width_m = 3.5;  ///< width of the box area when no lane is in reach (m)
   double min_area_piece_m = 0.5;      ///< shorter lane parts at the reach are dropped (m)
   /// Where no lane leads back along the route (the route starts here: a fringe edge, the ego
@@ -80,7 +81,7 @@ struct WorldOptions {
   /// A passing lane stays open while the ego's axis, widened by its 3-circle cover radius plus
   /// this, still touches it (m).
   double keep_passing_margin_m = 0.3;
-  int keep_passing_quanta_ahead = 4;  ///< ... kept this many area quanta ahead of the ego (-)
+  int keep_passing_quanta_ahead = 4;   ///< ... kept this many area quanta ahead of the ego (-)
   int keep_passing_quanta_behind = 2;  ///< ... and this many behind it (-)
 
   // --- opposite lanes found by name (no <neigh> in the net file)
