@@ -4,15 +4,23 @@
 #include <cmath>
 #include <limits>
 
+#include "swarmdrive/sumo/stop_profile.hpp"
+
 namespace swarmdrive::sumo {
 namespace {
 
 constexpr int kMaxRouteLanes = 12;  ///< lanes appended to a vehicle's route path at most
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// SUMO link states a vehicle stops for: red, red-yellow (before green), yellow (if it can).
+bool red(char state) { return state == 'r' || state == 'u'; }
+bool yellow(char state) { return state == 'y'; }
 
 }  // namespace
 
 Polyline ObstaclePredictor::route_path(const VehicleInfo& v, double needed_m,
-                                       std::vector<std::string>* lanes_out) {
+                                       std::vector<std::string>* lanes_out,
+                                       std::vector<PathLink>* links_out) {
   Polyline path(net_.polyline(v.lane_id).points());
   if (lanes_out != nullptr) lanes_out->push_back(v.lane_id);
   const LaneInfo& first = net_.lane_info(v.lane_id);
@@ -30,6 +38,9 @@ Polyline ObstaclePredictor::route_path(const VehicleInfo& v, double needed_m,
   for (int hops = 0; hops < kMaxRouteLanes && path.length() < needed_m && ei + 1 < n; ++hops) {
     const LinkInfo* link = net_.link_to_edge(cur, v.route[static_cast<std::size_t>(ei) + 1]);
     if (link == nullptr) break;
+    if (links_out != nullptr && !net_.lane_info(cur).internal) {
+      links_out->push_back({path.length(), cur, link->to_lane, link->via_lane});
+    }
     cur = link->via_lane.empty() ? link->to_lane : link->via_lane;
     if (link->via_lane.empty()) ++ei;
     path.append(net_.polyline(cur).points());
@@ -41,7 +52,6 @@ Polyline ObstaclePredictor::route_path(const VehicleInfo& v, double needed_m,
 double ObstaclePredictor::follow_cap(const Polyline& path, double s_c, double d_m,
                                      const VehicleInfo& v, const EgoBody& ego,
                                      double reach_m) const {
-  constexpr double kInf = std::numeric_limits<double>::infinity();
   const auto p = path.project(ego.rear_bumper, s_c, s_c + reach_m);
   if (p.s_m <= s_c || p.s_m > s_c + reach_m) return kInf;
   if (std::abs(p.d_m - d_m) > 0.5 * (ego.width_m + v.width_m) + options_.follow_lateral_m) {
@@ -75,28 +85,75 @@ bool ObstaclePredictor::sees_ego(const std::vector<std::string>& path_lanes,
   return false;
 }
 
-world::Obstacle ObstaclePredictor::vehicle_obstacle(const VehicleInfo& v, const EgoBody& ego,
+struct ObstaclePredictor::Motion {
+  const VehicleInfo* v = nullptr;
+  world::Obstacle o;  ///< id, shape, speed, static, reacts_to_ego; predicted by predict_poses
+  Pose2 centre;
+  Polyline path;
+  double s0 = 0.0;  ///< centre on the path (m)
+  double d = 0.0;   ///< lateral offset from the path (m)
+  bool on_lanes = false;       ///< the path follows its lanes and route (may queue, stop at signals)
+  double follow_cap = kInf;    ///< see follow_cap
+  double signal_stop = kInf;   ///< see signal_stop
+  double queue_stop = kInf;    ///< behind the leader's rest (resolve_queues)
+  int leader = -1;             ///< index of the vehicle ahead on the path that it may queue behind
+  bool rests = false;          ///< it stands at the horizon's end
+};
+
+const std::vector<LinkInfo>& ObstaclePredictor::fresh_links(const std::string& lane) {
+  const double now = net_.bridge().time_s();
+  if (now != links_time_s_) {
+    links_now_.clear();
+    links_time_s_ = now;
+  }
+  auto it = links_now_.find(lane);
+  if (it == links_now_.end()) it = links_now_.emplace(lane, net_.bridge().links(lane)).first;
+  return it->second;
+}
+
+double ObstaclePredictor::signal_stop(const std::vector<PathLink>& links, double s_c,
+                                      const VehicleInfo& v) {
+  const double front_s = s_c + 0.5 * v.length_m;
+  const double reach_m = std::max(v.speed_mps, 0.0) * options_.prediction_steps *
+                         options_.prediction_dt_s;
+  for (const PathLink& l : links) {
+    if (l.end_s_m < front_s) continue;  // its front is past that lane's end: in the junction
+    const double room = l.end_s_m - options_.signal_stop_offset_m - front_s;
+    if (room > reach_m) break;  // not reached within the horizon
+    char state = 'G';
+    for (const LinkInfo& f : fresh_links(l.from_lane)) {
+      if (f.to_lane == l.to_lane && f.via_lane == l.via_lane) state = f.state;
+    }
+    if (!red(state) && !yellow(state)) continue;
+    if (stop_decel(std::max(v.speed_mps, 0.0), room, 0.0) <= options_.signal_stop_decel_mps2) {
+      return l.end_s_m - options_.signal_stop_offset_m - 0.5 * v.length_m;
+    }
+    // Too close to stop: SUMO's vehicle drives on through it.
+  }
+  return kInf;
+}
+
+ObstaclePredictor::Motion ObstaclePredictor::motion(const VehicleInfo& v, const EgoBody& ego,
                                                     const std::string& ego_lane, bool sublanes) {
-  world::Obstacle o;
+  Motion m;
+  m.v = &v;
+  world::Obstacle& o = m.o;
   o.id = v.id;
   o.shape = geometry::oriented_box({0.0, 0.0, 0.0}, v.length_m, v.width_m);
   o.prediction_dt_s = options_.prediction_dt_s;
   o.speed_mps = v.speed_mps;
   const Vec2 c = v.front.position() - 0.5 * v.length_m * v.front.heading();
-  const Pose2 centre{c.x(), c.y(), v.front.yaw_rad};
+  m.centre = Pose2{c.x(), c.y(), v.front.yaw_rad};
   if (!v.is_person && v.stopped && std::abs(v.speed_mps) < options_.static_speed_mps) {
     o.is_static = true;
-    o.predicted = {centre};
-    return o;
+    return m;
   }
   // Constant speed along the lane and route; off the lanes (or without a route) straight on.
   const double horizon_m =
       std::abs(v.speed_mps) * options_.prediction_steps * options_.prediction_dt_s;
-  Polyline path;
-  double s0 = 0.0;
-  double d = 0.0;
   bool against_lane = false;  // SUMO's opposite-direction overtaking: on a lane of the other way
   std::vector<std::string> path_lanes;
+  std::vector<PathLink> path_links;
   if (!v.is_person && !v.lane_id.empty() && !v.route.empty()) {
     const Polyline& own = net_.polyline(v.lane_id);
     if (own.valid()) {
@@ -110,28 +167,29 @@ world::Obstacle ObstaclePredictor::vehicle_obstacle(const VehicleInfo& v, const 
       // on (pose_at extrapolates). Its route edges are not where it is.
       std::vector<Vec2> reversed = own.points();
       std::reverse(reversed.begin(), reversed.end());
-      path = Polyline(reversed);
-      const auto proj = path.project(c);
-      s0 = proj.s_m;
-      d = proj.d_m;
+      m.path = Polyline(reversed);
+      const auto proj = m.path.project(c);
+      m.s0 = proj.s_m;
+      m.d = proj.d_m;
     } else {
       // At least sees_ahead_m ahead: also where a slow vehicle's lanes meet the ego's.
-      path = route_path(v, v.lane_pos_m + std::max(horizon_m, options_.sees_ahead_m) + v.length_m,
-                        &path_lanes);
-      if (path.valid()) {
+      m.path = route_path(v, v.lane_pos_m + std::max(horizon_m, options_.sees_ahead_m) + v.length_m,
+                          &path_lanes, &path_links);
+      if (m.path.valid()) {
         const double w = options_.route_match_window_m;
-        const auto proj = path.project(c, v.lane_pos_m - v.length_m - w, v.lane_pos_m + w);
+        const auto proj = m.path.project(c, v.lane_pos_m - v.length_m - w, v.lane_pos_m + w);
         if (proj.distance_m < options_.on_lane_m) {
-          s0 = proj.s_m;
-          d = proj.d_m;
+          m.s0 = proj.s_m;
+          m.d = proj.d_m;
+          m.on_lanes = true;
         } else {
-          path = Polyline();
+          m.path = Polyline();
         }
       }
     }
   }
-  if (!path.valid()) {
-    path = Polyline({c, c + (horizon_m + options_.straight_extra_m) * v.front.heading()});
+  if (!m.path.valid()) {
+    m.path = Polyline({c, c + (horizon_m + options_.straight_extra_m) * v.front.heading()});
   }
   // Whether SUMO's car following sees the ego ahead (sees_ego). Without sublanes SUMO knows
   // only the lane it maps the ego onto; with them a straddling ego is also seen from the
@@ -139,16 +197,102 @@ world::Obstacle ObstaclePredictor::vehicle_obstacle(const VehicleInfo& v, const 
   // drives the wrong way up its lane overtakes by its own rules and does not follow the ego.
   o.reacts_to_ego = !against_lane && (sublanes || ego_lane.empty() ||
                                       sees_ego(path_lanes, ego_lane, ego.rear_bumper));
-  const double cap = v.speed_mps > 0.0 && o.reacts_to_ego
-                         ? follow_cap(path, s0, d, v, ego, horizon_m + v.length_m)
-                         : std::numeric_limits<double>::infinity();
-  o.predicted.reserve(static_cast<std::size_t>(options_.prediction_steps) + 1);
-  for (int k = 0; k <= options_.prediction_steps; ++k) {
-    const double s = std::min(s0 + v.speed_mps * k * options_.prediction_dt_s, cap);
-    o.predicted.push_back(path.pose_at(s, d));
+  if (v.speed_mps > 0.0 && o.reacts_to_ego) {
+    m.follow_cap = follow_cap(m.path, m.s0, m.d, v, ego, horizon_m + v.length_m);
   }
-  o.predicted.front() = centre;
-  return o;
+  if (options_.predict_stops && m.on_lanes) m.signal_stop = signal_stop(path_links, m.s0, v);
+  return m;
+}
+
+void ObstaclePredictor::predict_poses(Motion& m) const {
+  world::Obstacle& o = m.o;
+  o.predicted.clear();
+  if (o.is_static) {
+    o.predicted = {m.centre};
+    m.rests = true;
+    return;
+  }
+  const double v = m.v->speed_mps;
+  const int steps = options_.prediction_steps;
+  const double dt = options_.prediction_dt_s;
+  const double stop = std::min(m.signal_stop, m.queue_stop);
+  const double decel = std::isinf(stop) ? 0.0 : stop_decel(v, stop - m.s0, m.v->accel_mps2);
+  o.predicted.reserve(static_cast<std::size_t>(steps) + 1);
+  double s = m.s0;
+  for (int k = 0; k <= steps; ++k) {
+    s = std::min(m.s0 + v * k * dt, m.follow_cap);
+    if (decel > 0.0) s = std::min(s, braking_s(m.s0, v, decel, k * dt));
+    o.predicted.push_back(m.path.pose_at(s, m.d));
+  }
+  o.predicted.front() = m.centre;
+  const double horizon_s = steps * dt;
+  m.rests = v < options_.static_speed_mps || m.follow_cap <= m.s0 + v * horizon_s ||
+            (decel > 0.0 && v / decel <= horizon_s);
+}
+
+void ObstaclePredictor::resolve_queues(std::vector<Motion>& ms) const {
+  if (!options_.predict_stops) return;
+  const int n = static_cast<int>(ms.size());
+  // The leader: the nearest vehicle ahead on the path, in its lane, heading the same way.
+  for (int i = 0; i < n; ++i) {
+    Motion& m = ms[static_cast<std::size_t>(i)];
+    if (m.o.is_static || !m.on_lanes || m.v->speed_mps <= 0.0) continue;
+    double best = kInf;
+    for (int j = 0; j < n; ++j) {
+      const Motion& l = ms[static_cast<std::size_t>(j)];
+      if (j == i || l.v->stopped || l.v->is_person) continue;  // parked cars are passed
+      const auto p = m.path.project(l.centre.position(), m.s0, m.path.length());
+      if (p.s_m <= m.s0 || p.s_m > m.path.length() || p.s_m >= best) continue;
+      if (std::abs(p.d_m - m.d) > 0.5 * (m.v->width_m + l.v->width_m) + options_.follow_lateral_m)
+        continue;
+      if (std::cos(m.path.segment_yaw(p.segment) - l.centre.yaw_rad) < options_.follow_aligned_cos)
+        continue;
+      best = p.s_m;
+      m.leader = j;
+    }
+  }
+  // Stop behind the leader's rest; a queue settles from its head back, one vehicle a pass.
+  for (int pass = 0; pass < n; ++pass) {
+    bool changed = false;
+    for (Motion& m : ms) {
+      if (m.leader < 0) continue;
+      const Motion& l = ms[static_cast<std::size_t>(m.leader)];
+      double q = kInf;
+      if (l.rests) {
+        const auto p = m.path.project(l.o.predicted.back().position(), m.s0 - m.v->length_m,
+                                      m.path.length());
+        q = p.s_m - 0.5 * (l.v->length_m + m.v->length_m) - options_.queue_gap_m;
+      }
+      if (q == m.queue_stop) continue;
+      m.queue_stop = q;
+      predict_poses(m);
+      changed = true;
+    }
+    if (!changed) break;
+  }
+}
+
+std::vector<world::Obstacle> ObstaclePredictor::vehicle_obstacles(
+    const std::vector<VehicleInfo>& vehicles, const EgoBody& ego, const std::string& ego_lane,
+    bool sublanes) {
+  std::vector<Motion> ms;
+  ms.reserve(vehicles.size());
+  for (const VehicleInfo& v : vehicles) {
+    ms.push_back(motion(v, ego, ego_lane, sublanes));
+    predict_poses(ms.back());
+  }
+  resolve_queues(ms);
+  std::vector<world::Obstacle> out;
+  out.reserve(ms.size());
+  for (Motion& m : ms) out.push_back(std::move(m.o));
+  return out;
+}
+
+world::Obstacle ObstaclePredictor::vehicle_obstacle(const VehicleInfo& v, const EgoBody& ego,
+                                                    const std::string& ego_lane, bool sublanes) {
+  Motion m = motion(v, ego, ego_lane, sublanes);
+  predict_poses(m);
+  return std::move(m.o);
 }
 
 const std::vector<world::Obstacle>& ObstaclePredictor::shape_obstacles() {

@@ -79,11 +79,8 @@ struct WorldBuilder::Impl {
     const Vec2 rear = track.rear_axle.position();
     const EgoBody body{rear - track.shape.rear_overhang_m * track.rear_axle.heading(),
                        track.rear_axle.yaw_rad, track.shape.width_m};
-    out.reserve(neighbours.size() + 8);
-    for (const VehicleInfo& v : neighbours) {
-      neighbour_speed[v.id] = v.speed_mps;
-      out.push_back(predictor.vehicle_obstacle(v, body, sumo_lane, net.sublanes()));
-    }
+    for (const VehicleInfo& v : neighbours) neighbour_speed[v.id] = v.speed_mps;
+    out = predictor.vehicle_obstacles(neighbours, body, sumo_lane, net.sublanes());
     for (const world::Obstacle& o : predictor.shape_obstacles()) out.push_back(o);
     return out;
   }

@@ -85,6 +85,9 @@ std::string WorldOptions::validate() const {
   c.cosine("follow_aligned_cos", follow_aligned_cos);
   c.cosine("against_lane_cos", against_lane_cos);
   c.non_negative("sees_ahead_m", sees_ahead_m);
+  c.non_negative("signal_stop_offset_m", signal_stop_offset_m);
+  c.positive("signal_stop_decel_mps2", signal_stop_decel_mps2);
+  c.non_negative("queue_gap_m", queue_gap_m);
   c.positive("foe_speed_max_mps", foe_speed_max_mps);
   c.fraction("comfort_decel_fraction", comfort_decel_fraction);
   c.non_negative("ego_lane_margin_m", ego_lane_margin_m);

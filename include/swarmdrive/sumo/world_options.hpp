@@ -101,6 +101,22 @@ struct WorldOptions {
   /// (SUMO's overtaking through the opposite lane) (-; 120°).
   double against_lane_cos = -0.5;
   double sees_ahead_m = 60.0;  ///< a vehicle's lanes this far ahead can hold the ego (m)
+  /// Vehicles that have to stop within the horizon — before a red (or red-yellow) light, before
+  /// a yellow one they can stop for, or behind a vehicle ahead of them that comes to rest — are
+  /// predicted to brake to a stop there (sumo::stop_decel), not at constant speed through it.
+  /// false: constant speed (the behaviour up to issue 12's collision on random network seed 4,
+  /// where a car braking into a red light's queue was predicted to drive on and the ego,
+  /// following it, ran into it).
+  bool predict_stops = true;
+  /// SUMO's vehicles stand with their front this far before the end of a lane whose signal is
+  /// red (m; seen: 1.0-1.6 m in SUMO 1.15).
+  double signal_stop_offset_m = 1.0;
+  /// A vehicle stops for a red or yellow light if it can with at most this deceleration, else it
+  /// passes (m/s²; SUMO's default passenger decel).
+  double signal_stop_decel_mps2 = 4.5;
+  /// Vehicles queueing behind a vehicle that comes to rest stand this far behind it (m; SUMO's
+  /// default minGap).
+  double queue_gap_m = 2.5;
 
   // --- driving mode
   double foe_speed_max_mps = 20.0;  ///< foes are queried within stop_gap_s · this of a link (m/s)

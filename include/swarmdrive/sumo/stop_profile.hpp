@@ -1,0 +1,18 @@
+#pragma once
+/// How a vehicle that has to stop comes to rest (SUMO-free): it brakes uniformly so as to stand
+/// at its stop point, or harder when it already brakes harder (SUMO's car following often does,
+/// behind a queue). Used by sumo::ObstaclePredictor for vehicles before a red light or behind a
+/// standing queue. Units: m, s, m/s, m/s².
+
+namespace swarmdrive::sumo {
+
+/// Deceleration (m/s², > 0) of a vehicle at speed_mps (≥ 0) that must stand within room_m (m)
+/// and now accelerates at accel_mps2: max(v² / (2 room), −accel); +inf if room_m ≤ 0 and it
+/// moves, 0 if it stands.
+double stop_decel(double speed_mps, double room_m, double accel_mps2);
+
+/// Arc length after t_s (≥ 0) of a vehicle at s0_m, speed_mps (≥ 0), braking at decel_mps2
+/// (> 0; +inf: it stands at once) until it stands: s0 + v t − decel t² / 2, then s0 + v² / (2 decel).
+double braking_s(double s0_m, double speed_mps, double decel_mps2, double t_s);
+
+}  // namespace swarmdrive::sumo
