@@ -39,7 +39,8 @@ endif()
 # Integration: the real executable on every shipped scenario (headless SUMO, each in its own
 # process and folder).
 add_executable(test_integration integration/scenario_run_test.cpp
-                                integration/overtaker_regression_test.cpp)
+                                integration/overtaker_regression_test.cpp
+                                integration/red_light_queue_regression_test.cpp)
 target_link_libraries(test_integration PRIVATE nlohmann_json::nlohmann_json GTest::gtest
                       GTest::gtest_main)
 target_compile_definitions(test_integration PRIVATE SWARMDRIVE_BINARY="$<TARGET_FILE:swarmdrive>"
