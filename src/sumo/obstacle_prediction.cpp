@@ -13,8 +13,12 @@ constexpr int kMaxRouteLanes = 12;  ///< lanes appended to a vehicle's route pat
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// SUMO link states a vehicle stops for: red, red-yellow (before green), yellow (if it can).
-bool red(char state) { return state == 'r' || state == 'u'; }
-bool yellow(char state) { return state == 'y'; }
+bool red(char state) {
+  return state == 'r' || state == 'u';
+}
+bool yellow(char state) {
+  return state == 'y';
+}
 
 }  // namespace
 
@@ -90,14 +94,14 @@ struct ObstaclePredictor::Motion {
   world::Obstacle o;  ///< id, shape, speed, static, reacts_to_ego; predicted by predict_poses
   Pose2 centre;
   Polyline path;
-  double s0 = 0.0;  ///< centre on the path (m)
-  double d = 0.0;   ///< lateral offset from the path (m)
-  bool on_lanes = false;       ///< the path follows its lanes and route (may queue, stop at signals)
-  double follow_cap = kInf;    ///< see follow_cap
-  double signal_stop = kInf;   ///< see signal_stop
-  double queue_stop = kInf;    ///< behind the leader's rest (resolve_queues)
-  int leader = -1;             ///< index of the vehicle ahead on the path that it may queue behind
-  bool rests = false;          ///< it stands at the horizon's end
+  double s0 = 0.0;            ///< centre on the path (m)
+  double d = 0.0;             ///< lateral offset from the path (m)
+  bool on_lanes = false;      ///< the path follows its lanes and route (may queue, stop at signals)
+  double follow_cap = kInf;   ///< see follow_cap
+  double signal_stop = kInf;  ///< see signal_stop
+  double queue_stop = kInf;   ///< behind the leader's rest (resolve_queues)
+  int leader = -1;            ///< index of the vehicle ahead on the path that it may queue behind
+  bool rests = false;         ///< it stands at the horizon's end
 };
 
 const std::vector<LinkInfo>& ObstaclePredictor::fresh_links(const std::string& lane) {
@@ -114,8 +118,8 @@ const std::vector<LinkInfo>& ObstaclePredictor::fresh_links(const std::string& l
 double ObstaclePredictor::signal_stop(const std::vector<PathLink>& links, double s_c,
                                       const VehicleInfo& v) {
   const double front_s = s_c + 0.5 * v.length_m;
-  const double reach_m = std::max(v.speed_mps, 0.0) * options_.prediction_steps *
-                         options_.prediction_dt_s;
+  const double reach_m =
+      std::max(v.speed_mps, 0.0) * options_.prediction_steps * options_.prediction_dt_s;
   for (const PathLink& l : links) {
     if (l.end_s_m < front_s) continue;  // its front is past that lane's end: in the junction
     const double room = l.end_s_m - options_.signal_stop_offset_m - front_s;
@@ -259,8 +263,8 @@ void ObstaclePredictor::resolve_queues(std::vector<Motion>& ms) const {
       const Motion& l = ms[static_cast<std::size_t>(m.leader)];
       double q = kInf;
       if (l.rests) {
-        const auto p = m.path.project(l.o.predicted.back().position(), m.s0 - m.v->length_m,
-                                      m.path.length());
+        const auto p =
+            m.path.project(l.o.predicted.back().position(), m.s0 - m.v->length_m, m.path.length());
         q = p.s_m - 0.5 * (l.v->length_m + m.v->length_m) - options_.queue_gap_m;
       }
       if (q == m.queue_stop) continue;

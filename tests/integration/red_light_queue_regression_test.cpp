@@ -41,9 +41,13 @@ TEST(RedLightQueueRegression, RandomNetworkSeed4FollowsIntoTheQueueWithoutCollis
       " && export SUMO_HOME=/usr/share/sumo"
       " && netgenerate --rand --rand.iterations 60 --seed 4 -L 2 --tls.guess"
       " --rand.max-distance 250 --rand.min-distance 100 --default.speed 16.7 -o rand.net.xml"
-      " && python3 " + tools + " -n rand.net.xml -r traffic.rou.xml -o t.xml -b 0 -e 200 -p 2"
+      " && python3 " +
+      tools +
+      " -n rand.net.xml -r traffic.rou.xml -o t.xml -b 0 -e 200 -p 2"
       " --fringe-factor 10 --min-distance 800 --seed 4 --validate --prefix t"
-      " && python3 " + tools + " -n rand.net.xml -r ego.rou.xml -o e.xml -b 20 -e 21 -p 1"
+      " && python3 " +
+      tools +
+      " -n rand.net.xml -r ego.rou.xml -o e.xml -b 20 -e 21 -p 1"
       " --fringe-factor 1000 --min-distance 1200 --seed 5 --validate --prefix ego"
       " && printf '<configuration><input><net-file value=\"rand.net.xml\"/><route-files "
       "value=\"traffic.rou.xml,ego.rou.xml\"/></input><time><begin value=\"0\"/><end "
@@ -54,9 +58,9 @@ TEST(RedLightQueueRegression, RandomNetworkSeed4FollowsIntoTheQueueWithoutCollis
   ASSERT_NE(text_of(dir / "ego.rou.xml").find(" -3 "), std::string::npos)
       << text_of(dir / "ego.rou.xml");
 
-  const int run = shell("cd " + dir.string() + " && SUMO_HOME=/usr/share/sumo " +
-                        SWARMDRIVE_BINARY + " run --sumocfg rand.sumocfg --ego ego0 --fcd --out " +
-                        "out > run.log 2>&1");
+  const int run =
+      shell("cd " + dir.string() + " && SUMO_HOME=/usr/share/sumo " + SWARMDRIVE_BINARY +
+            " run --sumocfg rand.sumocfg --ego ego0 --fcd --out " + "out > run.log 2>&1");
   std::ifstream js(dir / "out" / "summary.json");
   ASSERT_TRUE(js) << text_of(dir / "run.log");
   const nlohmann::json summary = nlohmann::json::parse(js);
@@ -68,8 +72,8 @@ TEST(RedLightQueueRegression, RandomNetworkSeed4FollowsIntoTheQueueWithoutCollis
   EXPECT_GT(summary.at("min_clearance_m").get<double>(), 0.1);
 
   // SUMO's own account: no footprint overlap, no SUMO collision, no red light crossed.
-  const int check = shell("cd " + dir.string() + " && /usr/bin/python3 " +
-                          SWARMDRIVE_SOURCE_DIR + "/scripts/check_fcd.py out rand.net.xml " +
+  const int check = shell("cd " + dir.string() + " && /usr/bin/python3 " + SWARMDRIVE_SOURCE_DIR +
+                          "/scripts/check_fcd.py out rand.net.xml " +
                           "--routes traffic.rou.xml,ego.rou.xml --ego ego0 > check.log 2>&1");
   std::ifstream cj(dir / "out" / "fcd_check.json");
   ASSERT_TRUE(cj) << text_of(dir / "check.log");

@@ -37,11 +37,12 @@ std::string signal_program(char state, double first_s = 0.0, char first = 'G') {
                                                   "_" + std::to_string(::getpid()) + ".add.xml");
   std::ofstream out(p);
   out << "<additional><tlLogic id=\"J01\" type=\"static\" programID=\"test\" "
-                      "offset=\"0\">";
+         "offset=\"0\">";
   if (first_s > 0.0) {
     out << "<phase duration=\"" << first_s << "\" state=\"" << std::string(14, first) << "\"/>";
   }
-  out << "<phase duration=\"1000\" state=\"" << std::string(14, state) << "\"/></tlLogic></additional>\n";
+  out << "<phase duration=\"1000\" state=\"" << std::string(14, state)
+      << "\"/></tlLogic></additional>\n";
   return p.string();
 }
 
@@ -76,7 +77,9 @@ world::Snapshot snapshot_after(SumoRun& run, int steps, const WorldOptions& opti
 const std::string kRoute = R"(<route id="r" edges="W1_J01 J01_J11"/>)";
 
 /// Front bumper x of an east-heading obstacle's predicted pose k.
-double front_x(const world::Obstacle& o, std::size_t k) { return o.predicted[k].x + kHalfLength; }
+double front_x(const world::Obstacle& o, std::size_t k) {
+  return o.predicted[k].x + kHalfLength;
+}
 
 struct Approach {
   world::Obstacle lead;
@@ -215,8 +218,8 @@ TEST(SumoStopPrediction, CarBehindAQueueAtARedLightIsPredictedToStopBehindIt) {
   ASSERT_LT(front_x(q.second, 0), front_x(q.head, 0) - 30.0);
   // The follower's front stays behind the head's rear at every predicted step, and it stands.
   for (std::size_t k = 0; k < q.second.predicted.size(); ++k) {
-    const double head_rear = q.head.predicted[std::min(k, q.head.predicted.size() - 1)].x -
-                             kHalfLength;
+    const double head_rear =
+        q.head.predicted[std::min(k, q.head.predicted.size() - 1)].x - kHalfLength;
     EXPECT_LT(front_x(q.second, k), head_rear) << "step " << k;
   }
   EXPECT_GT(front_x(q.second, 25), q.head.predicted.back().x - kHalfLength - 4.0);

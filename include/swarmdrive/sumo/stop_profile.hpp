@@ -12,7 +12,7 @@ namespace swarmdrive::sumo {
 double stop_decel(double speed_mps, double room_m, double accel_mps2);
 
 /// Arc length after t_s (≥ 0) of a vehicle at s0_m, speed_mps (≥ 0), braking at decel_mps2
-/// (> 0; +inf: it stands at once) until it stands: s0 + v t − decel t² / 2, then s0 + v² / (2 decel).
+/// (> 0; +inf: it stands at once) until it stands: s0 + v t − decel t² / 2, then s0 + v² / 2a.
 double braking_s(double s0_m, double speed_mps, double decel_mps2, double t_s);
 
 }  // namespace swarmdrive::sumo
