@@ -163,9 +163,11 @@ struct RunArgs {
   std::string snapshot_every = "0";
   std::string screenshot_every = "20";
   std::string driver = "swarmdrive";
-  std::string stuck_after = "60";
-  std::string stuck_progress = "1";
+  // Empty: not given (the scenario's sim.* key or RunOptions' default applies).
+  std::string stuck_after;
+  std::string stuck_progress;
   std::string arrival_tolerance;
+  bool until_end = false;
   bool plots = false;
   bool help = false;
 };
@@ -201,7 +203,7 @@ po::options_description run_description(RunArgs& a, sim::RunOptions& run) {
       "0: never)");
   add("stuck-progress", po::value(&a.stuck_progress)->value_name("M"),
       "the distance the ego must drive to count as progress (default 1 m)");
-  add("until-end", po::bool_switch(&run.until_end),
+  add("until-end", po::bool_switch(&a.until_end),
       "after the ego arrived, keep SUMO's traffic running to the run's end");
   add("arrival-tolerance", po::value(&a.arrival_tolerance)->value_name("M"),
       "the ego has arrived when its front bumper is within M m before its arrival position "
@@ -246,6 +248,22 @@ double non_negative(const std::string& key, const std::string& text) {
   return v;
 }
 
+/// The run's ending rules: the scenario's sim.until_end, sim.stuck_after, sim.stuck_progress,
+/// sim.arrival_tolerance (checked by load_scenario), then the flags, which override them.
+void apply_ending_rules(const RunArgs& a, const sim::Scenario& scenario, sim::RunOptions& run) {
+  run.until_end = a.until_end || scenario.until_end.value_or(run.until_end);
+  run.stuck_after_s = scenario.stuck_after_s.value_or(run.stuck_after_s);
+  run.stuck_progress_m = scenario.stuck_progress_m.value_or(run.stuck_progress_m);
+  run.arrival_tolerance_m = scenario.arrival_tolerance_m.value_or(run.arrival_tolerance_m);
+  if (!a.stuck_after.empty()) run.stuck_after_s = non_negative("--stuck-after", a.stuck_after);
+  if (!a.stuck_progress.empty()) {
+    run.stuck_progress_m = non_negative("--stuck-progress", a.stuck_progress);
+  }
+  if (!a.arrival_tolerance.empty()) {
+    run.arrival_tolerance_m = non_negative("--arrival-tolerance", a.arrival_tolerance);
+  }
+}
+
 /// The checks of the run options that need no scenario.
 void finish_run_options(const RunArgs& a, sim::RunOptions& run) {
   run.snapshot_every = sim::parse_option_value<int>("--snapshot-every", a.snapshot_every);
@@ -258,11 +276,6 @@ void finish_run_options(const RunArgs& a, sim::RunOptions& run) {
   if (run.screenshot_every < 1) throw InputError("--screenshot-every: expected an integer >= 1");
   if (!run.screenshots_dir.empty() && !run.gui) {
     throw InputError("--screenshots: needs --gui (screenshots are taken by sumo-gui)");
-  }
-  run.stuck_after_s = non_negative("--stuck-after", a.stuck_after);
-  run.stuck_progress_m = non_negative("--stuck-progress", a.stuck_progress);
-  if (!a.arrival_tolerance.empty()) {
-    run.arrival_tolerance_m = non_negative("--arrival-tolerance", a.arrival_tolerance);
   }
 }
 
@@ -319,6 +332,7 @@ int run_scenario_command(const std::vector<std::string>& all_args) {
   run.driver = driver_of(a.driver);
   const sim::Scenario scenario = sim::load_scenario(file, overrides);
   finish_run_options(a, run);
+  apply_ending_rules(a, scenario, run);
   run.out_dir = a.out.empty() ? (fs::path("runs") / scenario.name).string() : a.out;
 
   const sim::Summary s = sim::run_cosimulation(scenario, run);

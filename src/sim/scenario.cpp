@@ -211,6 +211,23 @@ void choose_sumo_step(const std::string& path, Scenario& s) {
                       " s, so the other vehicles move in " + p + " s steps");
 }
 
+/// The run's ending rules (sim.until_end, sim.stuck_*, sim.arrival_tolerance), checked here:
+/// "<source>: <key>: expected a number >= 0 <unit>, got '<text>'".
+void apply_ending_values(const Values& v, Scenario& s) {
+  if (v.has("sim.until_end")) s.until_end = v.number<bool>("sim.until_end");
+  const auto non_negative = [&](const std::string& key, const char* unit) {
+    const double x = v.number<double>(key);
+    if (!(x >= 0.0)) v.fail(key, std::string("expected a number >= 0 ") + unit + ", got '" +
+                                     trim_copy(v.text(key)) + "'");
+    return x;
+  };
+  if (v.has("sim.stuck_after")) s.stuck_after_s = non_negative("sim.stuck_after", "s");
+  if (v.has("sim.stuck_progress")) s.stuck_progress_m = non_negative("sim.stuck_progress", "m");
+  if (v.has("sim.arrival_tolerance")) {
+    s.arrival_tolerance_m = non_negative("sim.arrival_tolerance", "m");
+  }
+}
+
 /// The [sim] and [ego] numbers from the file or the overrides into `s` (a .sumocfg's own values
 /// are in `s` already and stay unless overridden).
 void apply_sim_values(const Values& v, Scenario& s) {
@@ -233,6 +250,7 @@ void apply_sim_values(const Values& v, Scenario& s) {
   s.seed = v.number_or<int>("sim.seed", static_cast<int>(s.seed));
   s.lateral_resolution_m = v.number_or<double>("sim.lateral_resolution", s.lateral_resolution_m);
   if (v.has("ego.desired_speed")) s.desired_speed_mps = v.number<double>("ego.desired_speed");
+  apply_ending_values(v, s);
 }
 
 /// Range checks of the [sim] and [ego] values (both file kinds).
@@ -280,6 +298,14 @@ const std::vector<ScenarioKey>& scenario_keys() {
        "simulated time from the begin after which the run ends (s, > 0)"},
       {"sim.seed", "N", true, "SUMO random seed (>= 0)"},
       {"sim.lateral_resolution", "X", false, "SUMO sublane resolution (m; 0: sublane model off)"},
+      {"sim.until_end", "BOOL", false,
+       "after the ego arrived, keep SUMO's traffic running to the run's end (default false)"},
+      {"sim.stuck_after", "X", false,
+       "no progress for this long ends the run as stuck (s, >= 0; 0: never; default 60)"},
+      {"sim.stuck_progress", "X", false, "the distance that counts as progress (m, >= 0; default 1)"},
+      {"sim.arrival_tolerance", "X", false,
+       "arrived when the front bumper is this close before the arrival position (m, >= 0; "
+       "default 3)"},
       {"ego.id", "ID", true, "id of the ego vehicle in sim.routes"},
       {"ego.goal_edge", "ID", false,
        "edge the ego must reach (front bumper 20 m on it; default: its route's end)"},

@@ -49,7 +49,9 @@ struct TripRun {
   Scratch dir;
   Result result;
   json summary;
-  TripRun(const std::string& routes_xml, double duration_s, const std::string& options = "") {
+  /// `sim_lines`: more [sim] keys ("stuck_after = 8\n").
+  TripRun(const std::string& routes_xml, double duration_s, const std::string& options = "",
+          const std::string& sim_lines = "") {
     dir.write("ego.rou.xml", routes_xml);
     dir.write("traffic.rou.xml", "<routes/>\n");
     const std::string ini = dir.write(
@@ -57,14 +59,15 @@ struct TripRun {
                             "/sumo_nets/straight_test/straight_test.net.xml\nroutes = ego.rou.xml\n"
                             "step_length = 0.05\nduration = " +
                             std::to_string(duration_s) +
-                            "\nseed = 1\n\n[ego]\nid = ego\ndesired_speed = 13.9\n\n"
+                            "\nseed = 1\n" + sim_lines + "\n[ego]\nid = ego\ndesired_speed = 13.9\n\n"
                             "[traffic]\ndensity = 0\nroutes = traffic.rou.xml\n\n"
                             "[planner]\nparticles = 20\niterations = 10\n");
     result = swarmdrive::test::run_swarmdrive("run " + quote(ini) + " --out " + quote(out()) + " " +
                                               options);
     const fs::path file = fs::path(out()) / "summary.json";
     summary = fs::exists(file) ? json::parse(slurp(file)) : json::object();
-    EXPECT_TRUE(fs::exists(file)) << "no summary.json: " << result.err;
+    // Exit 2 (bad input) ends before any run.
+    if (result.code != 2) EXPECT_TRUE(fs::exists(file)) << "no summary.json: " << result.err;
   }
   std::string out() const { return dir.path("out"); }
   std::string file(const std::string& name) const { return slurp(fs::path(out()) / name); }
@@ -131,6 +134,39 @@ TEST(CliRunOutcome, BlockedEgoIsStuckWithWhereSinceWhenAndWhy) {
   EXPECT_LT(s.at("sim_time_s").get<double>(), 60.0) << "ended when stuck, not at the end";
   EXPECT_NE(s.at("message").get<std::string>().find("blocked_by_vehicle"), std::string::npos);
   EXPECT_NE(r.result.out.find("no progress for 8 s"), std::string::npos) << r.result.out;
+}
+
+TEST(CliRunOutcome, EndingRulesComeFromTheScenarioFileAndTheFlagsOverrideThem) {
+  const std::string blocked =
+      routes("300", "", blocker("block0", 0, 360.0) + blocker("block1", 1, 360.0));
+  const TripRun file(blocked, 60.0, "", "stuck_after = 6\n");
+  ASSERT_EQ(file.result.code, 4) << file.result.out << file.result.err;
+  const json& st = file.summary.at("stuck");
+  EXPECT_NEAR(st.at("time_s").get<double>() - st.at("since_s").get<double>(), 6.0, 1e-6);
+  EXPECT_NE(file.result.out.find("no progress for 6 s"), std::string::npos) << file.result.out;
+
+  const TripRun flag(blocked, 60.0, "--stuck-after 4", "stuck_after = 6\n");
+  ASSERT_EQ(flag.result.code, 4) << flag.result.err;
+  const json& sf = flag.summary.at("stuck");
+  EXPECT_NEAR(sf.at("time_s").get<double>() - sf.at("since_s").get<double>(), 4.0, 1e-6);
+
+  const TripRun until(routes("330"), 40.0, "", "until_end = true\n");
+  ASSERT_EQ(until.result.code, 0) << until.result.err;
+  EXPECT_NEAR(until.summary.at("sim_time_s").get<double>(), 40.0, 1e-6);
+
+  const TripRun tolerance(routes("330"), 40.0, "", "arrival_tolerance = 7.5\n");
+  ASSERT_EQ(tolerance.result.code, 0) << tolerance.result.err;
+  EXPECT_DOUBLE_EQ(tolerance.summary.at("destination").at("tolerance_m").get<double>(), 7.5);
+  const TripRun tolerance_flag(routes("330"), 40.0, "--arrival-tolerance 2",
+                               "arrival_tolerance = 7.5\n");
+  EXPECT_DOUBLE_EQ(tolerance_flag.summary.at("destination").at("tolerance_m").get<double>(), 2.0);
+
+  const TripRun bad(routes("330"), 40.0, "", "stuck_progress = -1\n");
+  EXPECT_EQ(bad.result.code, 2);
+  EXPECT_NE(bad.result.err.find("scenario.ini: sim.stuck_progress: expected a number >= 0 m, got "
+                                "'-1'"),
+            std::string::npos)
+      << bad.result.err;
 }
 
 TEST(CliRunOutcome, RunThatEndsFirstIsGoalNotReached) {

@@ -432,6 +432,78 @@ TEST(Scenario, OutOfRangeValues) {
                   bad + ": planner.iterations:");
 }
 
+// --- The run's ending rules (sim.until_end, sim.stuck_*, sim.arrival_tolerance) -------------
+
+/// suburban_ini() with `lines` added to its [sim] section.
+std::string with_sim_lines(const std::string& lines) {
+  return with_line(suburban_ini(), "seed", "seed = 1\n" + lines);
+}
+
+TEST(Scenario, EndingKeysAreReadFromTheFileAndOverridable) {
+  TempDir dir;
+  const Scenario none = load_scenario(dir.write("none.ini", suburban_ini()));
+  EXPECT_FALSE(none.until_end.has_value()) << "unset keys leave RunOptions' defaults";
+  EXPECT_FALSE(none.stuck_after_s.has_value());
+  EXPECT_FALSE(none.stuck_progress_m.has_value());
+  EXPECT_FALSE(none.arrival_tolerance_m.has_value());
+
+  const std::string ini = dir.write(
+      "a.ini", with_sim_lines("until_end = true\nstuck_after = 12.5\nstuck_progress = 0.5\n"
+                              "arrival_tolerance = 0\n"));
+  const Scenario s = load_scenario(ini);
+  EXPECT_EQ(s.until_end, true);
+  EXPECT_EQ(s.stuck_after_s, 12.5);
+  EXPECT_EQ(s.stuck_progress_m, 0.5);
+  EXPECT_EQ(s.arrival_tolerance_m, 0.0);
+
+  const Scenario o = load_scenario(ini, {{"sim.until_end", "off"},
+                                         {"sim.stuck_after", "0"},
+                                         {"sim.stuck_progress", "2"},
+                                         {"sim.arrival_tolerance", "4"}});
+  EXPECT_EQ(o.until_end, false);
+  EXPECT_EQ(o.stuck_after_s, 0.0);
+  EXPECT_EQ(o.stuck_progress_m, 2.0);
+  EXPECT_EQ(o.arrival_tolerance_m, 4.0);
+
+  // A .sumocfg takes them as overrides.
+  const Scenario c = load_scenario((kScenarios / "suburban_main.sumocfg").string(),
+                                   {{"sim.stuck_after", "30"}, {"sim.until_end", "1"}});
+  EXPECT_EQ(c.stuck_after_s, 30.0);
+  EXPECT_EQ(c.until_end, true);
+}
+
+TEST(Scenario, BadEndingValuesNameFileKeyValueAndWhatWasExpected) {
+  TempDir dir;
+  const std::string bad = dir.path("bad.ini");
+  struct Case {
+    std::string line, error;
+  };
+  const std::vector<Case> cases = {
+      {"until_end = maybe", "sim.until_end: expected true or false, got 'maybe'"},
+      {"until_end = ", "sim.until_end: expected true or false, got ''"},
+      {"stuck_after = -1", "sim.stuck_after: expected a number >= 0 s, got '-1'"},
+      {"stuck_after = soon", "sim.stuck_after: expected a number, got 'soon'"},
+      {"stuck_after = inf", "sim.stuck_after: expected a finite number, got 'inf'"},
+      {"stuck_progress = -0.5", "sim.stuck_progress: expected a number >= 0 m, got '-0.5'"},
+      {"stuck_progress = nan", "sim.stuck_progress: expected a number, got 'nan'"},
+      {"arrival_tolerance = -3", "sim.arrival_tolerance: expected a number >= 0 m, got '-3'"},
+      {"arrival_tolerance = 3m", "sim.arrival_tolerance: expected a number, got '3m'"},
+  };
+  for (const Case& c : cases) {
+    EXPECT_EQ(error_of_ini(dir, with_sim_lines(c.line + "\n")), bad + ": " + c.error) << c.line;
+    // The same value as an override names the command line.
+    const std::string key = "sim." + c.line.substr(0, c.line.find(' '));
+    const std::string value = c.line.substr(c.line.find('=') + 1);
+    EXPECT_EQ(error_of(dir.write("ok.ini", suburban_ini()), {{key, value.substr(1)}}),
+              "command line: " + c.error)
+        << c.line;
+  }
+  EXPECT_EQ(error_of_ini(dir, with_sim_lines("stuck_after = 1\nstuck_after = 2\n")),
+            bad + ": key 'sim.stuck_after' given more than once");
+  EXPECT_EQ(error_of_ini(dir, suburban_ini() + "[sim]\nuntil_ends = true\n"),
+            bad + ": unknown key 'sim.until_ends'");
+}
+
 // --- .sumocfg ----------------------------------------------------------------------------
 
 TEST(Scenario, Sumocfg) {
@@ -639,7 +711,7 @@ TEST(Scenario, SumocfgThatCannotRunIsAnInputError) {
 
 TEST(Scenario, KeyTableMatchesTheDocs) {
   const std::string doc = read_file(kSource / "docs" / "scenarios.md");
-  ASSERT_EQ(swarmdrive::sim::scenario_keys().size(), 13u);
+  ASSERT_EQ(swarmdrive::sim::scenario_keys().size(), 17u);
   for (const auto& k : swarmdrive::sim::scenario_keys()) {
     EXPECT_CONTAINS(doc, "| `" + k.key + "` |");
   }

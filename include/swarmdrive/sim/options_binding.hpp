@@ -39,6 +39,9 @@ void validate_options(const planner::Options& options);
 /// allow_infinite). Throws InputError "<key>: expected an integer, got '<text>'".
 template <class T>
 T parse_option_value(const std::string& key, const std::string& text, bool allow_infinite = false);
+/// bool: true/1/yes/on or false/0/no/off ("<key>: expected true or false, got '<text>'").
+template <>
+bool parse_option_value<bool>(const std::string& key, const std::string& text, bool);
 
 /// Reads the planner keys of an INI-style config file into a copy of `base` and validates it.
 /// Keys outside "planner." are an error unless `other_sections_allowed` (then they are ignored,

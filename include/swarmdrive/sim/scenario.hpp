@@ -43,6 +43,14 @@ struct Scenario {
   double duration_s = 60.0;  ///< simulated time from begin_s after which the run ends (s)
   long seed = 1;
   double lateral_resolution_m = 0.0;  ///< SUMO sublane model; 0 = off
+  // The run's ending rules (sim.until_end, sim.stuck_after, sim.stuck_progress,
+  // sim.arrival_tolerance): nullopt = not in the file (nor overridden); the `run` command's flags
+  // --until-end, --stuck-after, --stuck-progress, --arrival-tolerance override them, and
+  // sim::RunOptions' defaults apply to what neither sets.
+  std::optional<bool> until_end;              ///< keep SUMO's traffic running after arrival
+  std::optional<double> stuck_after_s;        ///< no progress for this long = stuck (s, >= 0)
+  std::optional<double> stuck_progress_m;     ///< what counts as progress (m, >= 0)
+  std::optional<double> arrival_tolerance_m;  ///< front bumper this close = arrived (m, >= 0)
   // [ego]
   std::string ego_id = "ego";
   std::string goal_edge;  ///< reaching it (front bumper on it) = goal reached; "" = none
@@ -83,7 +91,7 @@ struct ScenarioKey {
   std::string description;  ///< one line, with unit
 };
 
-/// The 13 keys of docs/scenarios.md in file order (sim.*, ego.*, traffic.*). The planner keys are
+/// The 17 keys of docs/scenarios.md in file order (sim.*, ego.*, traffic.*). The planner keys are
 /// those of cli::planner_option_table().
 const std::vector<ScenarioKey>& scenario_keys();
 
