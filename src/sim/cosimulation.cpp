@@ -186,6 +186,7 @@ Summary CoSimulation::run() {
 void CoSimulation::start_sumo() {
   sumo::Bridge::Options bridge_options;
   bridge_options.args = scenario_.sumo_args(options_.out_dir);
+  scenario_.write_sumo_files(options_.out_dir);
   if (options_.fcd) {
     bridge_options.args.insert(bridge_options.args.end(),
                                {"--fcd-output", (fs::path(options_.out_dir) / "fcd.xml").string()});

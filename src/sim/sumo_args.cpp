@@ -6,8 +6,12 @@
 #include <filesystem>
 
 #include "number_text.hpp"
+#include <fstream>
+
 #include "sumocfg.hpp"
+#include "swarmdrive/common/error.hpp"
 #include "swarmdrive/sim/scenario.hpp"
+#include "swarmdrive/sumo/bridge.hpp"
 
 namespace swarmdrive::sim {
 namespace {
@@ -19,7 +23,27 @@ using detail::whole_ms;
 
 using detail::format_number;
 
+/// The ego's no-teleport vType file in the run folder.
+fs::path no_teleport_file(const std::string& out_dir) {
+  return fs::path(out_dir) / "ego_no_teleport.add.xml";
+}
+
 }  // namespace
+
+bool Scenario::sumo_teleports() const {
+  constexpr double kSumoDefaultTimeToTeleport_s = 300.0;
+  return !sumocfg.empty() &&
+         sumocfg_settings.time_to_teleport_s.value_or(kSumoDefaultTimeToTeleport_s) > 0.0;
+}
+
+void Scenario::write_sumo_files(const std::string& out_dir) const {
+  if (!sumo_teleports()) return;
+  const fs::path file = no_teleport_file(out_dir);
+  std::ofstream out(file, std::ios::binary | std::ios::trunc);
+  out << sumo::Bridge::no_teleport_type_xml();
+  out.close();
+  if (!out) throw SimulationError("cannot write " + file.string());
+}
 
 int Scenario::steps_per_plan() const {
   const long long step_ms = whole_ms(step_length_s);
@@ -55,6 +79,11 @@ std::vector<std::string> Scenario::sumo_args(const std::string& out_dir) const {
     }
     if (lateral_resolution_m != c.lateral_resolution_m.value_or(0.0)) {
       args.insert(args.end(), {"--lateral-resolution", format_number(lateral_resolution_m)});
+    }
+    if (sumo_teleports()) {  // the configuration's own additional files, then the ego's vType
+      std::vector<std::string> additional_files = c.additional_files;
+      additional_files.push_back(no_teleport_file(out_dir).string());
+      args.insert(args.end(), {"--additional-files", join(additional_files)});
     }
   } else {
     args = {"-n", net, "-r", join(routes)};

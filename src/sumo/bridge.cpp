@@ -46,6 +46,15 @@ Bridge::~Bridge() {
   g_bridge_open = false;
 }
 
+std::string Bridge::no_teleport_type_xml() {
+  // Only timeToTeleport matters: take_over sets the ego's own attributes on a copy of it.
+  return std::string(
+             "<!-- written by swarmdrive: the ego's vType is copied from this one at take-over,\n"
+             "     so that SUMO never teleports the ego (docs/sumo_bridge.md) -->\n"
+             "<additional>\n    <vType id=\"") +
+         kNoTeleportType + "\" timeToTeleport=\"-1\"/>\n</additional>\n";
+}
+
 bool Bridge::has_vehicle(const std::string& id) const {
   const auto ids = vehicle_ids();
   return std::find(ids.begin(), ids.end(), id) != ids.end();

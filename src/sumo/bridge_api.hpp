@@ -214,6 +214,10 @@ class ApiBridge final : public Bridge {
   std::vector<std::pair<std::string, double>> foes_approaching(const std::string& internal_lane,
                                                                double range_m) const override;
 
+  bool teleport_protected(const std::string& ego) const override {
+    return teleport_protected_.count(ego) > 0;
+  }
+
   std::vector<ShapeInfo> shapes(const std::vector<std::string>& types) const override {
     std::vector<ShapeInfo> out;
     if (types.empty()) {
@@ -278,6 +282,8 @@ class ApiBridge final : public Bridge {
         before_take_over_.emplace(
             ego, SpeedProfile{Vehicle::getMaxSpeed(ego), Vehicle::getSpeedFactor(ego), 0.0});
       });
+      // Before the caps: they give the vehicle a type of its own, which setType would replace.
+      protect_from_teleports(ego);
     }
     guarded("Vehicle::setSpeedFactor", ego,
             [&] { Vehicle::setSpeedFactor(ego, kTakeOverSpeedFactor); });
@@ -429,6 +435,10 @@ class ApiBridge final : public Bridge {
     return it->second.edges;
   }
 
+  /// take_over: the ego gets a copy of kNoTeleportType with its own vType's attributes
+  /// (bridge_api_network.hpp), when that type is loaded and SUMO teleports at all.
+  void protect_from_teleports(const std::string& ego);
+
   /// SUMO's allowed speed for a vehicle that was taken over, as it was before take_over:
   /// Vehicle::getAllowedSpeed = min(maxSpeed, lane speed for the vClass x speedFactor)
   /// (measured), now with take_over's caps; undone with the values remembered in take_over.
@@ -461,6 +471,8 @@ class ApiBridge final : public Bridge {
   mutable std::unordered_map<std::string, LaneInfo> lanes_;         ///< static lane geometry
   /// maxSpeed and speedFactor of vehicles taken over, read before take_over changed them.
   std::unordered_map<std::string, SpeedProfile> before_take_over_;
+  /// Vehicles that take_over gave a copy of kNoTeleportType.
+  std::unordered_map<std::string, std::string> teleport_protected_;
   /// Polygons added by draw_shape and their colours (r, g, b, a): setColor only on a change.
   std::unordered_map<std::string, std::array<int, 4>> drawn_shapes_;
   /// Predecessor lane of every junction-internal lane (built on the first foes_approaching).

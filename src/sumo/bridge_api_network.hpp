@@ -109,4 +109,44 @@ void ApiBridge<Api>::draw_shape(const std::string& id, const std::vector<Vec2>& 
   });
 }
 
+template <class Api>
+void ApiBridge<Api>::protect_from_teleports(const std::string& ego) {
+  // SUMO teleports only with time-to-teleport > 0 (its jam rule; the vType opts out of it).
+  const double ttt = std::atof(option("time-to-teleport").c_str());
+  if (!(ttt > 0.0)) return;
+  const auto types = guarded("VehicleType::getIDList", "", [] { return VehicleType::getIDList(); });
+  if (std::find(types.begin(), types.end(), kNoTeleportType) == types.end()) return;
+  const std::string copy = std::string(kNoTeleportType) + "." + ego;
+  guarded("VehicleType::copy/set*, Vehicle::setType", ego, [&] {
+    // The ego's own vType, attribute by attribute onto the copy (what TraCI can set: car-following
+    // parameters, size, class, emissions, looks); the copy keeps timeToTeleport="-1".
+    const std::string own = Vehicle::getTypeID(ego);
+    using T = VehicleType;
+    T::copy(kNoTeleportType, copy);
+    T::setVehicleClass(copy, T::getVehicleClass(own));
+    T::setLength(copy, T::getLength(own));
+    T::setWidth(copy, T::getWidth(own));
+    T::setHeight(copy, T::getHeight(own));
+    T::setMinGap(copy, T::getMinGap(own));
+    T::setMinGapLat(copy, T::getMinGapLat(own));
+    T::setMaxSpeed(copy, T::getMaxSpeed(own));
+    T::setMaxSpeedLat(copy, T::getMaxSpeedLat(own));
+    T::setLateralAlignment(copy, T::getLateralAlignment(own));
+    T::setSpeedFactor(copy, T::getSpeedFactor(own));
+    T::setSpeedDeviation(copy, T::getSpeedDeviation(own));
+    T::setAccel(copy, T::getAccel(own));
+    T::setEmergencyDecel(copy, T::getEmergencyDecel(own));
+    T::setDecel(copy, T::getDecel(own));
+    T::setApparentDecel(copy, T::getApparentDecel(own));
+    T::setTau(copy, T::getTau(own));
+    T::setImperfection(copy, T::getImperfection(own));
+    T::setActionStepLength(copy, T::getActionStepLength(own));
+    T::setEmissionClass(copy, T::getEmissionClass(own));
+    T::setShapeClass(copy, T::getShapeClass(own));
+    T::setColor(copy, T::getColor(own));
+    Vehicle::setType(ego, copy);
+    teleport_protected_.emplace(ego, own);
+  });
+}
+
 }  // namespace swarmdrive::sumo::detail

@@ -174,8 +174,40 @@ TEST(Scenario, SumoArgsOfTheShippedSumocfgStartSumo) {
   const Scenario s =
       load_scenario((kScenarios / "multilane.sumocfg").string(), {{"sim.duration", "1"}});
   const std::string console = out.path("console.txt");
+  // SUMO's default time-to-teleport (300 s): the ego's no-teleport vType is loaded as well.
+  ASSERT_TRUE(s.sumo_teleports());
+  s.write_sumo_files(out.path());
+  EXPECT_CONTAINS(read_file(out.path("ego_no_teleport.add.xml")), "timeToTeleport=\"-1\"");
   ASSERT_EQ(run_sumo(s.sumo_args(out.path()), console), 0) << read_file(console);
   EXPECT_CONTAINS(read_file(out.path("sumo.log")), "Simulation ended at time: 1");
+}
+
+TEST(Scenario, SumocfgThatTeleportsLoadsTheEgosNoTeleportTypeAfterItsOwnAdditionalFiles) {
+  TempDir dir;
+  const std::string net = (kSource / "sumo_nets/straight_test/straight_test.net.xml").string();
+  dir.write("r.rou.xml", "<routes/>");
+  dir.write("own.add.xml", "<additional/>");
+  const auto cfg = [&](const std::string& extra) {
+    return load_scenario(dir.write("c.sumocfg", "<configuration><input><net-file value=\"" + net +
+                                                    "\"/><route-files value=\"r.rou.xml\"/>" +
+                                                    extra + "</input></configuration>"));
+  };
+  const Scenario own = cfg("<additional-files value=\"own.add.xml\"/>");
+  EXPECT_EQ(arg_value(own.sumo_args("/tmp/run"), "--additional-files"),
+            dir.path("own.add.xml") + ",/tmp/run/ego_no_teleport.add.xml");
+  const Scenario none = cfg("");
+  EXPECT_EQ(arg_value(none.sumo_args("/tmp/run"), "--additional-files"),
+            "/tmp/run/ego_no_teleport.add.xml");
+  // No teleports in the configuration: nothing to protect the ego from, nothing added or written.
+  const Scenario off = cfg("</input><processing><time-to-teleport value=\"-1\"/></processing><input>");
+  EXPECT_FALSE(off.sumo_teleports());
+  const std::vector<std::string> a = off.sumo_args("/tmp/run");
+  EXPECT_EQ(std::find(a.begin(), a.end(), "--additional-files"), a.end());
+  off.write_sumo_files(dir.path("out_off"));
+  EXPECT_FALSE(fs::exists(dir.path("out_off/ego_no_teleport.add.xml")));
+  // An .ini never teleports (--time-to-teleport -1).
+  const Scenario ini = load_scenario((kScenarios / "suburban_main.ini").string());
+  EXPECT_FALSE(ini.sumo_teleports());
 }
 
 TEST(Scenario, SumoArgsContent) {
@@ -593,7 +625,9 @@ TEST(Scenario, SumocfgKeepsItsOwnSettings) {
   for (const char* own : {"--begin", "--end", "--step-length", "--seed", "--time-to-teleport"}) {
     EXPECT_EQ(std::find(a.begin(), a.end(), own), a.end()) << own;
   }
-  // A real SUMO runs it from its begin to its end.
+  // A real SUMO runs it from its begin to its end (with the ego's no-teleport vType, its
+  // time-to-teleport being 120 s).
+  s.write_sumo_files(dir.path());
   const std::string console = dir.path("console.txt");
   ASSERT_EQ(run_sumo(a, console), 0) << read_file(console);
   EXPECT_CONTAINS(read_file(dir.path("sumo.log")), "Simulation ended at time: 14460");

@@ -79,7 +79,16 @@ struct Scenario {
   /// overridden); its own time-to-teleport is kept. Both: collision checks at junctions with
   /// action "warn" and the outputs <out_dir>/{collisions,tripinfo}.xml and <out_dir>/sumo.log
   /// (docs/outputs.md). out_dir must exist before SUMO starts.
+  /// A .sumocfg whose SUMO teleports (its time-to-teleport, SUMO's default 300 s, > 0) also gets
+  /// `--additional-files` = its own additional files + <out_dir>/ego_no_teleport.add.xml, the
+  /// vType sumo::Bridge::take_over copies so that the ego is never teleported; write_sumo_files
+  /// writes that file.
   std::vector<std::string> sumo_args(const std::string& out_dir) const;
+  /// Writes the files sumo_args(out_dir) names besides the scenario's own (the ego's no-teleport
+  /// vType), into the existing out_dir. Throws SimulationError if it cannot.
+  void write_sumo_files(const std::string& out_dir) const;
+  /// SUMO teleports vehicles stuck in a jam (a .sumocfg with time-to-teleport > 0).
+  bool sumo_teleports() const;
 };
 
 /// One scenario key besides the planner's (docs/scenarios.md), e.g. for a --help listing or for

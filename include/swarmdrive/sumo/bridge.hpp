@@ -94,7 +94,18 @@ class Bridge {
   static constexpr double kTakeOverMaxSpeedMps = 100.0;  ///< take_over: vehicle max speed (m/s)
   /// Takes the vehicle over: SUMO's speed and lane-change control off (speed mode 0, lane change
   /// mode 0), its speed factor raised so SUMO does not clip the speed derived from the moves.
+  /// When SUMO teleports (time-to-teleport > 0) and the vType kNoTeleportType is loaded
+  /// (no_teleport_type_xml() as an additional file), take_over also protects the ego from SUMO's
+  /// jam teleports: it gets a copy of that type (timeToTeleport="-1", which TraCI cannot set)
+  /// with its own vType's attributes (Vehicle::setType; docs/sumo_bridge.md). The other vehicles
+  /// keep SUMO's teleports.
   virtual void take_over(const std::string& ego) = 0;
+  /// take_over protected it from SUMO's jam teleports (see above).
+  virtual bool teleport_protected(const std::string& ego) const = 0;
+  /// The vType take_over copies for the ego (its id).
+  static constexpr const char* kNoTeleportType = "swarmdrive_no_teleport";
+  /// An additional file (XML text) that defines kNoTeleportType.
+  static std::string no_teleport_type_xml();
   /// Places the ego exactly (Vehicle::moveToXY) with its front-bumper pose; keep_route as in
   /// SUMO (3: keep the route, 2: may leave it). Also sets its speed for SUMO's followers.
   /// The pose is applied by the next step(); SUMO then reports the speed |Δp|/Δt (take_over
