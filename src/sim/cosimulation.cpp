@@ -167,6 +167,11 @@ Summary CoSimulation::run() {
   start_sumo();
   // The ego's trip (checked once SUMO accepted the files, so XML errors come first).
   destination_ = destination_of(scenario_, read_ego_trip(scenario_), options_);
+  if (destination_.goal_edge.empty()) {  // the route's end: arrive at its arrivalSpeed
+    world_options_.arrival_speed_mps = destination_.arrival_speed_mps;
+    world_options_.arrival_pos_m = destination_.arrival_pos_m;
+    world_options_.arrival_window_m = destination_.tolerance_m;
+  }
   world_.emplace(*bridge_, world_options_);
   wait_for_departure();
   take_over_ego();

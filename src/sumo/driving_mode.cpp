@@ -1,6 +1,7 @@
 #include "swarmdrive/sumo/driving_mode.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <utility>
 #include <vector>
 
@@ -18,6 +19,27 @@ double vehicle_limit(const std::optional<double>& wish_mps,
                      const std::optional<SpeedProfile>& vehicle, double lane_limit_mps) {
   if (wish_mps || !vehicle) return lane_limit_mps;
   return std::min(vehicle->max_speed_mps, lane_limit_mps * vehicle->speed_factor);
+}
+
+double arrival_position_on_lane(const std::optional<double>& arrival_pos_m, double length_m) {
+  if (!arrival_pos_m) return length_m;
+  const double pos = *arrival_pos_m < 0.0 ? length_m + *arrival_pos_m : *arrival_pos_m;
+  return std::clamp(pos, 0.0, length_m);
+}
+
+std::optional<double> DrivingModeBuilder::arrival_limit(const ModeRequest& r,
+                                                        double comfort_decel_mps2) const {
+  if (!options_.arrival_speed_mps || r.last_route_edge < 0) return std::nullopt;
+  for (int k = r.chain.current; k < static_cast<int>(r.chain.pieces.size()); ++k) {
+    const ChainPiece& p = r.chain.pieces[static_cast<std::size_t>(k)];
+    if (p.internal || p.edge_index != r.last_route_edge) continue;
+    const double window_s = p.s0 + arrival_position_on_lane(options_.arrival_pos_m, p.length) -
+                            options_.arrival_window_m - options_.arrival_lead_m;
+    const double v = std::max(*options_.arrival_speed_mps, options_.arrival_creep_mps);
+    return speed_limit_ahead(std::numeric_limits<double>::infinity(),
+                             {LimitAhead{window_s - r.s_front, v}}, comfort_decel_mps2);
+  }
+  return std::nullopt;
 }
 
 std::vector<LinkAhead> DrivingModeBuilder::links_ahead(const ModeRequest& r) {
@@ -59,6 +81,11 @@ world::DrivingMode DrivingModeBuilder::build(const ModeRequest& r) {
   const double comfort_decel = options_.comfort_decel_fraction * r.max_decel_mps2;
   mode.speed_limit_mps = speed_limit_ahead(
       vehicle_limit(wish, profile_, current_lane.max_speed_mps), limits, comfort_decel);
+  if (const std::optional<double> arrival =
+          arrival_limit(r, options_.arrival_decel_fraction * r.max_decel_mps2)) {
+    mode.speed_limit_mps = std::min(mode.speed_limit_mps, *arrival);
+    mode.desired_speed_mps = std::min(mode.desired_speed_mps, *arrival);
+  }
 
   Bridge& bridge = net_.bridge();
   const ManeuverEgo me{r.time_s, r.s_front - r.ref_lo, r.speed_mps, r.max_decel_mps2};

@@ -46,6 +46,11 @@ std::string WorldOptions::validate() const {
   c.at_least("prediction_steps", prediction_steps, 1);
   c.positive("prediction_dt_s", prediction_dt_s);
   if (desired_speed_mps) c.positive("desired_speed_mps", *desired_speed_mps);
+  if (arrival_speed_mps) c.non_negative("arrival_speed_mps", *arrival_speed_mps);
+  c.non_negative("arrival_window_m", arrival_window_m);
+  c.positive("arrival_creep_mps", arrival_creep_mps);
+  c.non_negative("arrival_lead_m", arrival_lead_m);
+  c.positive("arrival_decel_fraction", arrival_decel_fraction);
   c.positive("stop_gap_s", stop_gap_s);
   c.non_negative("stop_line_margin_m", stop_line_margin_m);
   c.non_negative("area_ahead_time_s", area_ahead_time_s);

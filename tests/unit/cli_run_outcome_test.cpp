@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -167,6 +168,36 @@ TEST(CliRunOutcome, EndingRulesComeFromTheScenarioFileAndTheFlagsOverrideThem) {
                                 "'-1'"),
             std::string::npos)
       << bad.result.err;
+}
+
+TEST(CliRunOutcome, EgoArrivesAtItsArrivalSpeed) {
+  // 200 m to the route's end at 13.9 m/s; arrivalSpeed 5 m/s: the speed ramps down to it (at a
+  // quarter of the max deceleration) so that the ego enters the arrival window at 5 m/s
+  // (measured 4.96 m/s).
+  const TripRun slow(routes("200", "arrivalSpeed=\"5\""), 40.0);
+  ASSERT_EQ(slow.result.code, 0) << slow.result.out << slow.result.err;
+  EXPECT_DOUBLE_EQ(slow.summary.at("destination").at("arrival_speed_mps").get<double>(), 5.0);
+  const double v = slow.summary.at("arrival_speed_mps").get<double>();
+  EXPECT_NEAR(v, 5.0, 0.5) << "the ego's speed when it arrived";
+
+  // Without arrivalSpeed nothing changes: it drives through at the desired speed.
+  const TripRun free(routes("200"), 40.0);
+  ASSERT_EQ(free.result.code, 0) << free.result.err;
+  EXPECT_TRUE(free.summary.at("destination").at("arrival_speed_mps").is_null());
+  EXPECT_GT(free.summary.at("arrival_speed_mps").get<double>(), 13.0);
+  EXPECT_LT(free.summary.at("travel_time_s").get<double>(),
+            slow.summary.at("travel_time_s").get<double>());
+
+  // arrivalSpeed 0: crawls into the window (WorldOptions::arrival_creep_mps 1 m/s; measured
+  // 0.82 m/s), does not stop short of it.
+  const TripRun stop(routes("200", "arrivalSpeed=\"0\""), 60.0);
+  ASSERT_EQ(stop.result.code, 0) << stop.result.out << stop.result.err;
+  EXPECT_LT(stop.summary.at("arrival_speed_mps").get<double>(), 1.5);
+  EXPECT_LT(slow.summary.at("travel_time_s").get<double>(),
+            stop.summary.at("travel_time_s").get<double>());
+  std::cout << "arrival speeds (m/s): arrivalSpeed 5: " << v
+            << ", none: " << free.summary.at("arrival_speed_mps")
+            << ", arrivalSpeed 0: " << stop.summary.at("arrival_speed_mps") << '\n';
 }
 
 TEST(CliRunOutcome, RunThatEndsFirstIsGoalNotReached) {

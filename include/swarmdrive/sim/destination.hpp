@@ -21,8 +21,9 @@ struct Destination {
   std::string goal_edge;
   std::optional<double> arrival_pos_m;      ///< SUMO's arrivalPos (m; < 0: from the edge's end)
   std::optional<int> arrival_lane;          ///< arrivalLane (index, 0 = rightmost)
-  std::optional<double> arrival_speed_mps;  ///< arrivalSpeed: recorded, not a condition (SUMO's
-                                            ///< vehicles arrive whatever their speed)
+  /// arrivalSpeed: the planner's speed ramps down to it (sumo::WorldOptions::arrival_speed_mps);
+  /// not a condition of the arrival (SUMO's vehicles arrive whatever their speed).
+  std::optional<double> arrival_speed_mps;
   double tolerance_m = kArrivalTolerance_m;
 };
 

@@ -1,7 +1,8 @@
 #pragma once
 /// sumo::DrivingModeBuilder: the snapshot's driving mode — the desired speed (the scenario's,
 /// capped by the lane's limit, else SUMO's rule from the vehicle's maxSpeed and speedFactor), the
-/// speed limit ahead (lower lane limits anticipated), and the stop line from the links ahead on the
+/// speed limit ahead (lower lane limits anticipated; both ramp down to the trip's arrivalSpeed
+/// before its destination), and the stop line from the links ahead on the
 /// reference chain, decided by the maneuver layer (signals in this step's state, stop signs, yield
 /// links with the foes approaching them).
 #include <optional>
@@ -29,7 +30,14 @@ struct ModeRequest {
   double ref_hi = 0.0;   ///< ... and end
   /// Speeds of the ego's neighbours this step (m/s), by id (foes found there are not re-read).
   const std::unordered_map<std::string, double>& neighbour_speed;
+  /// Route index of the route's last edge (WorldOptions::arrival_speed_mps applies on it); -1:
+  /// unknown.
+  int last_route_edge = -1;
 };
+
+/// SUMO's arrival position on a lane of `length_m` (m from its start): arrivalPos, counted from
+/// the end when negative, clamped to [0, length]; none given: the end (as sim::Destination).
+double arrival_position_on_lane(const std::optional<double>& arrival_pos_m, double length_m);
 
 /// The desired speed (m/s) on a lane whose limit is lane_limit_mps: the scenario's wish capped by
 /// the limit when set; else SUMO's rule min(maxSpeed, limit × speedFactor) with the vehicle's
@@ -61,6 +69,11 @@ class DrivingModeBuilder {
   std::vector<LinkAhead> links_ahead(const ModeRequest& request);
 
  private:
+  /// The speed (m/s) to keep now so that the ego enters the arrival window at
+  /// WorldOptions::arrival_speed_mps; none without an arrival speed or the last route edge on
+  /// the chain.
+  std::optional<double> arrival_limit(const ModeRequest& request, double comfort_decel_mps2) const;
+
   NetworkCache& net_;
   const WorldOptions& options_;
   ManeuverLayer maneuver_;  ///< per-run memory of stop signs and yield links

@@ -107,6 +107,26 @@ struct WorldOptions {
   /// Lower speed limits ahead are anticipated at this fraction of the ego's max deceleration (-).
   double comfort_decel_fraction = 0.5;
 
+  // --- arrival (the end of the ego's route is its destination)
+  /// SUMO's arrivalSpeed of the ego's trip (m/s, >= 0), when given: the desired speed and the
+  /// speed limit ramp down to it (at arrival_decel_fraction) so that the ego reaches the arrival
+  /// window — arrival_window_m before its arrivalPos on the route's last edge — at this speed.
+  /// Unset: no ramp (the ego drives through its destination as SUMO's vehicles do).
+  std::optional<double> arrival_speed_mps;
+  /// SUMO's arrivalPos (m from the last edge's start; < 0: from its end; unset: its end).
+  std::optional<double> arrival_pos_m;
+  /// The arrival test's tolerance (m): the ego has arrived this far before arrivalPos.
+  double arrival_window_m = 3.0;
+  /// An arrivalSpeed below this is approached at this speed (m/s, > 0), so that the ego still
+  /// enters the arrival window instead of stopping at its edge.
+  double arrival_creep_mps = 1.0;
+  /// The ramp to the arrival speed decelerates at this fraction of the ego's max deceleration,
+  /// gentler than comfort_decel_fraction: the plans lag a falling limit (measured at 0.5 with no
+  /// lead: 1 m/s too fast at the window; at 0.25 with arrival_lead_m 2 m: within 0.1 m/s) (-).
+  double arrival_decel_fraction = 0.25;
+  /// The ramp reaches the arrival speed this far before the arrival window and holds it (m).
+  double arrival_lead_m = 2.0;
+
   // --- lane choice
   /// The target lane among the lanes of the ego's edge: route-required lane changes from SUMO's
   /// best lanes, keep right, overtaking (lane_choice.hpp); enabled = false keeps the ego's lane.
