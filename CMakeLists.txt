@@ -66,7 +66,8 @@ find_package(Boost 1.74 REQUIRED COMPONENTS program_options filesystem)
 find_package(Threads REQUIRED)
 find_package(SUMO CONFIG REQUIRED PATHS /usr/share/sumo/cmake)
 find_package(CGAL REQUIRED)
-# pugixml (Debian libpugixml-dev): the XML parser of the sim library (.sumocfg, route files).
+# pugixml (Debian libpugixml-dev): the XML parser of the sim library (.sumocfg, route files) and
+# of the sumo library (the .net.xml's speed restrictions).
 find_package(pugixml 1.11 CONFIG REQUIRED)
 
 add_library(swarmdrive_warnings INTERFACE)
@@ -121,6 +122,8 @@ target_include_directories(swarmdrive_sumo PUBLIC ${PROJECT_SOURCE_DIR}/include)
 # Boost.Process (with Boost.Filesystem) starts the SUMO child of the libtraci Bridge.
 target_link_libraries(swarmdrive_sumo PUBLIC swarmdrive_core swarmdrive_lane_union SUMO::libsumocpp
                       SUMO::libtracicpp PRIVATE swarmdrive_warnings Boost::filesystem)
+# pugixml: the .net.xml's per-vClass speed restrictions (speed_restrictions.cpp).
+target_link_libraries(swarmdrive_sumo PRIVATE pugixml::pugixml)
 set_target_properties(swarmdrive_sumo PROPERTIES LINKER_LANGUAGE CXX)
 
 swarmdrive_module(sim DEPS swarmdrive_sumo nlohmann_json::nlohmann_json Boost::program_options)

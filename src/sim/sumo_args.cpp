@@ -38,11 +38,11 @@ bool Scenario::sumo_teleports() const {
 
 void Scenario::write_sumo_files(const std::string& out_dir) const {
   if (!sumo_teleports()) return;
-  const fs::path file = no_teleport_file(out_dir);
-  std::ofstream out(file, std::ios::binary | std::ios::trunc);
+  const fs::path path = no_teleport_file(out_dir);
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
   out << sumo::Bridge::no_teleport_type_xml();
   out.close();
-  if (!out) throw SimulationError("cannot write " + file.string());
+  if (!out) throw SimulationError("cannot write " + path.string());
 }
 
 int Scenario::steps_per_plan() const {

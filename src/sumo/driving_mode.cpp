@@ -67,20 +67,20 @@ std::vector<LinkAhead> DrivingModeBuilder::links_ahead(const ModeRequest& r) {
 
 world::DrivingMode DrivingModeBuilder::build(const ModeRequest& r) {
   world::DrivingMode mode;
-  const LaneInfo& current_lane = net_.lane_info(r.lane);
   const std::optional<double>& wish = options_.desired_speed_mps;
-  mode.desired_speed_mps = desired_speed(wish, profile_, current_lane.max_speed_mps);
+  const double current_limit_mps = net_.speed_limit(r.lane, r.vclass);
+  mode.desired_speed_mps = desired_speed(wish, profile_, current_limit_mps);
 
   std::vector<LimitAhead> limits;
   for (int k = r.chain.current + 1; k < static_cast<int>(r.chain.pieces.size()); ++k) {
     const ChainPiece& p = r.chain.pieces[static_cast<std::size_t>(k)];
     if (p.s0 > r.ref_hi) break;
     limits.push_back(
-        {p.s0 - r.s_front, vehicle_limit(wish, profile_, net_.lane_info(p.lane).max_speed_mps)});
+        {p.s0 - r.s_front, vehicle_limit(wish, profile_, net_.speed_limit(p.lane, r.vclass))});
   }
   const double comfort_decel = options_.comfort_decel_fraction * r.max_decel_mps2;
   mode.speed_limit_mps = speed_limit_ahead(
-      vehicle_limit(wish, profile_, current_lane.max_speed_mps), limits, comfort_decel);
+      vehicle_limit(wish, profile_, current_limit_mps), limits, comfort_decel);
   if (const std::optional<double> arrival =
           arrival_limit(r, options_.arrival_decel_fraction * r.max_decel_mps2)) {
     mode.speed_limit_mps = std::min(mode.speed_limit_mps, *arrival);

@@ -174,6 +174,19 @@ std::string NetworkCache::opposite_by_name(const std::string& lane_id) {
   return {};
 }
 
+double NetworkCache::speed_limit(const std::string& lane_id, const std::string& vclass) {
+  if (!restrictions_) {
+    std::string net;
+    try {
+      net = bridge_.option("net-file");
+    } catch (const std::exception&) {
+      net.clear();  // unknown: every lane keeps its own speed
+    }
+    restrictions_ = net.empty() ? SpeedRestrictions{} : read_speed_restrictions(net);
+  }
+  return restricted_speed(*restrictions_, lane_id, vclass, lane_info(lane_id).max_speed_mps);
+}
+
 bool NetworkCache::sublanes() {
   if (!sublanes_on_) {
     double res = 0.0;

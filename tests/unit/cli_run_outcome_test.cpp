@@ -68,7 +68,9 @@ struct TripRun {
     const fs::path file = fs::path(out()) / "summary.json";
     summary = fs::exists(file) ? json::parse(slurp(file)) : json::object();
     // Exit 2 (bad input) ends before any run.
-    if (result.code != 2) EXPECT_TRUE(fs::exists(file)) << "no summary.json: " << result.err;
+    if (result.code != 2) {
+      EXPECT_TRUE(fs::exists(file)) << "no summary.json: " << result.err;
+    }
   }
   std::string out() const { return dir.path("out"); }
   std::string file(const std::string& name) const { return slurp(fs::path(out()) / name); }

@@ -33,6 +33,8 @@ struct ModeRequest {
   /// Route index of the route's last edge (WorldOptions::arrival_speed_mps applies on it); -1:
   /// unknown.
   int last_route_edge = -1;
+  /// The ego's vClass: lane limits are its class's (SUMO's per-vClass speed restrictions).
+  std::string vclass;
 };
 
 /// SUMO's arrival position on a lane of `length_m` (m from its start): arrivalPos, counted from

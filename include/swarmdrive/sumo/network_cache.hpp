@@ -10,6 +10,7 @@
 
 #include "swarmdrive/sumo/bridge.hpp"
 #include "swarmdrive/sumo/lane_geometry.hpp"
+#include "swarmdrive/sumo/speed_restrictions.hpp"
 #include "swarmdrive/sumo/world_options.hpp"
 
 namespace swarmdrive::sumo {
@@ -55,6 +56,11 @@ class NetworkCache {
   /// SUMO's sublane model is on (option lateral-resolution > 0); read once.
   bool sublanes();
 
+  /// The lane's speed limit (m/s) for vClass `vclass` as SUMO applies it: the per-vClass
+  /// restriction of its edge's type in the .net.xml (read once, from SUMO's net-file option;
+  /// read_speed_restrictions), else its own speed (Lane::getMaxSpeed).
+  double speed_limit(const std::string& lane_id, const std::string& vclass);
+
  private:
   /// The innermost lane of a reverse-named edge that runs alongside `lane_id` on its left in the
   /// other direction, "" if none.
@@ -68,6 +74,7 @@ class NetworkCache {
   std::unordered_map<std::string, std::string> opposites_;
   std::optional<std::unordered_map<std::string, std::string>> net_neighbours_;
   std::optional<bool> sublanes_on_;
+  std::optional<SpeedRestrictions> restrictions_;
 };
 
 }  // namespace swarmdrive::sumo
