@@ -217,8 +217,9 @@ void apply_ending_values(const Values& v, Scenario& s) {
   if (v.has("sim.until_end")) s.until_end = v.number<bool>("sim.until_end");
   const auto non_negative = [&](const std::string& key, const char* unit) {
     const double x = v.number<double>(key);
-    if (!(x >= 0.0)) v.fail(key, std::string("expected a number >= 0 ") + unit + ", got '" +
-                                     trim_copy(v.text(key)) + "'");
+    if (!(x >= 0.0))
+      v.fail(key, std::string("expected a number >= 0 ") + unit + ", got '" +
+                      trim_copy(v.text(key)) + "'");
     return x;
   };
   if (v.has("sim.stuck_after")) s.stuck_after_s = non_negative("sim.stuck_after", "s");
@@ -302,7 +303,8 @@ const std::vector<ScenarioKey>& scenario_keys() {
        "after the ego arrived, keep SUMO's traffic running to the run's end (default false)"},
       {"sim.stuck_after", "X", false,
        "no progress for this long ends the run as stuck (s, >= 0; 0: never; default 60)"},
-      {"sim.stuck_progress", "X", false, "the distance that counts as progress (m, >= 0; default 1)"},
+      {"sim.stuck_progress", "X", false,
+       "the distance that counts as progress (m, >= 0; default 1)"},
       {"sim.arrival_tolerance", "X", false,
        "arrived when the front bumper is this close before the arrival position (m, >= 0; "
        "default 3)"},

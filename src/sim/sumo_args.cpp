@@ -4,10 +4,9 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
-
-#include "number_text.hpp"
 #include <fstream>
 
+#include "number_text.hpp"
 #include "sumocfg.hpp"
 #include "swarmdrive/common/error.hpp"
 #include "swarmdrive/sim/scenario.hpp"

@@ -79,8 +79,8 @@ world::DrivingMode DrivingModeBuilder::build(const ModeRequest& r) {
         {p.s0 - r.s_front, vehicle_limit(wish, profile_, net_.speed_limit(p.lane, r.vclass))});
   }
   const double comfort_decel = options_.comfort_decel_fraction * r.max_decel_mps2;
-  mode.speed_limit_mps = speed_limit_ahead(
-      vehicle_limit(wish, profile_, current_limit_mps), limits, comfort_decel);
+  mode.speed_limit_mps =
+      speed_limit_ahead(vehicle_limit(wish, profile_, current_limit_mps), limits, comfort_decel);
   if (const std::optional<double> arrival =
           arrival_limit(r, options_.arrival_decel_fraction * r.max_decel_mps2)) {
     mode.speed_limit_mps = std::min(mode.speed_limit_mps, *arrival);

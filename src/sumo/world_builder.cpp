@@ -184,11 +184,10 @@ struct WorldBuilder::Impl {
 
     const double ref_lo = std::max(0.0, p.s_rear - p.behind_m);
     const double ref_hi = std::min(p.chain.line.length(), p.q_hi);
-    snap.mode = mode.build(ModeRequest{p.chain, tracker.lane(), track.id, snap.time_s,
-                                       track.speed_mps, track.limits.max_decel_mps2, p.s_front,
-                                       ref_lo, ref_hi, neighbour_speed,
-                                       static_cast<int>(tracker.route().size()) - 1,
-                                       tracker.vclass()});
+    snap.mode = mode.build(
+        ModeRequest{p.chain, tracker.lane(), track.id, snap.time_s, track.speed_mps,
+                    track.limits.max_decel_mps2, p.s_front, ref_lo, ref_hi, neighbour_speed,
+                    static_cast<int>(tracker.route().size()) - 1, tracker.vclass()});
     stats.total_ms = ms_since(t0);
     return snap;
   }

@@ -59,8 +59,8 @@ struct TripRun {
         "scenario.ini", "[sim]\nnet = " + std::string(SWARMDRIVE_SOURCE_DIR) +
                             "/sumo_nets/straight_test/straight_test.net.xml\nroutes = ego.rou.xml\n"
                             "step_length = 0.05\nduration = " +
-                            std::to_string(duration_s) +
-                            "\nseed = 1\n" + sim_lines + "\n[ego]\nid = ego\ndesired_speed = 13.9\n\n"
+                            std::to_string(duration_s) + "\nseed = 1\n" + sim_lines +
+                            "\n[ego]\nid = ego\ndesired_speed = 13.9\n\n"
                             "[traffic]\ndensity = 0\nroutes = traffic.rou.xml\n\n"
                             "[planner]\nparticles = 20\niterations = 10\n");
     result = swarmdrive::test::run_swarmdrive("run " + quote(ini) + " --out " + quote(out()) + " " +

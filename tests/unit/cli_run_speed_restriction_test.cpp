@@ -71,8 +71,8 @@ std::vector<Row> drive(const std::string& vclass) {
       "[sim]\nnet = n.net.xml\nroutes = ego.rou.xml\nstep_length = 0.05\nduration = 60\n"
       "seed = 1\n\n[ego]\nid = ego\n\n[traffic]\ndensity = 0\nroutes = traffic.rou.xml\n\n"
       "[planner]\nparticles = 20\niterations = 10\n");
-  const auto r = swarmdrive::test::run_swarmdrive("run " + quote(ini) + " --out " +
-                                                  quote(dir.path("out")));
+  const auto r =
+      swarmdrive::test::run_swarmdrive("run " + quote(ini) + " --out " + quote(dir.path("out")));
   EXPECT_EQ(r.code, 0) << r.out << r.err;
   return rows_of(slurp(fs::path(dir.path("out")) / "cycles.csv"));
 }

@@ -199,7 +199,8 @@ TEST(Scenario, SumocfgThatTeleportsLoadsTheEgosNoTeleportTypeAfterItsOwnAddition
   EXPECT_EQ(arg_value(none.sumo_args("/tmp/run"), "--additional-files"),
             "/tmp/run/ego_no_teleport.add.xml");
   // No teleports in the configuration: nothing to protect the ego from, nothing added or written.
-  const Scenario off = cfg("</input><processing><time-to-teleport value=\"-1\"/></processing><input>");
+  const Scenario off =
+      cfg("</input><processing><time-to-teleport value=\"-1\"/></processing><input>");
   EXPECT_FALSE(off.sumo_teleports());
   const std::vector<std::string> a = off.sumo_args("/tmp/run");
   EXPECT_EQ(std::find(a.begin(), a.end(), "--additional-files"), a.end());

@@ -19,22 +19,23 @@ namespace support = swarmdrive::test;
 class RestrictedNet : public ::testing::Test {
  protected:
   void SetUp() override {
-    const std::string nodes = dir_.write(
-        "n.nod.xml",
-        "<nodes><node id=\"a\" x=\"0\" y=\"0\"/><node id=\"b\" x=\"200\" y=\"0\"/>"
-        "<node id=\"c\" x=\"400\" y=\"0\"/></nodes>\n");
+    const std::string nodes =
+        dir_.write("n.nod.xml",
+                   "<nodes><node id=\"a\" x=\"0\" y=\"0\"/><node id=\"b\" x=\"200\" y=\"0\"/>"
+                   "<node id=\"c\" x=\"400\" y=\"0\"/></nodes>\n");
     const std::string edges = dir_.write(
         "n.edg.xml",
         "<edges><edge id=\"ab\" from=\"a\" to=\"b\" numLanes=\"1\" speed=\"20\"/>"
         "<edge id=\"bc\" from=\"b\" to=\"c\" numLanes=\"1\" speed=\"20\" type=\"slowcars\"/>"
         "</edges>\n");
-    const std::string types = dir_.write(
-        "n.typ.xml",
-        "<types><type id=\"slowcars\" numLanes=\"1\" speed=\"20\">"
-        "<restriction vClass=\"passenger\" speed=\"8\"/></type></types>\n");
+    const std::string types =
+        dir_.write("n.typ.xml",
+                   "<types><type id=\"slowcars\" numLanes=\"1\" speed=\"20\">"
+                   "<restriction vClass=\"passenger\" speed=\"8\"/></type></types>\n");
     net_ = dir_.path("n.net.xml");
-    const std::string cmd = "netconvert -n " + support::quote(nodes) + " -e " + support::quote(edges) +
-                            " -t " + support::quote(types) + " -o " + support::quote(net_) + " >" +
+    const std::string cmd = "netconvert -n " + support::quote(nodes) + " -e " +
+                            support::quote(edges) + " -t " + support::quote(types) + " -o " +
+                            support::quote(net_) + " >" +
                             support::quote(dir_.path("netconvert.log")) + " 2>&1";
     ASSERT_EQ(std::system(cmd.c_str()), 0) << support::slurp(dir_.path("netconvert.log"));
   }

@@ -19,8 +19,8 @@ struct Destination {
   /// middle on a short edge). Empty: the end of the ego's route (its last edge, read every step,
   /// so re-routing moves the destination).
   std::string goal_edge;
-  std::optional<double> arrival_pos_m;      ///< SUMO's arrivalPos (m; < 0: from the edge's end)
-  std::optional<int> arrival_lane;          ///< arrivalLane (index, 0 = rightmost)
+  std::optional<double> arrival_pos_m;  ///< SUMO's arrivalPos (m; < 0: from the edge's end)
+  std::optional<int> arrival_lane;      ///< arrivalLane (index, 0 = rightmost)
   /// arrivalSpeed: the planner's speed ramps down to it (sumo::WorldOptions::arrival_speed_mps);
   /// not a condition of the arrival (SUMO's vehicles arrive whatever their speed).
   std::optional<double> arrival_speed_mps;
