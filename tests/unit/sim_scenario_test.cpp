@@ -174,8 +174,41 @@ TEST(Scenario, SumoArgsOfTheShippedSumocfgStartSumo) {
   const Scenario s =
       load_scenario((kScenarios / "multilane.sumocfg").string(), {{"sim.duration", "1"}});
   const std::string console = out.path("console.txt");
+  // SUMO's default time-to-teleport (300 s): the ego's no-teleport vType is loaded as well.
+  ASSERT_TRUE(s.sumo_teleports());
+  s.write_sumo_files(out.path());
+  EXPECT_CONTAINS(read_file(out.path("ego_no_teleport.add.xml")), "timeToTeleport=\"-1\"");
   ASSERT_EQ(run_sumo(s.sumo_args(out.path()), console), 0) << read_file(console);
   EXPECT_CONTAINS(read_file(out.path("sumo.log")), "Simulation ended at time: 1");
+}
+
+TEST(Scenario, SumocfgThatTeleportsLoadsTheEgosNoTeleportTypeAfterItsOwnAdditionalFiles) {
+  TempDir dir;
+  const std::string net = (kSource / "sumo_nets/straight_test/straight_test.net.xml").string();
+  dir.write("r.rou.xml", "<routes/>");
+  dir.write("own.add.xml", "<additional/>");
+  const auto cfg = [&](const std::string& extra) {
+    return load_scenario(dir.write("c.sumocfg", "<configuration><input><net-file value=\"" + net +
+                                                    "\"/><route-files value=\"r.rou.xml\"/>" +
+                                                    extra + "</input></configuration>"));
+  };
+  const Scenario own = cfg("<additional-files value=\"own.add.xml\"/>");
+  EXPECT_EQ(arg_value(own.sumo_args("/tmp/run"), "--additional-files"),
+            dir.path("own.add.xml") + ",/tmp/run/ego_no_teleport.add.xml");
+  const Scenario none = cfg("");
+  EXPECT_EQ(arg_value(none.sumo_args("/tmp/run"), "--additional-files"),
+            "/tmp/run/ego_no_teleport.add.xml");
+  // No teleports in the configuration: nothing to protect the ego from, nothing added or written.
+  const Scenario off =
+      cfg("</input><processing><time-to-teleport value=\"-1\"/></processing><input>");
+  EXPECT_FALSE(off.sumo_teleports());
+  const std::vector<std::string> a = off.sumo_args("/tmp/run");
+  EXPECT_EQ(std::find(a.begin(), a.end(), "--additional-files"), a.end());
+  off.write_sumo_files(dir.path("out_off"));
+  EXPECT_FALSE(fs::exists(dir.path("out_off/ego_no_teleport.add.xml")));
+  // An .ini never teleports (--time-to-teleport -1).
+  const Scenario ini = load_scenario((kScenarios / "suburban_main.ini").string());
+  EXPECT_FALSE(ini.sumo_teleports());
 }
 
 TEST(Scenario, SumoArgsContent) {
@@ -432,6 +465,78 @@ TEST(Scenario, OutOfRangeValues) {
                   bad + ": planner.iterations:");
 }
 
+// --- The run's ending rules (sim.until_end, sim.stuck_*, sim.arrival_tolerance) -------------
+
+/// suburban_ini() with `lines` added to its [sim] section.
+std::string with_sim_lines(const std::string& lines) {
+  return with_line(suburban_ini(), "seed", "seed = 1\n" + lines);
+}
+
+TEST(Scenario, EndingKeysAreReadFromTheFileAndOverridable) {
+  TempDir dir;
+  const Scenario none = load_scenario(dir.write("none.ini", suburban_ini()));
+  EXPECT_FALSE(none.until_end.has_value()) << "unset keys leave RunOptions' defaults";
+  EXPECT_FALSE(none.stuck_after_s.has_value());
+  EXPECT_FALSE(none.stuck_progress_m.has_value());
+  EXPECT_FALSE(none.arrival_tolerance_m.has_value());
+
+  const std::string ini = dir.write(
+      "a.ini", with_sim_lines("until_end = true\nstuck_after = 12.5\nstuck_progress = 0.5\n"
+                              "arrival_tolerance = 0\n"));
+  const Scenario s = load_scenario(ini);
+  EXPECT_EQ(s.until_end, true);
+  EXPECT_EQ(s.stuck_after_s, 12.5);
+  EXPECT_EQ(s.stuck_progress_m, 0.5);
+  EXPECT_EQ(s.arrival_tolerance_m, 0.0);
+
+  const Scenario o = load_scenario(ini, {{"sim.until_end", "off"},
+                                         {"sim.stuck_after", "0"},
+                                         {"sim.stuck_progress", "2"},
+                                         {"sim.arrival_tolerance", "4"}});
+  EXPECT_EQ(o.until_end, false);
+  EXPECT_EQ(o.stuck_after_s, 0.0);
+  EXPECT_EQ(o.stuck_progress_m, 2.0);
+  EXPECT_EQ(o.arrival_tolerance_m, 4.0);
+
+  // A .sumocfg takes them as overrides.
+  const Scenario c = load_scenario((kScenarios / "suburban_main.sumocfg").string(),
+                                   {{"sim.stuck_after", "30"}, {"sim.until_end", "1"}});
+  EXPECT_EQ(c.stuck_after_s, 30.0);
+  EXPECT_EQ(c.until_end, true);
+}
+
+TEST(Scenario, BadEndingValuesNameFileKeyValueAndWhatWasExpected) {
+  TempDir dir;
+  const std::string bad = dir.path("bad.ini");
+  struct Case {
+    std::string line, error;
+  };
+  const std::vector<Case> cases = {
+      {"until_end = maybe", "sim.until_end: expected true or false, got 'maybe'"},
+      {"until_end = ", "sim.until_end: expected true or false, got ''"},
+      {"stuck_after = -1", "sim.stuck_after: expected a number >= 0 s, got '-1'"},
+      {"stuck_after = soon", "sim.stuck_after: expected a number, got 'soon'"},
+      {"stuck_after = inf", "sim.stuck_after: expected a finite number, got 'inf'"},
+      {"stuck_progress = -0.5", "sim.stuck_progress: expected a number >= 0 m, got '-0.5'"},
+      {"stuck_progress = nan", "sim.stuck_progress: expected a number, got 'nan'"},
+      {"arrival_tolerance = -3", "sim.arrival_tolerance: expected a number >= 0 m, got '-3'"},
+      {"arrival_tolerance = 3m", "sim.arrival_tolerance: expected a number, got '3m'"},
+  };
+  for (const Case& c : cases) {
+    EXPECT_EQ(error_of_ini(dir, with_sim_lines(c.line + "\n")), bad + ": " + c.error) << c.line;
+    // The same value as an override names the command line.
+    const std::string key = "sim." + c.line.substr(0, c.line.find(' '));
+    const std::string value = c.line.substr(c.line.find('=') + 1);
+    EXPECT_EQ(error_of(dir.write("ok.ini", suburban_ini()), {{key, value.substr(1)}}),
+              "command line: " + c.error)
+        << c.line;
+  }
+  EXPECT_EQ(error_of_ini(dir, with_sim_lines("stuck_after = 1\nstuck_after = 2\n")),
+            bad + ": key 'sim.stuck_after' given more than once");
+  EXPECT_EQ(error_of_ini(dir, suburban_ini() + "[sim]\nuntil_ends = true\n"),
+            bad + ": unknown key 'sim.until_ends'");
+}
+
 // --- .sumocfg ----------------------------------------------------------------------------
 
 TEST(Scenario, Sumocfg) {
@@ -521,7 +626,9 @@ TEST(Scenario, SumocfgKeepsItsOwnSettings) {
   for (const char* own : {"--begin", "--end", "--step-length", "--seed", "--time-to-teleport"}) {
     EXPECT_EQ(std::find(a.begin(), a.end(), own), a.end()) << own;
   }
-  // A real SUMO runs it from its begin to its end.
+  // A real SUMO runs it from its begin to its end (with the ego's no-teleport vType, its
+  // time-to-teleport being 120 s).
+  s.write_sumo_files(dir.path());
   const std::string console = dir.path("console.txt");
   ASSERT_EQ(run_sumo(a, console), 0) << read_file(console);
   EXPECT_CONTAINS(read_file(dir.path("sumo.log")), "Simulation ended at time: 14460");
@@ -639,7 +746,7 @@ TEST(Scenario, SumocfgThatCannotRunIsAnInputError) {
 
 TEST(Scenario, KeyTableMatchesTheDocs) {
   const std::string doc = read_file(kSource / "docs" / "scenarios.md");
-  ASSERT_EQ(swarmdrive::sim::scenario_keys().size(), 13u);
+  ASSERT_EQ(swarmdrive::sim::scenario_keys().size(), 17u);
   for (const auto& k : swarmdrive::sim::scenario_keys()) {
     EXPECT_CONTAINS(doc, "| `" + k.key + "` |");
   }

@@ -43,6 +43,14 @@ struct Scenario {
   double duration_s = 60.0;  ///< simulated time from begin_s after which the run ends (s)
   long seed = 1;
   double lateral_resolution_m = 0.0;  ///< SUMO sublane model; 0 = off
+  // The run's ending rules (sim.until_end, sim.stuck_after, sim.stuck_progress,
+  // sim.arrival_tolerance): nullopt = not in the file (nor overridden); the `run` command's flags
+  // --until-end, --stuck-after, --stuck-progress, --arrival-tolerance override them, and
+  // sim::RunOptions' defaults apply to what neither sets.
+  std::optional<bool> until_end;              ///< keep SUMO's traffic running after arrival
+  std::optional<double> stuck_after_s;        ///< no progress for this long = stuck (s, >= 0)
+  std::optional<double> stuck_progress_m;     ///< what counts as progress (m, >= 0)
+  std::optional<double> arrival_tolerance_m;  ///< front bumper this close = arrived (m, >= 0)
   // [ego]
   std::string ego_id = "ego";
   std::string goal_edge;  ///< reaching it (front bumper on it) = goal reached; "" = none
@@ -71,7 +79,16 @@ struct Scenario {
   /// overridden); its own time-to-teleport is kept. Both: collision checks at junctions with
   /// action "warn" and the outputs <out_dir>/{collisions,tripinfo}.xml and <out_dir>/sumo.log
   /// (docs/outputs.md). out_dir must exist before SUMO starts.
+  /// A .sumocfg whose SUMO teleports (its time-to-teleport, SUMO's default 300 s, > 0) also gets
+  /// `--additional-files` = its own additional files + <out_dir>/ego_no_teleport.add.xml, the
+  /// vType sumo::Bridge::take_over copies so that the ego is never teleported; write_sumo_files
+  /// writes that file.
   std::vector<std::string> sumo_args(const std::string& out_dir) const;
+  /// Writes the files sumo_args(out_dir) names besides the scenario's own (the ego's no-teleport
+  /// vType), into the existing out_dir. Throws SimulationError if it cannot.
+  void write_sumo_files(const std::string& out_dir) const;
+  /// SUMO teleports vehicles stuck in a jam (a .sumocfg with time-to-teleport > 0).
+  bool sumo_teleports() const;
 };
 
 /// One scenario key besides the planner's (docs/scenarios.md), e.g. for a --help listing or for
@@ -83,7 +100,7 @@ struct ScenarioKey {
   std::string description;  ///< one line, with unit
 };
 
-/// The 13 keys of docs/scenarios.md in file order (sim.*, ego.*, traffic.*). The planner keys are
+/// The 17 keys of docs/scenarios.md in file order (sim.*, ego.*, traffic.*). The planner keys are
 /// those of cli::planner_option_table().
 const std::vector<ScenarioKey>& scenario_keys();
 
