@@ -71,7 +71,7 @@ json trajectory_json(const trajectory::Trajectory& t) {
 nlohmann::json plan_to_json(const planner::Plan& plan, bool include_swarms) {
   json j = {
       {"status", planner::to_string(plan.status)},
-      {"termination", planner::to_string(plan.termination)},
+      {"termination", planner::to_string(plan.stop_reason)},
       {"budget_exceeded", plan.budget_exceeded},
       {"iterations", plan.iterations},
       {"evaluations", plan.evaluations},

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <numeric>
 
 #include "swarmdrive/common/error.hpp"
@@ -14,6 +15,7 @@
 #include "swarmdrive/planner/fallback.hpp"
 #include "swarmdrive/planner/sampler.hpp"
 #include "swarmdrive/planner/scene.hpp"
+#include "swarmdrive/planner/termination.hpp"
 
 namespace swarmdrive::planner {
 
@@ -31,6 +33,8 @@ namespace {
 /// it would be (m, rad): the previous swarm no longer describes the situation.
 constexpr double kMaxStartDeviationM = 1.0;
 constexpr double kMaxStartDeviationRad = 0.25;
+/// The sampling rounds have no cost to report to their termination.
+constexpr double kNoCost = std::numeric_limits<double>::infinity();
 
 double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
@@ -71,6 +75,17 @@ void check_start(const world::Snapshot& snapshot, const Scene& scene,
       }
     }
   }
+}
+
+/// When the resampling rounds stop: enough valid particles, the round limit, or the cycle's
+/// time budget (planner.time_budget_ms > 0), in that order.
+Termination sampling_termination(const Options& o) {
+  Termination t = Termination::enough_valid(o.min_valid_initial) ||
+                  Termination::iterations(o.max_sampling_rounds);
+  if (o.pso.time_budget_ms > 0.0) {
+    t = t || Termination::time_budget(o.pso.time_budget_ms);
+  }
+  return t;
 }
 
 std::vector<Pose2> rollout_poses(const Pose2& start, std::span<const Control> controls) {
@@ -119,8 +134,16 @@ struct Planner::Impl {
           final_ws(n) {}
   };
   Buffers buf;
+  /// Built once (no allocation per cycle); their time budgets count from each plan()'s start.
+  Termination sampling_stop;  ///< the resampling rounds (sampling_termination())
+  Termination pso_stop;       ///< the PSO (make_termination(options.pso))
 
-  explicit Impl(const Options& o) : options(o), pool(o.threads), buf(o.controls(), pool.size()) {}
+  explicit Impl(const Options& o)
+      : options(o),
+        pool(o.threads),
+        buf(o.controls(), pool.size()),
+        sampling_stop(sampling_termination(o)),
+        pso_stop(make_termination(o.pso)) {}
 
   Plan plan(const world::Snapshot& snapshot, bool keep_swarms);
 };
@@ -298,15 +321,13 @@ Plan Planner::Impl::plan(const world::Snapshot& snapshot, bool keep_swarms) {
     check_slot(k, worker);
   };
   pool.parallel_for(static_cast<std::size_t>(particles), std::cref(first_round));
-  int rounds = 1;
   auto count_valid = [&] { return static_cast<int>(std::count(valid.begin(), valid.end(), 1)); };
-  const bool has_budget = opt.pso.time_budget_ms > 0.0;
-  auto budget_spent = [&] { return has_budget && ms_since(t0) >= opt.pso.time_budget_ms; };
-  while (count_valid() < opt.min_valid_initial && rounds < opt.max_sampling_rounds) {
-    if (budget_spent()) {
-      plan.budget_exceeded = true;  // anytime: optimise what was sampled so far
-      break;
-    }
+  sampling_stop.reset();
+  sampling_stop.restart_clock(t0);
+  int rounds = 1;
+  StopReason sampling_reason = StopReason::kNone;
+  while ((sampling_reason = sampling_stop.check({rounds, kNoCost, count_valid()})) ==
+         StopReason::kNone) {
     const auto resample = [&](std::size_t k, int worker) {
       if (static_cast<int>(k) >= memory_count && valid[k] == 0) {
         sample_slot(k, worker, false);
@@ -317,25 +338,23 @@ Plan Planner::Impl::plan(const world::Snapshot& snapshot, bool keep_swarms) {
     ++rounds;
   }
   plan.sampling_rounds = rounds;
+  // Anytime: the budget ran out while resampling; optimise what was sampled so far.
+  plan.budget_exceeded = sampling_reason == StopReason::kTimeBudget;
 
-  // --- Optimise.
+  // --- Optimise (the same time budget, counted from the start of plan()).
   PsoOptions pso = opt.pso;
   pso.seed = cycle_seed;
-  if (has_budget) {
-    // What is left of the cycle's budget; at least 0.01 ms, so the engine still runs (and
-    // reports time_budget after) one iteration.
-    pso.time_budget_ms = std::max(0.01, opt.pso.time_budget_ms - ms_since(t0));
-  }
   SwarmEngine engine(problem, pso, pool);
   engine.initialise(positions);
-  const PsoResult result = engine.run();
+  pso_stop.restart_clock(t0);
+  const PsoResult result = engine.run(pso_stop);
   plan.valid_initial = result.valid_initial;
   plan.valid_final = result.valid_final;
   plan.valid_personal_best = result.valid_personal_best;
   plan.iterations = result.iterations;
   plan.evaluations = result.evaluations;
-  plan.termination = result.termination;
-  plan.budget_exceeded = plan.budget_exceeded || result.termination == Termination::kTimeBudget;
+  plan.stop_reason = result.stop_reason;
+  plan.budget_exceeded = plan.budget_exceeded || result.stop_reason == StopReason::kTimeBudget;
 
   Workspace& ws = buf.final_ws;
   std::vector<Control>& best = buf.best;

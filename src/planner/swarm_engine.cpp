@@ -67,20 +67,22 @@ std::string PsoOptions::validate() const {
   return {};
 }
 
-const char* to_string(Termination t) {
-  switch (t) {
-    case Termination::kMaxIterations:
-      return "max_iterations";
-    case Termination::kTargetFitness:
-      return "target_fitness";
-    case Termination::kTimeBudget:
-      return "time_budget";
-    case Termination::kStagnation:
-      return "stagnation";
-    case Termination::kLostDiversity:
-      return "lost_diversity";
+Termination make_termination(const PsoOptions& o, Termination::Clock::time_point start) {
+  Termination t;
+  if (o.target_fitness > -kInf) {
+    t = t || Termination::target_cost(o.target_fitness);
   }
-  return "unknown";
+  t = t || Termination::iterations(o.max_iterations);
+  if (o.time_budget_ms > 0.0) {
+    t = t || Termination::time_budget(o.time_budget_ms, start);
+  }
+  if (o.stagnation_iterations > 0) {
+    t = t || Termination::stagnation(o.stagnation_iterations, o.stagnation_tolerance);
+  }
+  if (o.min_diversity > 0.0) {
+    t = t || Termination::lost_diversity(o.min_diversity);
+  }
+  return t;
 }
 
 int Swarm::count_valid() const {
@@ -115,7 +117,7 @@ SwarmEngine::SwarmEngine(const Problem& problem, const PsoOptions& options, Thre
   vmax_ = options_.max_velocity_fraction * (upper_ - lower_);
   range_norm_ = (upper_ - lower_).norm();
   centroid_.resize(dim_);
-  best_history_.assign(static_cast<std::size_t>(options_.stagnation_iterations) + 1, kInf);
+  termination_ = make_termination(options_);
   global_best_copy_.resize(dim_);
   evaluate_job_ = [this](std::size_t i, int worker) { evaluate_particle(i, worker); };
   iterate_job_ = [this](std::size_t i, int worker) { iterate_particle(i, worker); };
@@ -318,70 +320,39 @@ double SwarmEngine::global_best_fitness() const {
   return swarm_.global_best >= 0 ? swarm_.best_fitness[swarm_.global_best] : kInf;
 }
 
-bool SwarmEngine::stagnated(int iteration) const {
-  const int s = options_.stagnation_iterations;
-  if (s == 0 || iteration < s) {
-    return false;
-  }
-  const auto ring = best_history_.size();
-  const double before = best_history_[static_cast<std::size_t>(iteration - s) % ring];
-  const double now = best_history_[static_cast<std::size_t>(iteration) % ring];
-  if (!std::isfinite(before)) {
-    return false;  // nothing valid s iterations ago: keep searching
-  }
-  const double scale = std::max(std::abs(before), std::numeric_limits<double>::min());
-  return (before - now) / scale < options_.stagnation_tolerance;
-}
-
-bool SwarmEngine::check_termination(int iteration, std::chrono::steady_clock::time_point start,
-                                    Termination* reason) const {
-  const auto stop = [reason](Termination t) {
-    *reason = t;
-    return true;
-  };
-  if (swarm_.global_best >= 0 && global_best_fitness() <= options_.target_fitness) {
-    return stop(Termination::kTargetFitness);
-  }
-  if (iteration >= options_.max_iterations) {
-    return stop(Termination::kMaxIterations);
-  }
-  if (iteration == 0) {
-    return false;  // the remaining conditions are checked after iterations only
-  }
-  if (options_.time_budget_ms > 0.0) {
-    const std::chrono::duration<double, std::milli> elapsed =
-        std::chrono::steady_clock::now() - start;
-    if (elapsed.count() >= options_.time_budget_ms) {
-      return stop(Termination::kTimeBudget);
-    }
-  }
-  if (stagnated(iteration)) {
-    return stop(Termination::kStagnation);
-  }
-  if (options_.min_diversity > 0.0 && diversity() < options_.min_diversity) {
-    return stop(Termination::kLostDiversity);
-  }
-  return false;
-}
-
 PsoResult SwarmEngine::run() {
+  termination_.restart_clock();
+  return run(termination_);
+}
+
+PsoResult SwarmEngine::run(Termination& stop) {
   if (!initialised_) {
     throw std::logic_error("SwarmEngine::run: call initialise() first");
   }
-  const auto start = std::chrono::steady_clock::now();
-  const auto ring = best_history_.size();
-  int iteration = 0;
-  best_history_[0] = global_best_fitness();
-  Termination reason = Termination::kMaxIterations;
-  while (!check_termination(iteration, start, &reason)) {
+  if (stop.empty()) {
+    throw std::invalid_argument("SwarmEngine::run: the termination has no condition");
+  }
+  stop.reset();
+  const bool needs_diversity = stop.needs_diversity();
+  Progress progress;
+  StopReason reason = StopReason::kNone;
+  for (int iteration = 0;; ++iteration) {
+    progress.iteration = iteration;
+    progress.best_cost = global_best_fitness();
+    progress.valid = swarm_.count_valid();
+    if (needs_diversity && iteration > 0) {
+      progress.diversity = diversity();
+    }
+    reason = stop.check(progress);
+    if (reason != StopReason::kNone) {
+      break;
+    }
     iterate();
-    ++iteration;
-    best_history_[static_cast<std::size_t>(iteration) % ring] = global_best_fitness();
   }
 
   PsoResult& r = result_;
-  r.termination = reason;
-  r.iterations = iteration;
+  r.stop_reason = reason;
+  r.iterations = progress.iteration;
   r.valid_initial = valid_initial_;
   r.valid_final = swarm_.count_valid();
   r.valid_personal_best = swarm_.count_valid_best();

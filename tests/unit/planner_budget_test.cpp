@@ -25,7 +25,7 @@ TEST(PlannerBudget, TinyBudgetStopsEarlyWithAValidAnytimePlan) {
   planner::Planner planner(options);
   const planner::Plan plan = planner.plan(snap);
   EXPECT_TRUE(plan.budget_exceeded);
-  EXPECT_EQ(plan.termination, planner::Termination::kTimeBudget);
+  EXPECT_EQ(plan.stop_reason, planner::StopReason::kTimeBudget);
   EXPECT_EQ(plan.iterations, 1) << "the engine runs one iteration on a spent budget";
   EXPECT_LT(plan.evaluations, (options.pso.max_iterations + 1) * options.particles);
   // The anytime result is the best valid particle so far: optimised, safe, within the limits.
@@ -45,7 +45,7 @@ TEST(PlannerBudget, NoBudgetRunsEveryIterationUnflagged) {
   planner::Planner planner(options);
   const planner::Plan plan = planner.plan(parked_cars());
   EXPECT_FALSE(plan.budget_exceeded);
-  EXPECT_EQ(plan.termination, planner::Termination::kMaxIterations);
+  EXPECT_EQ(plan.stop_reason, planner::StopReason::kMaxIterations);
   EXPECT_EQ(plan.iterations, options.pso.max_iterations);
 }
 

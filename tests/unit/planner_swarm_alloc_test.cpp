@@ -162,6 +162,28 @@ TEST(SwarmAllocTest, RunDoesNotAllocate) {
   }
 }
 
+TEST(SwarmAllocTest, TerminationCheckDoesNotAllocate) {
+  Termination t = Termination::target_cost(-1.0) || Termination::iterations(1000) ||
+                  Termination::time_budget(86400e3) || Termination::stagnation(50, 1e-9) ||
+                  Termination::lost_diversity(1e-12) || Termination::enough_valid(100);
+  StopReason last = StopReason::kMaxIterations;
+  const auto [news, mallocs] = allocations([&] {
+    t.reset();
+    t.restart_clock();
+    for (int i = 0; i < 500; ++i) {
+      Progress p;
+      p.iteration = i;
+      p.best_cost = 1000.0 - i;
+      p.valid = 10;
+      p.diversity = 1.0;
+      last = t.check(p);
+    }
+  });
+  EXPECT_EQ(news, 0);
+  EXPECT_EQ(mallocs, 0);
+  EXPECT_EQ(last, StopReason::kNone);  // none of them holds
+}
+
 TEST(SwarmAllocTest, IterateDoesNotAllocate) {
   // run()'s fused iteration, on the pool path (guided chunks, spinning and sleeping workers).
   const testing::ConstrainedSphere problem(48);

@@ -180,7 +180,7 @@ TEST(SwarmEngineTest, SphereConverges) {
     EXPECT_TRUE(r.found);
     EXPECT_LT(r.best_fitness, 1e-6) << "seed " << seed;
     EXPECT_EQ(r.iterations, 300);
-    EXPECT_EQ(r.termination, Termination::kMaxIterations);
+    EXPECT_EQ(r.stop_reason, StopReason::kMaxIterations);
     EXPECT_EQ(r.evaluations, 40 * 301);
     ASSERT_EQ(r.best_position.size(), 10);
     EXPECT_LT(r.best_position.norm(), 1e-3);
@@ -410,7 +410,7 @@ TEST(SwarmEngineTest, BitIdenticalForAnyThreadCount) {
     EXPECT_EQ(r.best_fitness, r1.best_fitness) << threads;
     EXPECT_EQ(r.best_position, r1.best_position) << threads;
     EXPECT_EQ(r.iterations, r1.iterations) << threads;
-    EXPECT_EQ(r.termination, r1.termination) << threads;
+    EXPECT_EQ(r.stop_reason, r1.stop_reason) << threads;
     EXPECT_EQ(s.position, s1.position) << threads;
     EXPECT_EQ(s.velocity, s1.velocity) << threads;
     EXPECT_EQ(s.best_fitness, s1.best_fitness) << threads;
@@ -450,7 +450,7 @@ TEST(SwarmEngineTest, StopsAtTargetFitness) {
   PsoOptions o = iterations(1000);
   o.target_fitness = 1e-3;
   const PsoResult r = solve(Sphere(4), 20, o);
-  EXPECT_EQ(r.termination, Termination::kTargetFitness);
+  EXPECT_EQ(r.stop_reason, StopReason::kTargetFitness);
   EXPECT_LE(r.best_fitness, 1e-3);
   EXPECT_GT(r.iterations, 0);
   EXPECT_LT(r.iterations, 1000);
@@ -466,7 +466,7 @@ TEST(SwarmEngineTest, TargetReachedAtInitialisationRunsNoIteration) {
   x.col(4).setZero();
   engine.initialise(x);
   const PsoResult r = engine.run();
-  EXPECT_EQ(r.termination, Termination::kTargetFitness);
+  EXPECT_EQ(r.stop_reason, StopReason::kTargetFitness);
   EXPECT_EQ(r.iterations, 0);
   EXPECT_EQ(r.evaluations, 10);
   EXPECT_EQ(r.best_fitness, 0.0);
@@ -475,18 +475,18 @@ TEST(SwarmEngineTest, TargetReachedAtInitialisationRunsNoIteration) {
 
 TEST(SwarmEngineTest, StopsAtMaxIterations) {
   const PsoResult r = solve(Sphere(4), 10, iterations(7));
-  EXPECT_EQ(r.termination, Termination::kMaxIterations);
+  EXPECT_EQ(r.stop_reason, StopReason::kMaxIterations);
   EXPECT_EQ(r.iterations, 7);
   EXPECT_EQ(r.evaluations, 80);
   const PsoResult none = solve(Sphere(4), 10, iterations(0));
-  EXPECT_EQ(none.termination, Termination::kMaxIterations);
+  EXPECT_EQ(none.stop_reason, StopReason::kMaxIterations);
   EXPECT_EQ(none.iterations, 0);
 }
 
 TEST(SwarmEngineTest, TargetIsCheckedBeforeMaxIterations) {
   PsoOptions o = iterations(0);
   o.target_fitness = kInf;  // any valid particle
-  EXPECT_EQ(solve(Sphere(2), 5, o).termination, Termination::kTargetFitness);
+  EXPECT_EQ(solve(Sphere(2), 5, o).stop_reason, StopReason::kTargetFitness);
 }
 
 TEST(SwarmEngineTest, StopsAtTimeBudgetWithTheBestSoFar) {
@@ -500,7 +500,7 @@ TEST(SwarmEngineTest, StopsAtTimeBudgetWithTheBestSoFar) {
   const auto start = std::chrono::steady_clock::now();
   const PsoResult r = engine.run();
   const std::chrono::duration<double, std::milli> took = std::chrono::steady_clock::now() - start;
-  EXPECT_EQ(r.termination, Termination::kTimeBudget);
+  EXPECT_EQ(r.stop_reason, StopReason::kTimeBudget);
   EXPECT_GE(took.count(), 30.0);
   EXPECT_LT(took.count(), 1000.0);  // generous: one iteration takes ~2.5 ms
   EXPECT_GE(r.iterations, 1);
@@ -516,7 +516,7 @@ TEST(SwarmEngineTest, StopsOnStagnation) {
   PsoOptions o = iterations(100);
   o.stagnation_iterations = 5;
   const PsoResult r = solve(Flat(3), 10, o);
-  EXPECT_EQ(r.termination, Termination::kStagnation);
+  EXPECT_EQ(r.stop_reason, StopReason::kStagnation);
   EXPECT_EQ(r.iterations, 5);
 }
 
@@ -524,7 +524,7 @@ TEST(SwarmEngineTest, ImprovingSwarmDoesNotStagnate) {
   PsoOptions o = iterations(60);
   o.stagnation_iterations = 10;
   o.stagnation_tolerance = 1e-3;
-  EXPECT_EQ(solve(Sphere(10), 40, o).termination, Termination::kMaxIterations);
+  EXPECT_EQ(solve(Sphere(10), 40, o).stop_reason, StopReason::kMaxIterations);
 }
 
 TEST(SwarmEngineTest, StopsOnLostDiversity) {
@@ -537,7 +537,7 @@ TEST(SwarmEngineTest, StopsOnLostDiversity) {
   SwarmEngine engine(problem, o, pool);
   engine.initialise(Eigen::MatrixXd::Constant(3, 8, 0.5));
   const PsoResult r = engine.run();
-  EXPECT_EQ(r.termination, Termination::kLostDiversity);
+  EXPECT_EQ(r.stop_reason, StopReason::kLostDiversity);
   EXPECT_EQ(r.iterations, 1);
   EXPECT_EQ(engine.diversity(), 0.0);
 }
@@ -547,7 +547,7 @@ TEST(SwarmEngineTest, ConvergingSwarmLosesDiversity) {
   o.min_diversity = 1e-4;
   Swarm s;
   const PsoResult r = solve(Sphere(5), 20, o, 1, &s);
-  EXPECT_EQ(r.termination, Termination::kLostDiversity);
+  EXPECT_EQ(r.stop_reason, StopReason::kLostDiversity);
   EXPECT_LT(r.iterations, 2000);
   EXPECT_LT(r.best_fitness, 1e-4);
 }
@@ -564,11 +564,11 @@ TEST(SwarmEngineTest, DiversityIsMeanDistanceToCentroidOverRangeNorm) {
 }
 
 TEST(SwarmEngineTest, TerminationNames) {
-  EXPECT_STREQ(to_string(Termination::kMaxIterations), "max_iterations");
-  EXPECT_STREQ(to_string(Termination::kTargetFitness), "target_fitness");
-  EXPECT_STREQ(to_string(Termination::kTimeBudget), "time_budget");
-  EXPECT_STREQ(to_string(Termination::kStagnation), "stagnation");
-  EXPECT_STREQ(to_string(Termination::kLostDiversity), "lost_diversity");
+  EXPECT_STREQ(to_string(StopReason::kMaxIterations), "max_iterations");
+  EXPECT_STREQ(to_string(StopReason::kTargetFitness), "target_fitness");
+  EXPECT_STREQ(to_string(StopReason::kTimeBudget), "time_budget");
+  EXPECT_STREQ(to_string(StopReason::kStagnation), "stagnation");
+  EXPECT_STREQ(to_string(StopReason::kLostDiversity), "lost_diversity");
 }
 
 // --- worker ids ---------------------------------------------------------------------------

@@ -31,10 +31,11 @@ struct Plan {
   int valid_initial = 0;        ///< valid particles after initialisation
   int valid_final = 0;          ///< valid particles after optimisation
   int valid_personal_best = 0;  ///< particles whose personal best is valid after optimisation
-  int iterations = 0;
+  int iterations = 0;           ///< PSO iterations run after initialisation
   int evaluations = 0;
   int sampling_rounds = 0;  ///< resampling rounds used to reach min_valid_initial
-  Termination termination = Termination::kMaxIterations;
+  /// Which condition of the PSO's termination stopped it (make_termination(Options::pso)).
+  StopReason stop_reason = StopReason::kMaxIterations;
   /// planner.time_budget_ms > 0 and it ran out: resampling or the PSO iterations were cut short
   /// and the anytime result (best valid particle so far, else the fallback) is the plan. Not
   /// interruptible: the scene build and the first sampling round, the PSO's initial evaluation

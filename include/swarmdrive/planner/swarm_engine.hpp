@@ -16,7 +16,6 @@
 /// dimension and iteration (u₁, u₂ from its two halves), so results are bit-identical for any
 /// thread count.
 #include <Eigen/Core>
-#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -27,6 +26,7 @@
 #include "swarmdrive/common/random.hpp"
 #include "swarmdrive/common/thread_pool.hpp"
 #include "swarmdrive/planner/problem.hpp"
+#include "swarmdrive/planner/termination.hpp"
 
 namespace swarmdrive::planner {
 
@@ -51,6 +51,8 @@ struct PsoOptions {
   bool scale_velocity = false;
   /// Initial velocities are drawn in ±this fraction of the bound range (0: start at rest).
   double initial_velocity_fraction = 0.05;
+  // --- When run() stops: the fields below configure make_termination(), the one condition the
+  // run loop checks (a caller may pass its own Termination to run() instead).
   /// Iteration limit (one iteration = one generation of every particle).
   int max_iterations = 50;
   /// Stop as soon as the swarm's best fitness <= this.
@@ -73,14 +75,12 @@ struct PsoOptions {
   std::string validate() const;
 };
 
-enum class Termination {
-  kMaxIterations,
-  kTargetFitness,
-  kTimeBudget,
-  kStagnation,
-  kLostDiversity,
-};
-const char* to_string(Termination t);
+/// The termination these options describe, conditions in this order (the first that holds names
+/// the reason): target_fitness (if > −inf) || max_iterations || time_budget_ms counted from
+/// `start` (if > 0) || stagnation (if stagnation_iterations > 0) || min_diversity (if > 0).
+/// Call with validated options (else std::invalid_argument).
+Termination make_termination(const PsoOptions& options,
+                             Termination::Clock::time_point start = Termination::Clock::now());
 
 /// The swarm: one column per particle.
 struct Swarm {
@@ -97,10 +97,10 @@ struct Swarm {
 };
 
 struct PsoResult {
-  Termination termination = Termination::kMaxIterations;
-  int iterations = 0;           ///< iterations run after initialisation
-  int valid_initial = 0;        ///< valid particles after initialisation
-  int valid_final = 0;          ///< valid particles at the end
+  StopReason stop_reason = StopReason::kMaxIterations;  ///< the condition that stopped run()
+  int iterations = 0;                                   ///< iterations run after initialisation
+  int valid_initial = 0;                                ///< valid particles after initialisation
+  int valid_final = 0;                                  ///< valid particles at the end
   int valid_personal_best = 0;  ///< particles with a valid personal best at the end
   bool found = false;           ///< a valid particle was ever seen
   double best_fitness = std::numeric_limits<double>::infinity();
@@ -122,11 +122,16 @@ class SwarmEngine {
   /// rngs_[i] = make_stream(seed, i). Allocates every buffer run() needs. Throws
   /// std::invalid_argument for a row count != d, no columns or a non-finite entry.
   void initialise(const Eigen::MatrixXd& positions);
-  /// Iterates until a termination condition holds (checked after each iteration in the order
-  /// target fitness, max iterations, time budget, stagnation, lost diversity; target fitness and
-  /// max iterations also before the first). Call initialise() first (else std::logic_error).
-  /// Never allocates, except a second run() without initialise() (result vector).
+  /// Iterates until the options' termination (make_termination(), its time budget counted from
+  /// this call) holds. Call initialise() first (else std::logic_error). Never allocates, except
+  /// a second run() without initialise() (result vector).
   PsoResult run();
+  /// Iterates until `stop` holds: it is reset() and checked before the first iteration and after
+  /// each (Progress: iterations done, x_g's fitness, valid count, diversity() if it needs it).
+  /// Its clock is not restarted (a caller's budget may include what it did before). Throws
+  /// std::invalid_argument for an empty condition (it would never stop), std::logic_error without
+  /// initialise(). Does not allocate (same exception as run()).
+  PsoResult run(Termination& stop);
 
   const Swarm& swarm() const { return swarm_; }
 
@@ -162,9 +167,6 @@ class SwarmEngine {
   /// The pool task of iterate() for particle i.
   void iterate_particle(std::size_t i, int worker);
   double global_best_fitness() const;
-  bool stagnated(int iteration) const;
-  bool check_termination(int iteration, std::chrono::steady_clock::time_point start,
-                         Termination* reason) const;
 
   const Problem& problem_;
   PsoOptions options_;
@@ -183,7 +185,7 @@ class SwarmEngine {
   int evaluations_ = 0;
   bool initialised_ = false;
   mutable Eigen::VectorXd centroid_;      ///< d scratch of diversity()
-  std::vector<double> best_history_;      ///< ring of global bests, stagnation_iterations + 1
+  Termination termination_;               ///< make_termination(options_), for run()
   Eigen::VectorXd global_best_copy_;      ///< d, x_g as it was before the batch of iterate()
   const double* iteration_xg_ = nullptr;  ///< x_g of the current iterate() batch, or nullptr
   double iteration_wg_ = 0.0;             ///< w_g of the current batch (0 without x_g)
