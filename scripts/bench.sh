@@ -3,8 +3,11 @@
 # build/bench/<benchmark>.json, runs every shipped scenario (scenarios/*.ini) headless for the
 # co-simulation real-time factor (build/bench/cosim/<scenario>/summary.json) and writes
 # build/bench/report.md: the machine and date, plan p50/p99 per snapshot and thread count, the
-# pagmo2 comparison, quality against a 20× budget, the scaling tables with their growth, culling
-# of far obstacles, the engine overhead and the co-simulation table. docs/benchmarks.md.
+# pagmo2 comparison, quality against a 20× budget, one row per snapshot with issue 13's figures
+# (valid initial / final / personal bests, iterations used, cost against today's plan and the 20×
+# budget, p50/p99 on 1 and 2 threads), the scaling tables with their growth, culling of far
+# obstacles, the engine overhead and the co-simulation table (with mean valid counts and
+# iterations per scenario). docs/benchmarks.md.
 # Usage: scripts/bench.sh [--quick] [extra Google Benchmark flags, e.g. --benchmark_filter=Cold]
 #   --quick  ~3 min instead of ~7 min (measured on 2 CPUs at load average ~10; less when idle):
 #            0.3 s per case instead of 1–3 s, 5 pagmo runs and 2 quality seeds per snapshot,
@@ -176,9 +179,9 @@ if runs:
               "p50/p99: nearest rank over every plan of the run; speed-up = p50(1 thread) / "
               "p50(this).", "",
               "| snapshot | obstacles | start | threads | plans | p50 ms | p99 ms | mean ms | "
-              "main-thread CPU ms | speed-up | valid initial | valid final | evaluations | "
-              "total cost | fallback |",
-              "|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+              "main-thread CPU ms | speed-up | valid initial | valid final | valid personal bests | "
+              "iterations | evaluations | total cost | fallback |",
+              "|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     p50_1 = {}
     for b in runs:
         if b["_args"].get("threads") == "1":
@@ -191,8 +194,9 @@ if runs:
         lines.append(f"| {scen} | {b.get('obstacles', float('nan')):.0f} | {start} | "
                      f"{b['_args'].get('threads')} | {b['iterations']} | "
                      f"{b['p50_ms']:.2f} | {b['p99_ms']:.2f} | {ms(b):.2f} | {cpu_ms(b):.2f} | {sp} | "
-                     f"{b['valid_initial']:.1f} | {b['valid_final']:.1f} | {b['evaluations']:.0f} | "
-                     f"{b['total_cost']:.3f} | {b['fallback']:.2f} |")
+                     f"{b['valid_initial']:.1f} | {b['valid_final']:.1f} | "
+                     f"{f(b.get('valid_personal_best'), 1)} | {f(b.get('pso_iterations'), 1)} | "
+                     f"{b['evaluations']:.0f} | {b['total_cost']:.3f} | {b['fallback']:.2f} |")
     lines.append("")
 
 ctx, runs = load("bench_pagmo")
@@ -253,6 +257,37 @@ if runs:
                      f"{b['small_cost_mean']:.4f} | {b['large_cost_mean']:.4f} / "
                      f"{b['reference']:.4f} | {b['small_ms']:.1f} | {b['large_ms']:.0f} | "
                      f"{b['small_fallback']:.0f} / {b['large_fallback']:.0f} |")
+    lines.append("")
+
+# Issue 13's done-when, one row per snapshot: the quality runs (cold, 60 × 50 with the current
+# defaults, seeds 1 … S) for the valid counts, iterations and costs; bench_plan's cold plans for
+# p50 / p99 on 1 and 2 threads.
+_, qruns = load("bench_quality")
+_, pruns = load("bench_plan")
+if qruns:
+    cold = {(b["_plain"][0], b["_args"].get("threads")): b for b in pruns
+            if b["_base"] == "BM_PlanCold"}
+    lines += ["## Per snapshot: valid particles, iterations used, cost against today and 20×", "",
+              "Cold plans with the current defaults, seeds 1 … S (means). *vs today* = cost / "
+              "cost of the session-start defaults before issue 13 (all 50 iterations, old swarm "
+              "dynamics; same seed; ≤ 1.010 is the issue's bar), *vs 20×* = cost / best cost of "
+              "240 × 250 (≤ 1.030). p50 / p99 from the cold plans of bench_plan (seed 1).", "",
+              "| snapshot | obstacles | valid initial | valid final | valid personal bests | "
+              "iterations used | cost | vs today mean (worst) | vs 20× mean (worst) | "
+              "1 thread p50 / p99 ms | 2 threads p50 / p99 ms |",
+              "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    for b in qruns:
+        name = b["_plain"][0]
+        tt = []
+        for t in ("1", "2"):
+            c = cold.get((name, t))
+            tt.append(f"{c['p50_ms']:.2f} / {c['p99_ms']:.2f}" if c else "—")
+        lines.append(f"| {name} | {b['obstacles']:.0f} | {f(b.get('small_valid_initial'), 1)} | "
+                     f"{f(b.get('small_valid_final'), 1)} | "
+                     f"{f(b.get('small_valid_personal_best'), 1)} | "
+                     f"{f(b.get('small_iterations'), 1)} | {b['small_cost_mean']:.4f} | "
+                     f"{f(b.get('today_ratio_mean'), 3)} ({f(b.get('today_ratio_max'), 3)}) | "
+                     f"{b['ratio_mean']:.3f} ({b['ratio_max']:.3f}) | {tt[0]} | {tt[1]} |")
     lines.append("")
 
 ctx, runs = load("bench_scaling")
@@ -342,9 +377,12 @@ if cos:
               "s / the process's user + sys CPU s (SUMO runs in-process: with one planner thread "
               "this is the single-core figure without the waiting for a CPU). Time split from "
               "summary.json `timing_s` (wall s, share of the wall time).", "",
+              "Valid counts and iterations: means over the plans of cycles.csv (valid initial → "
+              "final / personal bests; stop: share of plans stopped by stagnation).", "",
               "| scenario | sim s | wall s | real-time factor | CPU s | RTF on CPU time | cycles | "
-              "plan p50 / p99 ms | outcome | goal | " + " | ".join(keys) + " |",
-              "|---|---:|---:|---:|---:|---:|---:|---:|---|---|" + "---:|" * len(keys)]
+              "plan p50 / p99 ms | valid initial → final / personal bests | iterations | "
+              "stagnation | outcome | goal | " + " | ".join(keys) + " |",
+              "|---|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---|---|" + "---:|" * len(keys)]
     for path in cos:
         with open(path) as fh:
             s = json.load(fh)
@@ -365,9 +403,24 @@ if cos:
             except ValueError:
                 pass
         rtf_cpu = s.get("sim_time_s", 0) / cpu_s if cpu_s else None
+        valid, iters, stag = "—", "—", "—"
+        cpath = os.path.join(os.path.dirname(path), "cycles.csv")
+        if os.path.exists(cpath):
+            import csv
+            with open(cpath, newline="") as fh:
+                rows = [r for r in csv.DictReader(fh) if r.get("total_cost", "") != ""]
+            if rows:
+                def avg(col):
+                    vals = [float(r[col]) for r in rows if r.get(col, "") != ""]
+                    return sum(vals) / len(vals) if vals else None
+                valid = f"{f(avg('valid_initial'), 1)} → {f(avg('valid_final'), 1)} / " \
+                        f"{f(avg('valid_personal_best'), 1)}"
+                iters = f(avg("iterations"), 1)
+                if "stop_reason" in rows[0]:
+                    stag = f"{100 * sum(r['stop_reason'] == 'stagnation' for r in rows) / len(rows):.0f} %"
         lines.append(f"| {name} | {s.get('sim_time_s', 0):.1f} | {wall:.1f} | "
                      f"{f(rtf, 1)} | {f(cpu_s, 1)} | {f(rtf_cpu, 1)} | {s.get('cycles', 0)} | {pm.get('p50', 0):.2f} / "
-                     f"{pm.get('p99', 0):.2f} | {s.get('outcome', '?')} | "
+                     f"{pm.get('p99', 0):.2f} | {valid} | {iters} | {stag} | {s.get('outcome', '?')} | "
                      f"{'yes' if s.get('goal_reached') else 'no'} | " + " | ".join(split) + " |")
     lines.append("")
 

@@ -47,7 +47,7 @@ def load_cycles(path):
     A row has a plan when its total_cost field is not empty; a row with some plan columns filled
     and others empty is malformed (InputError naming the line and column).
     """
-    _, rows = read_csv(path, MOTION_COLUMNS + PLAN_COLUMNS)
+    header, rows = read_csv(path, MOTION_COLUMNS + PLAN_COLUMNS)
     out = {
         "time": number_column(path, rows, "time_s"),
         "speed": number_column(path, rows, "speed_mps"),
@@ -66,6 +66,9 @@ def load_cycles(path):
     plan["total"] = number_column(path, plan_rows, "total_cost")
     plan["valid_initial"] = number_column(path, plan_rows, "valid_initial")
     plan["valid_final"] = number_column(path, plan_rows, "valid_final")
+    # Runs recorded before the column existed have no personal-best count.
+    plan["valid_personal_best"] = (number_column(path, plan_rows, "valid_personal_best")
+                                   if "valid_personal_best" in header else None)
     plan["fallback"] = [v == 1.0 for v in number_column(path, plan_rows, "fallback")]
     out["plan"] = plan
     return out
@@ -197,6 +200,9 @@ def plot_valid_particles(plan, swarm_size, out_png, title):
             label="valid after initialisation")
     ax.plot(plan["time"], plan["valid_final"], color="#2c8c3c", lw=1.2,
             label="valid after optimisation")
+    if plan.get("valid_personal_best") is not None:
+        ax.plot(plan["time"], plan["valid_personal_best"], color="#6a3d9a", lw=0.8, ls=":",
+                label="valid personal bests")
     if swarm_size:
         ax.axhline(swarm_size, color="grey", ls="--", lw=0.8, label=f"swarm size ({swarm_size})")
     _mark_fallbacks(ax, plan)

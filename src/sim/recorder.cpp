@@ -82,8 +82,9 @@ std::vector<std::string> cycle_columns() {
   std::vector<std::string> cols = {"time_s",    "x_m",        "y_m",       "yaw_rad",
                                    "speed_mps", "accel_mps2", "jerk_mps3", "yaw_rate_radps"};
   for (const char* name : planner::kCostTermNames) cols.push_back(std::string("cost_") + name);
-  for (const char* c : {"total_cost", "valid_initial", "valid_final", "iterations", "plan_ms",
-                        "min_clearance_m", "fallback", "stop_line", "obstacles"}) {
+  for (const char* c :
+       {"total_cost", "valid_initial", "valid_final", "valid_personal_best", "iterations",
+        "stop_reason", "plan_ms", "min_clearance_m", "fallback", "stop_line", "obstacles"}) {
     cols.emplace_back(c);
   }
   return cols;
@@ -131,11 +132,15 @@ void Recorder::record(const CycleRecord& row) {
     num(p->total_cost);
     integer(p->valid_initial);
     integer(p->valid_final);
+    integer(p->valid_personal_best);
     integer(p->iterations);
+    line += planner::to_string(p->stop_reason);
+    line += ',';
     num(p->wall_ms);
   } else {
-    // No plan this cycle: the plan columns stay empty (cost terms, total, 3 counts, plan_ms).
-    line.append(planner::kNumCostTerms + 5, ',');
+    // No plan this cycle: the plan columns stay empty (cost terms, total, 4 counts, the stop
+    // reason, plan_ms).
+    line.append(planner::kNumCostTerms + 7, ',');
   }
   num(row.min_clearance_m);
   if (row.plan != nullptr) {

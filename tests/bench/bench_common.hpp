@@ -13,10 +13,24 @@
 #include <vector>
 
 #include "swarmdrive/geometry/polygon.hpp"
+#include "swarmdrive/planner/options.hpp"
 #include "swarmdrive/world/snapshot.hpp"
 #include "swarmdrive/world/snapshot_json.hpp"
 
 namespace swarmdrive::bench {
+
+/// The planner's defaults at the start of issue 13's termination work ("today's plan" of the
+/// issue): all 50 iterations (no stagnation rule, no budget), random initial velocities (±5 %),
+/// per-coordinate velocity clamp with absorbing walls, final positions remembered.
+inline planner::Options pre_issue13(planner::Options o = {}) {
+  o.pso.initial_velocity_fraction = 0.05;
+  o.pso.scale_velocity = false;
+  o.pso.time_budget_ms = 0.0;
+  o.pso.stagnation_iterations = 0;
+  o.pso.min_diversity = 0.0;
+  o.remember_personal_bests = false;
+  return o;
+}
 
 /// Nearest-rank percentile (q in [0, 100]) of the values; 0 for none.
 inline double percentile(std::vector<double> v, double q) {

@@ -6,8 +6,8 @@
 //     ego moved along the previous plan and the predictions advanced; restarts (untimed) from
 //     the recorded snapshot every kWarmCycles cycles so the ego stays in the recorded area.
 // Counters: obstacles (in the snapshot), p50_ms / p99_ms over the plans of the run (nearest rank),
-// valid_initial, valid_final, evaluations, total_cost, fallback (share of fallback plans), all
-// per plan.
+// valid_initial, valid_final, valid_personal_best, pso_iterations (PSO iterations used),
+// evaluations, total_cost, fallback (share of fallback plans), all per plan.
 // With --benchmark_repetitions=N the p50/p99 statistics are also computed over repetitions.
 #include <benchmark/benchmark.h>
 
@@ -34,12 +34,15 @@ constexpr int kWarmCycles = 40;   // 2 s of driving, then back to the recorded s
 
 struct Totals {
   std::vector<double> ms;
-  double valid_initial = 0, valid_final = 0, evaluations = 0, total_cost = 0, fallback = 0;
+  double valid_initial = 0, valid_final = 0, valid_personal_best = 0, iterations = 0;
+  double evaluations = 0, total_cost = 0, fallback = 0;
 
   void add(const Plan& p, double wall_ms) {
     ms.push_back(wall_ms);
     valid_initial += p.valid_initial;
     valid_final += p.valid_final;
+    valid_personal_best += p.valid_personal_best;
+    iterations += p.iterations;
     evaluations += p.evaluations;
     total_cost += p.total_cost;
     fallback += p.status == PlanStatus::kFallback ? 1.0 : 0.0;
@@ -51,6 +54,8 @@ struct Totals {
     state.counters["p99_ms"] = percentile(ms, 99.0);
     state.counters["valid_initial"] = benchmark::Counter(valid_initial, avg);
     state.counters["valid_final"] = benchmark::Counter(valid_final, avg);
+    state.counters["valid_personal_best"] = benchmark::Counter(valid_personal_best, avg);
+    state.counters["pso_iterations"] = benchmark::Counter(iterations, avg);
     state.counters["evaluations"] = benchmark::Counter(evaluations, avg);
     state.counters["total_cost"] = benchmark::Counter(total_cost, avg);
     state.counters["fallback"] = benchmark::Counter(fallback, avg);

@@ -86,7 +86,9 @@ planner::Plan sample_plan() {
   p.total_cost = 13.7;
   p.valid_initial = 42;
   p.valid_final = 58;
-  p.iterations = 50;
+  p.valid_personal_best = 60;
+  p.iterations = 17;
+  p.stop_reason = planner::StopReason::kStagnation;
   p.wall_ms = 9.8125;
   return p;
 }
@@ -129,7 +131,7 @@ TEST(Recorder, HeaderAndRowsReadBack) {
   ASSERT_EQ(rows.size(), 4u);
   const std::vector<std::string> header = cycle_columns();
   EXPECT_EQ(rows[0], header);
-  ASSERT_EQ(header.size(), 8 + planner::kNumCostTerms + 9);
+  ASSERT_EQ(header.size(), 8 + planner::kNumCostTerms + 11);
   EXPECT_EQ(header[0], "time_s");
   EXPECT_EQ(header[8], "cost_velocity");
   EXPECT_EQ(header[8 + planner::kNumCostTerms - 1], "cost_lateral_bias");
@@ -151,14 +153,18 @@ TEST(Recorder, HeaderAndRowsReadBack) {
   EXPECT_EQ(number(a[col("total_cost")]), 13.7);
   EXPECT_EQ(a[col("valid_initial")], "42");
   EXPECT_EQ(a[col("valid_final")], "58");
-  EXPECT_EQ(a[col("iterations")], "50");
+  EXPECT_EQ(a[col("valid_personal_best")], "60");
+  EXPECT_EQ(a[col("iterations")], "17");
+  EXPECT_EQ(a[col("stop_reason")], "stagnation");
   EXPECT_EQ(number(a[col("plan_ms")]), 9.8125);
   EXPECT_EQ(number(a[col("min_clearance_m")]), 1.05);
   EXPECT_EQ(a[col("fallback")], "0");
   EXPECT_EQ(a[col("stop_line")], "");
   EXPECT_EQ(a[col("obstacles")], "7");
   for (const std::string& f : a) {
-    if (&f != &a[col("stop_line")]) number(f);  // every other field is a number
+    if (&f != &a[col("stop_line")] && &f != &a[col("stop_reason")]) {
+      number(f);  // every other field is a number
+    }
   }
 
   const auto& b = rows[2];
@@ -168,8 +174,9 @@ TEST(Recorder, HeaderAndRowsReadBack) {
 
   const auto& c = rows[3];
   EXPECT_EQ(c[col("stop_line")], "yield, \"odd\"");
-  for (const char* empty : {"cost_velocity", "cost_lateral_bias", "total_cost", "valid_initial",
-                            "valid_final", "iterations", "plan_ms", "fallback"}) {
+  for (const char* empty :
+       {"cost_velocity", "cost_lateral_bias", "total_cost", "valid_initial", "valid_final",
+        "valid_personal_best", "iterations", "stop_reason", "plan_ms", "fallback"}) {
     EXPECT_EQ(c[col(empty)], "") << empty;
   }
   EXPECT_EQ(number(c[col("min_clearance_m")]), 1.05);
