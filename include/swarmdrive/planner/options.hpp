@@ -81,7 +81,13 @@ struct Options {
 /// the swarm starts at rest, its velocity is scaled per particle (no per-dimension clamp, no
 /// absorbing wall) and the next cycle starts from the personal bests. More particles stay valid
 /// (e.g. bench_free_road 48 → 60 instead of 48 → 24), costs are equal or lower on every bench
-/// snapshot, but plans take up to 2.5× longer (valid particles are evaluated in full).
+/// snapshot with seed 1, but plans take up to 2.5× longer (valid particles are evaluated in full).
+/// With a stagnation rule (pso.stagnation_iterations = 10, pso.stagnation_tolerance = 1e-4, the
+/// best of those measured) the cost stays within 0.1 % of all 50 iterations and 20–40 % of the
+/// iterations are saved on the bench snapshots (34–69 % in the co-simulation), but neither is the
+/// default: bench_junction seed 3 is 19 % worse than with the old dynamics, and 3 of the 4 shipped
+/// scenarios end their cycles with fewer valid particles than they start with
+/// (docs/benchmarks.md, "one termination condition").
 inline Options issue13_dynamics(Options o = {}) {
   o.pso.scale_velocity = true;
   o.pso.initial_velocity_fraction = 0.0;
