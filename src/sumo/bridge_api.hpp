@@ -40,6 +40,7 @@ class ApiBridge final : public Bridge {
   using VehicleType = typename Api::VehicleType;
   using Lane = typename Api::Lane;
   using Edge = typename Api::Edge;
+  using Junction = typename Api::Junction;
   using Polygon = typename Api::Polygon;
   using GUI = typename Api::GUI;
 
@@ -213,6 +214,14 @@ class ApiBridge final : public Bridge {
 
   std::vector<std::pair<std::string, double>> foes_approaching(const std::string& internal_lane,
                                                                double range_m) const override;
+
+  std::vector<Vec2> junction_shape(const std::string& junction_id) const override {
+    std::vector<Vec2> out;
+    guarded("Junction::getShape", junction_id, [&] {
+      for (const auto& p : Junction::getShape(junction_id).value) out.emplace_back(p.x, p.y);
+    });
+    return out;
+  }
 
   std::vector<ShapeInfo> shapes(const std::vector<std::string>& types) const override {
     std::vector<ShapeInfo> out;

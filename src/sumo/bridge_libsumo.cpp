@@ -79,6 +79,7 @@ struct Libsumo {
   using VehicleType = libsumo::VehicleType;
   using Lane = libsumo::Lane;
   using Edge = libsumo::Edge;
+  using Junction = libsumo::Junction;
   using Polygon = libsumo::Polygon;
   using GUI = libsumo::GUI;
   using Session = LibsumoSession;

@@ -138,6 +138,7 @@ struct Libtraci {
   using VehicleType = libtraci::VehicleType;
   using Lane = libtraci::Lane;
   using Edge = libtraci::Edge;
+  using Junction = libtraci::Junction;
   using Polygon = libtraci::Polygon;
   using GUI = libtraci::GUI;
   using Session = LibtraciSession;

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "swarmdrive/sumo/lane_union.hpp"
+#include "swarmdrive/sumo/maneuver.hpp"
 
 namespace swarmdrive::sumo {
 namespace {
@@ -16,6 +17,19 @@ constexpr double kFootprintSample_m = 0.25;  ///< footprint outline checked ever
 /// An obstacle's footprint in world coordinates at its first predicted pose.
 Polygon world_footprint(const world::Obstacle& o) {
   return geometry::to_world(o.predicted.front(), o.shape);
+}
+
+/// Appends the lane strip of `centre` (as simple pieces where the strip is not simple).
+void add_strip(std::vector<Polygon>& strips, const std::vector<Vec2>& centre, double width_m,
+               double extend_start_m, double extend_end_m) {
+  if (centre.size() < 2) return;
+  Polygon strip = lane_strip(centre, width_m, extend_start_m, extend_end_m);
+  if (strip.vertices.size() >= 3 && geometry::is_simple(strip)) {
+    strips.push_back(std::move(strip));
+  } else {
+    for (Polygon& piece : lane_strip_pieces(centre, width_m, extend_start_m, extend_end_m))
+      strips.push_back(std::move(piece));
+  }
 }
 
 }  // namespace
@@ -286,6 +300,18 @@ std::vector<Polygon> DrivingAreaBuilder::area_polygons(const std::vector<AreaPie
 
 std::vector<Polygon> DrivingAreaBuilder::area_strips(const std::vector<AreaPiece>& pieces) {
   std::vector<Polygon> strips;
+  if (options_.junction_area) {
+    // The junctions of the internal lanes in the area, each once, in the pieces' order.
+    std::vector<std::string> junctions;
+    for (const AreaPiece& a : pieces) {
+      const std::string j = junction_of_internal_lane(a.lane);
+      if (j.empty() || std::find(junctions.begin(), junctions.end(), j) != junctions.end())
+        continue;
+      junctions.push_back(j);
+      const Polygon& shape = net_.junction_shape(j);
+      if (!shape.vertices.empty()) strips.push_back(shape);
+    }
+  }
   for (const AreaPiece& a : pieces) {
     const Polyline& line = net_.polyline(a.lane);
     std::vector<Vec2> centre = line.clip(a.s0, a.s1);
@@ -311,12 +337,14 @@ std::vector<Polygon> DrivingAreaBuilder::area_strips(const std::vector<AreaPiece
                                            (info.internal ? options_.junction_inflation_m : 0.0));
     const double es = a.join_start ? options_.strip_join_m : 0.0;
     const double ee = a.join_end ? options_.strip_join_m : 0.0;
-    Polygon strip = lane_strip(centre, w, es, ee);
-    if (strip.vertices.size() >= 3 && geometry::is_simple(strip)) {
-      strips.push_back(std::move(strip));
-    } else {
-      for (Polygon& piece : lane_strip_pieces(centre, w, es, ee))
-        strips.push_back(std::move(piece));
+    add_strip(strips, centre, w, es, ee);
+    // A tight turn driven along its fillet (NetworkCache::polyline) keeps the strip of SUMO's
+    // own shape too, over the same share of its length: the area is never less than the lane's.
+    const Polyline& own = net_.sumo_polyline(a.lane);
+    if (info.internal && own.valid() && own.points() != line.points() && line.length() > 0.0) {
+      const double k = own.length() / line.length();
+      add_strip(strips, own.clip(std::max(a.s0, 0.0) * k, std::min(a.s1, line.length()) * k), w, es,
+                ee);
     }
   }
   return strips;

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "swarmdrive/common/error.hpp"
+#include "swarmdrive/sumo/turn_fillet.hpp"
 
 namespace swarmdrive::sumo {
 namespace {
@@ -71,7 +72,18 @@ std::unordered_map<std::string, std::string> read_net_neighbours(const std::stri
 
 const Polyline& NetworkCache::polyline(const std::string& id) {
   auto it = polylines_.find(id);
-  if (it == polylines_.end()) it = polylines_.emplace(id, Polyline(bridge_.lane(id).shape)).first;
+  if (it != polylines_.end()) return it->second;
+  const LaneInfo& lane = bridge_.lane(id);
+  std::vector<Vec2> fillet;
+  if (lane.internal && options_.turn_min_radius_m > 0.0)
+    fillet = widest_fillet(lane.shape, options_.turn_min_radius_m);
+  return polylines_.emplace(id, Polyline(fillet.empty() ? lane.shape : fillet)).first->second;
+}
+
+const Polyline& NetworkCache::sumo_polyline(const std::string& id) {
+  auto it = sumo_polylines_.find(id);
+  if (it == sumo_polylines_.end())
+    it = sumo_polylines_.emplace(id, Polyline(bridge_.lane(id).shape)).first;
   return it->second;
 }
 
@@ -172,6 +184,14 @@ std::string NetworkCache::opposite_by_name(const std::string& lane_id) {
     }
   }
   return {};
+}
+
+const Polygon& NetworkCache::junction_shape(const std::string& id) {
+  auto it = junction_shapes_.find(id);
+  if (it != junction_shapes_.end()) return it->second;
+  Polygon ring = clean_ring(Polygon{bridge_.junction_shape(id)});
+  if (ring.vertices.size() < 3 || !geometry::is_simple(ring)) ring.vertices.clear();
+  return junction_shapes_.emplace(id, std::move(ring)).first->second;
 }
 
 bool NetworkCache::sublanes() {

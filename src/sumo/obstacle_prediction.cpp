@@ -13,7 +13,7 @@ constexpr int kMaxRouteLanes = 12;  ///< lanes appended to a vehicle's route pat
 
 Polyline ObstaclePredictor::route_path(const VehicleInfo& v, double needed_m,
                                        std::vector<std::string>* lanes_out) {
-  Polyline path(net_.polyline(v.lane_id).points());
+  Polyline path(net_.sumo_polyline(v.lane_id).points());
   if (lanes_out != nullptr) lanes_out->push_back(v.lane_id);
   const LaneInfo& first = net_.lane_info(v.lane_id);
   int ei = std::max(0, v.route_index);
@@ -32,7 +32,7 @@ Polyline ObstaclePredictor::route_path(const VehicleInfo& v, double needed_m,
     if (link == nullptr) break;
     cur = link->via_lane.empty() ? link->to_lane : link->via_lane;
     if (link->via_lane.empty()) ++ei;
-    path.append(net_.polyline(cur).points());
+    path.append(net_.sumo_polyline(cur).points());
     if (lanes_out != nullptr) lanes_out->push_back(cur);
   }
   return path;
@@ -60,7 +60,7 @@ bool ObstaclePredictor::sees_ego(const std::vector<std::string>& path_lanes,
   };
   if (on_path(lane_id)) return true;
   for (const std::string& l : path_lanes) {
-    const Polyline& pl = net_.polyline(l);
+    const Polyline& pl = net_.sumo_polyline(l);
     if (!pl.valid()) continue;
     const auto proj = pl.project(rear);
     if (proj.s_m >= 0.0 && proj.s_m <= pl.length() &&
@@ -98,7 +98,7 @@ world::Obstacle ObstaclePredictor::vehicle_obstacle(const VehicleInfo& v, const 
   bool against_lane = false;  // SUMO's opposite-direction overtaking: on a lane of the other way
   std::vector<std::string> path_lanes;
   if (!v.is_person && !v.lane_id.empty() && !v.route.empty()) {
-    const Polyline& own = net_.polyline(v.lane_id);
+    const Polyline& own = net_.sumo_polyline(v.lane_id);
     if (own.valid()) {
       const auto here = own.project(c);
       against_lane =

@@ -65,6 +65,7 @@ std::string WorldOptions::validate() const {
   c.non_negative("strip_inflation_m", strip_inflation_m);
   c.non_negative("strip_join_m", strip_join_m);
   c.non_negative("junction_inflation_m", junction_inflation_m);
+  c.non_negative("turn_min_radius_m", turn_min_radius_m);
   c.non_negative("opposite_distance_tol_m", opposite_distance_tol_m);
   c.cosine("opposite_antiparallel_cos", opposite_antiparallel_cos);
   c.non_negative("passing_lookahead_m", passing_lookahead_m);

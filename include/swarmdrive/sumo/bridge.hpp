@@ -84,6 +84,9 @@ class Bridge {
   /// Sorted by distance (m); every vehicle, the ego included if it is there.
   virtual std::vector<std::pair<std::string, double>> foes_approaching(
       const std::string& internal_lane, double range_m) const = 0;
+  /// The outline of junction `junction_id` (Junction::getShape): the paved area where its
+  /// internal lanes run; empty if the network gives the junction no shape.
+  virtual std::vector<Vec2> junction_shape(const std::string& junction_id) const = 0;
   /// Polygons whose type is in `types` (none when `types` is empty).
   virtual std::vector<ShapeInfo> shapes(const std::vector<std::string>& types) const = 0;
   /// The value of a SUMO option of the running simulation, e.g. option("lateral-resolution").

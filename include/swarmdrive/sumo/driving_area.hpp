@@ -1,6 +1,7 @@
 #pragma once
 /// sumo::DrivingAreaBuilder: the driving area as the union of lane strips — the route's lanes
-/// around the ego (every lane of a route edge that continues the route, with its junction lanes),
+/// around the ego (every lane of a route edge that continues the route, with its junction lanes,
+/// and the shapes of those junctions: WorldOptions::junction_area),
 /// passing lanes around static blockers (the adjacent same-direction lane, else the opposite
 /// lane), the passing lanes the ego still overlaps; the union is reused while its pieces stay the
 /// same. The ego's footprint is always inside: where the lanes stop behind the route's start the
@@ -79,7 +80,10 @@ class DrivingAreaBuilder {
                                 double s_rear, double s_front, const Vec2& ego_pos);
   /// The strips' union as rings.
   std::vector<Polygon> area_polygons(const std::vector<AreaPiece>& pieces);
-  /// The lane strips of the pieces (simple polygons; a strip that is not simple as pieces).
+  /// The lane strips of the pieces (simple polygons; a strip that is not simple as pieces),
+  /// preceded by the shape of each junction of an internal-lane piece (WorldOptions::
+  /// junction_area); an internal lane driven along its fillet (NetworkCache::polyline) adds the
+  /// strip of SUMO's own shape too.
   std::vector<Polygon> area_strips(const std::vector<AreaPiece>& pieces);
 
   /// The ego's footprint rectangle (sampled along its outline) lies inside the rings (even-odd).

@@ -34,7 +34,12 @@ class NetworkCache {
   const std::string& edge_of(const std::string& lane_id) const {
     return lane_info(lane_id).edge_id;
   }
+  /// The centre line the ego drives along lane `id`: SUMO's lane shape, but for a junction-
+  /// internal lane that turns tighter than WorldOptions::turn_min_radius_m its widest fillet
+  /// (turn_fillet.hpp). The reference chain, the ego's localisation and the area use this one.
   const Polyline& polyline(const std::string& id);
+  /// SUMO's own lane shape, as SUMO's vehicles follow it (obstacle prediction).
+  const Polyline& sumo_polyline(const std::string& id);
   /// The links leaving lane `id` (their states are those of the first query: use Bridge::links
   /// for this step's signal states).
   const std::vector<LinkInfo>& links(const std::string& id);
@@ -48,6 +53,10 @@ class NetworkCache {
   const LinkInfo* link_to_lane(const std::string& from, const std::string& to_lane);
   /// The internal lanes of `link` in driving order.
   std::vector<std::string> via_chain(const LinkInfo& link);
+
+  /// The outline of junction `id` as a clean simple ring (SUMO's junction shape); no vertices if
+  /// SUMO gives none or it is not a simple polygon of 3 or more vertices.
+  const Polygon& junction_shape(const std::string& id);
 
   /// The opposite-direction lane next to `lane_id`, "" if none (WorldBuilder::opposite_lane).
   std::string opposite_lane(const std::string& lane_id);
@@ -63,9 +72,11 @@ class NetworkCache {
   Bridge& bridge_;
   const WorldOptions& options_;
   std::unordered_map<std::string, Polyline> polylines_;
+  std::unordered_map<std::string, Polyline> sumo_polylines_;
   std::unordered_map<std::string, std::vector<LinkInfo>> topology_;
   std::unordered_map<std::string, std::vector<std::string>> lanes_of_edge_;
   std::unordered_map<std::string, std::string> opposites_;
+  std::unordered_map<std::string, Polygon> junction_shapes_;
   std::optional<std::unordered_map<std::string, std::string>> net_neighbours_;
   std::optional<bool> sublanes_on_;
 };

@@ -68,6 +68,16 @@ struct WorldOptions {
   /// Junction-internal lanes widened by this per side on top: a turning car's front swings out of
   /// its lane (radius 8 m: ~0.45 m at the front circle), and the junction offers the room (m).
   double junction_inflation_m = 0.25;
+  /// The shape of every junction the route's lanes in the area cross (SUMO's junction polygon,
+  /// Junction::getShape) joins the area: the paved junction, not only the internal lanes' strips.
+  /// A sharp turn (a 110° right turn on a 9 m internal lane) is not drivable inside its lane strip
+  /// with the ego's steering limit; SUMO's cars swing out into the junction there, so may the ego.
+  bool junction_area = true;
+  /// A junction-internal lane turning tighter than this (its tightest_radius) is driven along
+  /// its widest fillet instead (turn_fillet.hpp; reference line, localisation, area strip): the
+  /// ego's smallest turning circle is 3.95 m at the rear axle (max steer 0.6 rad, wheelbase
+  /// 2.7 m), its front bumper's wider, and steering in takes time (m; 0: SUMO's shapes).
+  double turn_min_radius_m = 5.0;
 
   // --- passing lanes around static blockers
   double passing_lookahead_m = 60.0;  ///< static blockers this far ahead open a lane (m)
