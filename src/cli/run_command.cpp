@@ -148,7 +148,8 @@ const char* run_usage() {
          "                      [--duration S] [--seed N] [--density VEH_H_LANE] [--fcd] [--gui]\n"
          "                      [--stop-on-violation] [--snapshot-every N]\n"
          "                      [--driver swarmdrive|sumo] [--plots] [--until-end]\n"
-         "                      [--stuck-after S] [--stuck-progress M] [--arrival-tolerance M]\n"
+         "                      [--stuck-after S] [--stuck-progress M] [--stuck-signal-after S]\n"
+         "                      [--arrival-tolerance M]\n"
          "                      [--screenshots DIR] [--screenshot-every N]  (with --gui)\n"
          "                      [--sim.<key> V] [--ego.<key> V] [--traffic.<key> V] "
          "[--planner.<key> V]\n";
@@ -166,6 +167,7 @@ struct RunArgs {
   // Empty: not given (the scenario's sim.* key or RunOptions' default applies).
   std::string stuck_after;
   std::string stuck_progress;
+  std::string stuck_signal_after = "300";
   std::string arrival_tolerance;
   bool until_end = false;
   bool plots = false;
@@ -203,6 +205,9 @@ po::options_description run_description(RunArgs& a, sim::RunOptions& run) {
       "0: never)");
   add("stuck-progress", po::value(&a.stuck_progress)->value_name("M"),
       "the distance the ego must drive to count as progress (default 1 m)");
+  add("stuck-signal-after", po::value(&a.stuck_signal_after)->value_name("S"),
+      "time waiting at a red or yellow signal does not count towards --stuck-after; one wait "
+      "longer than S s is stuck (default 300; 0: a wait at a signal counts like any other)");
   add("until-end", po::bool_switch(&a.until_end),
       "after the ego arrived, keep SUMO's traffic running to the run's end");
   add("arrival-tolerance", po::value(&a.arrival_tolerance)->value_name("M"),
@@ -277,6 +282,7 @@ void finish_run_options(const RunArgs& a, sim::RunOptions& run) {
   if (!run.screenshots_dir.empty() && !run.gui) {
     throw InputError("--screenshots: needs --gui (screenshots are taken by sumo-gui)");
   }
+  run.stuck_signal_after_s = non_negative("--stuck-signal-after", a.stuck_signal_after);
 }
 
 /// The summary line(s) on stdout.

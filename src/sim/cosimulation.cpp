@@ -252,7 +252,8 @@ void CoSimulation::take_over_ego() {
   cleanup_.disarm();
   bridge_->subscribe_neighbours(scenario_.ego_id, world_options_.neighbour_radius_m);
   summary_.goal_reached = false;
-  progress_.emplace(options_.stuck_after_s, options_.stuck_progress_m, depart_s_);
+  progress_.emplace(options_.stuck_after_s, options_.stuck_progress_m, depart_s_,
+                    options_.stuck_signal_after_s);
   DestinationReport& report = summary_.destination;
   report.rule = destination_.goal_edge.empty() ? "route_end" : "goal_edge";
   report.edge = destination_.goal_edge.empty() && !first.route.empty() ? first.route.back()
@@ -328,7 +329,10 @@ std::optional<RunEnd> CoSimulation::check_trip(const std::optional<sumo::Vehicle
     if (has_arrived(destination_, *last_on_road_))
       return arrive(bridge_->time_s(), moved.speed_mps);
   }
-  if (progress_->update(bridge_->time_s(), stats_.distance_m)) return stuck(sumo_ego, plan);
+  const auto& stop = snapshot_.mode.stop_line;
+  const bool at_signal = stop && (stop->reason == "red" || stop->reason == "yellow");
+  if (progress_->update(bridge_->time_s(), stats_.distance_m, at_signal))
+    return stuck(sumo_ego, plan);
   return std::nullopt;
 }
 

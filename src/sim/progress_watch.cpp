@@ -1,6 +1,7 @@
 // sim::ProgressWatch: no progress for N s → stuck, and why.
 #include "swarmdrive/sim/progress_watch.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -8,16 +9,28 @@
 
 namespace swarmdrive::sim {
 
-ProgressWatch::ProgressWatch(double stuck_after_s, double min_progress_m, double start_s)
-    : stuck_after_s_(stuck_after_s), min_progress_m_(min_progress_m), since_s_(start_s) {}
+ProgressWatch::ProgressWatch(double stuck_after_s, double min_progress_m, double start_s,
+                             double signal_after_s)
+    : stuck_after_s_(stuck_after_s),
+      min_progress_m_(min_progress_m),
+      signal_after_s_(signal_after_s),
+      since_s_(start_s),
+      last_time_s_(start_s) {}
 
-bool ProgressWatch::update(double time_s, double odometer_m) {
+bool ProgressWatch::update(double time_s, double odometer_m, bool at_signal) {
+  const double dt = std::max(0.0, time_s - last_time_s_);
+  last_time_s_ = time_s;
   if (odometer_m - since_odometer_m_ >= min_progress_m_) {
     since_s_ = time_s;
     since_odometer_m_ = odometer_m;
+    signal_wait_s_ = 0.0;
   }
+  signal_run_s_ = at_signal ? signal_run_s_ + dt : 0.0;
+  if (at_signal && signal_after_s_ > 0.0) signal_wait_s_ += dt;
+  if (stuck_after_s_ <= 0.0) return false;
   // 1e-9: a whole number of steps of stuck_after_s counts despite the summed step rounding.
-  return stuck_after_s_ > 0.0 && time_s - since_s_ >= stuck_after_s_ - 1e-9;
+  if (signal_after_s_ > 0.0 && signal_run_s_ >= signal_after_s_ - 1e-9) return true;
+  return time_s - since_s_ - signal_wait_s_ >= stuck_after_s_ - 1e-9;
 }
 
 std::string_view stuck_cause_name(StuckCause cause) {

@@ -39,6 +39,42 @@ TEST(SimProgressWatch, ZeroNeverStuck) {
   EXPECT_FALSE(w.update(1000.0, 0.0));
 }
 
+TEST(SimProgressWatch, WaitingAtASignalDoesNotCount) {
+  // 10 s without progress allowed; a 75 s red (a guessed program's longest) is waited out.
+  ProgressWatch w(10.0, 1.0, 0.0, 300.0);
+  double t = 0.0;
+  for (; t < 5.0 - 1e-9; t += 0.05) EXPECT_FALSE(w.update(t + 0.05, 0.0, false));
+  for (; t < 80.0 - 1e-9; t += 0.05) EXPECT_FALSE(w.update(t + 0.05, 0.0, true)) << t;
+  EXPECT_NEAR(w.signal_wait_s(), 75.0, 1e-6);
+  // Green, but the ego does not move: 5 s before the red + 5 s after it make 10 s.
+  for (; t < 84.9; t += 0.05) EXPECT_FALSE(w.update(t + 0.05, 0.0, false)) << t;
+  EXPECT_TRUE(w.update(85.0, 0.0, false));
+  EXPECT_DOUBLE_EQ(w.since_s(), 0.0);
+}
+
+TEST(SimProgressWatch, ControlWithoutTheSignalRuleTheSameWaitIsStuck) {
+  ProgressWatch w(10.0, 1.0, 0.0);  // signal_after_s 0: a wait at a signal counts
+  bool stuck = false;
+  for (double t = 0.05; t < 80.0 && !stuck; t += 0.05) stuck = w.update(t, 0.0, true);
+  EXPECT_TRUE(stuck);
+}
+
+TEST(SimProgressWatch, ASignalThatNeverTurnsGreenIsStuckAfterTheSignalLimit) {
+  ProgressWatch w(10.0, 1.0, 0.0, 120.0);
+  double t = 0.05;
+  for (; t < 119.99; t += 0.05) EXPECT_FALSE(w.update(t, 0.0, true)) << t;
+  EXPECT_TRUE(w.update(120.0, 0.0, true));
+}
+
+TEST(SimProgressWatch, ProgressClearsTheSignalWait) {
+  ProgressWatch w(10.0, 1.0, 0.0, 300.0);
+  EXPECT_FALSE(w.update(50.0, 0.0, true));
+  EXPECT_FALSE(w.update(51.0, 5.0, false));  // drove on after the red
+  EXPECT_DOUBLE_EQ(w.signal_wait_s(), 0.0);
+  EXPECT_FALSE(w.update(60.9, 5.0, false));
+  EXPECT_TRUE(w.update(61.0, 5.0, false));  // 10 s standing after the progress at 51 s
+}
+
 TEST(SimProgressWatch, CauseOrder) {
   const StopLine red{10.0, "red"};
   const StopLine yield{10.0, "yield"};

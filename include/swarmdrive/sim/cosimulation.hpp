@@ -26,6 +26,10 @@ struct RunOptions {
   /// stuck_progress_m in this much simulated time (s); 0 = never.
   double stuck_after_s = 60.0;
   double stuck_progress_m = 1.0;  ///< `--stuck-progress`: what counts as progress (m)
+  /// `--stuck-signal-after`: time waiting at a red or yellow signal does not count towards
+  /// stuck_after_s, but one wait longer than this (s) is stuck (ProgressWatch); 0 = a wait at a
+  /// signal counts like any other.
+  double stuck_signal_after_s = 300.0;
   /// `--until-end`: after the ego arrived, keep SUMO's traffic running to the run's end.
   bool until_end = false;
   /// `--arrival-tolerance`: how far (m) before its arrival position the ego's front bumper may

@@ -13,21 +13,34 @@
 namespace swarmdrive::sim {
 
 /// The ego is stuck when it has driven less than `min_progress_m` in the last `stuck_after_s`
-/// seconds of simulated time (the distance is its odometer: what cycles.csv's speeds add up to).
+/// seconds of simulated time (the distance is its odometer: what cycles.csv's speeds add up to),
+/// not counting the time it waits at a red or yellow signal: a signal's red lasts as long as its
+/// program says (netconvert's guessed programs: up to ~75 s of a 90 s cycle), SUMO's drivers wait
+/// it out too. A wait at one signal longer than `signal_after_s` is stuck all the same (a signal
+/// that never turns green for the ego).
 class ProgressWatch {
  public:
   /// `stuck_after_s` <= 0: never stuck. `start_s`: the takeover (progress is counted from it).
-  ProgressWatch(double stuck_after_s, double min_progress_m, double start_s);
-  /// After each step: the simulation time and the ego's odometer (m). Returns true while stuck.
-  bool update(double time_s, double odometer_m);
+  /// `signal_after_s` <= 0: a wait at a signal counts like any other.
+  ProgressWatch(double stuck_after_s, double min_progress_m, double start_s,
+                double signal_after_s = 0.0);
+  /// After each step: the simulation time, the ego's odometer (m) and whether it waits at a red
+  /// or yellow signal (its active stop line's reason). Returns true while stuck.
+  bool update(double time_s, double odometer_m, bool at_signal = false);
   /// Since when (s) the ego has made no progress (the last time it had driven min_progress_m).
   double since_s() const { return since_s_; }
+  /// Of the time since since_s(), how much (s) the ego waited at a signal.
+  double signal_wait_s() const { return signal_wait_s_; }
 
  private:
   double stuck_after_s_;
   double min_progress_m_;
+  double signal_after_s_;
   double since_s_;
   double since_odometer_m_ = 0.0;
+  double last_time_s_;
+  double signal_wait_s_ = 0.0;  ///< waited at a signal since since_s_ (s)
+  double signal_run_s_ = 0.0;   ///< ... in the current uninterrupted wait (s)
 };
 
 /// Why a stuck ego does not move, from the last cycle.
