@@ -89,6 +89,13 @@ function(swarmdrive_module name)
 endfunction()
 
 swarmdrive_module(common DEPS Eigen3::Eigen Threads::Threads)
+# swarmdrive/common/version.hpp: the project version (project(VERSION) above), for the sim
+# library (summary.json) and the executable (--version, sweep reports) alike. Its own target, so
+# only the code that names the version sees the generated include folder.
+configure_file(${PROJECT_SOURCE_DIR}/cmake/version.hpp.in
+               ${PROJECT_BINARY_DIR}/generated/include/swarmdrive/common/version.hpp @ONLY)
+add_library(swarmdrive_version INTERFACE)
+target_include_directories(swarmdrive_version INTERFACE ${PROJECT_BINARY_DIR}/generated/include)
 swarmdrive_module(geometry DEPS swarmdrive_common)
 # The exact degenerate-case rules of the polygon queries assume unfused multiply-adds.
 target_compile_options(swarmdrive_geometry PRIVATE -ffp-contract=off)
@@ -124,7 +131,7 @@ target_link_libraries(swarmdrive_sumo PUBLIC swarmdrive_core swarmdrive_lane_uni
 set_target_properties(swarmdrive_sumo PROPERTIES LINKER_LANGUAGE CXX)
 
 swarmdrive_module(sim DEPS swarmdrive_sumo nlohmann_json::nlohmann_json Boost::program_options)
-target_link_libraries(swarmdrive_sim PRIVATE pugixml::pugixml)
+target_link_libraries(swarmdrive_sim PRIVATE pugixml::pugixml swarmdrive_version)
 # Sweeps (docs/sweeps.md): runs `swarmdrive run` child processes and reads their JSON; no SUMO.
 swarmdrive_module(sweep DEPS swarmdrive_common nlohmann_json::nlohmann_json Boost::program_options)
 
@@ -133,9 +140,8 @@ file(GLOB _cli_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/cli/*.cpp)
 list(REMOVE_ITEM _cli_srcs ${PROJECT_SOURCE_DIR}/src/cli/main.cpp)
 target_sources(swarmdrive PRIVATE ${_cli_srcs})
 target_link_libraries(swarmdrive PRIVATE swarmdrive_sim swarmdrive_sweep swarmdrive_core Boost::program_options
-                      swarmdrive_warnings)
-target_compile_definitions(swarmdrive PRIVATE SWARMDRIVE_VERSION="${PROJECT_VERSION}"
-                           SWARMDRIVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # run --plots: scripts/
+                      swarmdrive_version swarmdrive_warnings)
+target_compile_definitions(swarmdrive PRIVATE SWARMDRIVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # run --plots: scripts/
 
 if(SWARMDRIVE_BUILD_TESTS)
   enable_testing()

@@ -14,7 +14,8 @@ function(swarmdrive_unit_tests module)
   target_compile_definitions(test_${module} PRIVATE
     SWARMDRIVE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
     SWARMDRIVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    SWARMDRIVE_BINARY="$<TARGET_FILE:swarmdrive>")
+    SWARMDRIVE_BINARY="$<TARGET_FILE:swarmdrive>"
+    SWARMDRIVE_PROJECT_VERSION="${PROJECT_VERSION}")  # project(VERSION), for the version tests
   # TIMEOUT: a test that hangs (e.g. on a SUMO process) fails in 5 min instead of ctest's 25.
   gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit TIMEOUT 300)
 endfunction()

@@ -17,6 +17,7 @@
 #include "run_command.hpp"
 #include "swarmdrive/common/error.hpp"
 #include "swarmdrive/common/exit_code.hpp"
+#include "swarmdrive/common/version.hpp"
 #include "swarmdrive/planner/plan_json.hpp"
 #include "swarmdrive/planner/planner.hpp"
 #include "swarmdrive/sim/options_binding.hpp"
@@ -222,7 +223,7 @@ int run(const std::vector<std::string>& args) {
     return kExitOk;
   }
   if (command == "--version") {
-    std::cout << "swarmdrive " << SWARMDRIVE_VERSION << '\n';
+    std::cout << "swarmdrive " << swarmdrive::kVersion << '\n';
     return kExitOk;
   }
   if (command == "plan") return run_plan({args.begin() + 1, args.end()});

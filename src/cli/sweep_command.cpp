@@ -22,6 +22,7 @@
 
 #include "swarmdrive/common/error.hpp"
 #include "swarmdrive/common/exit_code.hpp"
+#include "swarmdrive/common/version.hpp"
 #include "swarmdrive/sim/options_binding.hpp"
 #include "swarmdrive/sim/scenario.hpp"
 #include "swarmdrive/sweep/grid.hpp"
@@ -30,10 +31,6 @@
 #include "swarmdrive/sweep/slurm_executor.hpp"
 #include "swarmdrive/sweep/sweep_file.hpp"
 #include "swarmdrive/sweep/text.hpp"
-
-#ifndef SWARMDRIVE_VERSION
-#define SWARMDRIVE_VERSION "unknown"
-#endif
 
 namespace swarmdrive::cli {
 namespace {
@@ -138,7 +135,7 @@ std::string sumo_version(const std::vector<sweep::JobResult>& results) {
 
 sweep::ReportHeader report_header(const std::string& sweep_arg, const std::string& out,
                                   const std::string& sumo) {
-  return {sweep_arg, out, sweep::utc_now(), sweep::machine_description(), SWARMDRIVE_VERSION, sumo};
+  return {sweep_arg, out, sweep::utc_now(), sweep::machine_description(), std::string(kVersion), sumo};
 }
 
 /// `sweep --slurm-task TASKS.json [--task-index N]`: one array task (default index:

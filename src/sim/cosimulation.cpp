@@ -14,6 +14,7 @@
 #include <optional>
 
 #include "swarmdrive/common/error.hpp"
+#include "swarmdrive/common/version.hpp"
 #include "swarmdrive/sim/ego_motion.hpp"
 #include "swarmdrive/sim/ego_trip.hpp"
 #include "swarmdrive/sim/input_checks.hpp"
@@ -26,10 +27,6 @@
 #include "swarmdrive/sim/startup_stderr.hpp"
 #include "swarmdrive/sumo/bridge.hpp"
 #include "swarmdrive/sumo/world_builder.hpp"
-
-#ifndef SWARMDRIVE_VERSION
-#define SWARMDRIVE_VERSION "0.1.0"
-#endif
 
 namespace swarmdrive::sim {
 namespace {
@@ -151,7 +148,7 @@ CoSimulation::CoSimulation(const Scenario& scenario, const RunOptions& options)
   summary_.scenario = scenario.name;
   summary_.seed = scenario.seed;
   summary_.driver = driver_name(options.driver);
-  summary_.swarmdrive_version = SWARMDRIVE_VERSION;
+  summary_.swarmdrive_version = kVersion;
   summary_.sumo_version = sumo::Bridge::sumo_version();
   summary_.outcome = Outcome::kCompleted;
   summary_.notices = scenario.notices;

@@ -40,6 +40,7 @@ const std::vector<Metric>& metrics() {
       {"plan_ms_p99", "plan_ms", "p99"},
       {"fallback_cycles", "fallback_cycles", nullptr},
       {"real_time_factor", "real_time_factor", nullptr},
+      {"swarmdrive_version", "swarmdrive_version", nullptr},  // of the build that ran the job
   };
   return m;
 }

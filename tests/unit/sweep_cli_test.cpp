@@ -129,6 +129,7 @@ TEST(SweepCli, RealJobsFillJobsCsvAndReportAndResumeSkipsFinishedJobs) {
                                          "plan_ms_p99",
                                          "fallback_cycles",
                                          "real_time_factor",
+                                         "swarmdrive_version",
                                          "wall_s",
                                          "dir"};
   EXPECT_EQ(t.header, head);
@@ -187,6 +188,33 @@ TEST(SweepCli, RealJobsFillJobsCsvAndReportAndResumeSkipsFinishedJobs) {
   const auto rep = run_swarmdrive(sweep_args(file, out, "--report-only"));
   ASSERT_EQ(rep.code, 0) << rep.err;
   EXPECT_NE(slurp(fs::path(out) / "report.md").find("| 0 | 16 | 2/2 |"), std::string::npos);
+}
+
+// version.hpp is generated from project(VERSION): `--version`, a job's summary.json, its jobs.csv
+// row and report.md all name that version (the library once fell back to its own "0.1.0" and the
+// sweep to "unknown").
+TEST(SweepCli, VersionFlagSummaryJobsCsvAndReportNameTheCMakeProjectVersion) {
+  const std::string version = SWARMDRIVE_PROJECT_VERSION;
+  ASSERT_FALSE(version.empty());
+  const auto v = run_swarmdrive("--version");
+  ASSERT_EQ(v.code, 0) << v.err;
+  EXPECT_EQ(v.out, "swarmdrive " + version + "\n");
+
+  const Scratch s;
+  tiny_scenario(s);
+  const std::string file =
+      s.write("sweeps/one.ini", "[sweep]\nscenarios = ../tiny.ini\ndensity = 0\nseed = 1\n");
+  const std::string out = s.path("out");
+  const auto r = run_swarmdrive(sweep_args(file, out));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Table t = read_jobs(out);
+  ASSERT_EQ(t.rows.size(), 1u);
+  EXPECT_EQ(cell(t, 0, "swarmdrive_version"), version);
+  const auto summary =
+      nlohmann::json::parse(slurp(fs::path(out) / cell(t, 0, "dir") / "summary.json"));
+  EXPECT_EQ(summary.at("swarmdrive_version"), version);
+  const std::string report = slurp(fs::path(out) / "report.md");
+  EXPECT_NE(report.find("- swarmdrive " + version + ","), std::string::npos) << report;
 }
 
 TEST(SweepCli, FailedCrashedAndHungJobsAreRecordedAndDoNotStopTheOthers) {

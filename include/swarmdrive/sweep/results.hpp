@@ -61,7 +61,8 @@ std::optional<JobResult> resumable_result(const nlohmann::json& record,
 /// the Slurm backend's column of the array tasks' states.
 std::vector<std::string> jobs_csv_header(const Grid& grid, bool slurm_state = false);
 
-/// The metric columns of jobs.csv, after exit_code and before dir (outcome ... wall_s).
+/// The metric columns of jobs.csv, after exit_code and before dir (outcome ... real_time_factor,
+/// swarmdrive_version, wall_s).
 const std::vector<std::string>& metric_columns();
 
 /// jobs.csv: the header and one row per job, in grid order. `dirs` are the job folders relative to
