@@ -25,12 +25,12 @@
 #include "swarmdrive/common/version.hpp"
 #include "swarmdrive/sim/options_binding.hpp"
 #include "swarmdrive/sim/scenario.hpp"
+#include "swarmdrive/sweep/files.hpp"
 #include "swarmdrive/sweep/grid.hpp"
 #include "swarmdrive/sweep/report.hpp"
 #include "swarmdrive/sweep/runner.hpp"
 #include "swarmdrive/sweep/slurm_executor.hpp"
 #include "swarmdrive/sweep/sweep_file.hpp"
-#include "swarmdrive/sweep/text.hpp"
 
 namespace swarmdrive::cli {
 namespace {
@@ -135,7 +135,8 @@ std::string sumo_version(const std::vector<sweep::JobResult>& results) {
 
 sweep::ReportHeader report_header(const std::string& sweep_arg, const std::string& out,
                                   const std::string& sumo) {
-  return {sweep_arg, out, sweep::utc_now(), sweep::machine_description(), std::string(kVersion), sumo};
+  return {sweep_arg, out, sweep::utc_now(), sweep::machine_description(), std::string(kVersion),
+          sumo};
 }
 
 /// `sweep --slurm-task TASKS.json [--task-index N]`: one array task (default index:

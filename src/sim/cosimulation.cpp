@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <array>
-#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -14,6 +13,7 @@
 #include <optional>
 
 #include "swarmdrive/common/error.hpp"
+#include "swarmdrive/common/text.hpp"
 #include "swarmdrive/common/version.hpp"
 #include "swarmdrive/sim/ego_motion.hpp"
 #include "swarmdrive/sim/ego_trip.hpp"
@@ -33,12 +33,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// Shortest text that parses back to exactly v ("3", "0.05").
-std::string format_number(double v) {
-  std::array<char, 64> buf{};
-  const auto r = std::to_chars(buf.data(), buf.data() + buf.size(), v);
-  return {buf.data(), r.ptr};
-}
+using text::format_number;
 
 /// The ego's executed motion, for the statistics of the summary.
 struct Stats {

@@ -7,8 +7,8 @@
 #include <string_view>
 #include <vector>
 
-#include "number_text.hpp"
 #include "swarmdrive/common/error.hpp"
+#include "swarmdrive/common/text.hpp"
 #include "xml_file.hpp"
 
 namespace swarmdrive::sim {
@@ -16,11 +16,12 @@ namespace {
 
 using detail::parse_sumo_time;
 
-using detail::format_number;
-using detail::parse_number;
+using text::format_number;
 
-std::optional<double> number_attr(const pugi::xml_node& e, const char* name) {
-  return parse_number<double>(e.attribute(name).value());
+/// The attribute as a T (spaces around it allowed); nullopt if absent or not exactly one number.
+template <class T = double>
+std::optional<T> number_attr(const pugi::xml_node& e, const char* name) {
+  return text::parse_number<T>(text::trim(e.attribute(name).value()));
 }
 
 /// The depart of the flow's n-th vehicle ("<id>.<n>"), if the flow makes one; nullopt inside:
@@ -30,7 +31,7 @@ std::optional<std::optional<double>> flow_depart(const pugi::xml_node& flow, lon
                                                  double run_begin_s) {
   const double begin = parse_sumo_time(flow.attribute("begin").value()).value_or(run_begin_s);
   const std::optional<double> end = parse_sumo_time(flow.attribute("end").value());
-  const std::optional<long> number = parse_number<long>(flow.attribute("number").value());
+  const std::optional<long> number = number_attr<long>(flow, "number");
   std::optional<double> period = number_attr(flow, "period");
   for (const char* per_hour : {"vehsPerHour", "perHour"}) {
     if (const auto vph = number_attr(flow, per_hour); vph && *vph > 0.0) period = 3600.0 / *vph;
@@ -73,7 +74,7 @@ std::optional<Match> find_ego(const pugi::xml_document& doc, const std::string& 
                id.compare(0, eid.size(), eid) == 0 && id[eid.size()] == '.') {
       const std::string_view index = std::string_view(id).substr(eid.size() + 1);
       if (index.find_first_not_of("0123456789") != std::string_view::npos) return;
-      const std::optional<long> n = parse_number<long>(index);
+      const std::optional<long> n = text::parse_number<long>(index);
       if (!n) return;
       if (const auto depart = flow_depart(e, *n, run_begin_s)) {
         found = Match{e, *depart, *depart ? format_number(**depart) : std::string()};
@@ -135,7 +136,7 @@ EgoTrip read_ego_trip(const Scenario& scenario) {
     trip.file = file;
     trip.depart_s = m->depart_s;
     trip.arrival_pos_m = number_attr(m->element, "arrivalPos");
-    trip.arrival_lane = parse_number<int>(m->element.attribute("arrivalLane").value());
+    trip.arrival_lane = number_attr<int>(m->element, "arrivalLane");
     trip.arrival_speed_mps = number_attr(m->element, "arrivalSpeed");
     return trip;
   }

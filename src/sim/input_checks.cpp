@@ -6,6 +6,7 @@
 #include <string>
 
 #include "swarmdrive/common/error.hpp"
+#include "swarmdrive/common/text.hpp"
 
 namespace swarmdrive::sim {
 namespace {
@@ -13,14 +14,6 @@ namespace {
 bool is_gzip(const std::string& bytes) {
   return bytes.size() >= 2 && static_cast<unsigned char>(bytes[0]) == 0x1f &&
          static_cast<unsigned char>(bytes[1]) == 0x8b;
-}
-
-std::string strip_xml_comments(std::string xml) {
-  for (std::size_t open = xml.find("<!--"); open != std::string::npos; open = xml.find("<!--")) {
-    const std::size_t close = xml.find("-->", open + 4);
-    xml.erase(open, close == std::string::npos ? std::string::npos : close + 3 - open);
-  }
-  return xml;
 }
 
 }  // namespace
@@ -32,7 +25,7 @@ void check_net_file(const Scenario& scenario) {
   in.read(head.data(), static_cast<std::streamsize>(head.size()));
   head.resize(static_cast<std::size_t>(in.gcount()));
   if (is_gzip(head)) return;  // SUMO reads .net.xml.gz: not checked here
-  head = strip_xml_comments(head);
+  head = text::strip_xml_comments(head);
   std::smatch m;
   static const std::regex root(R"(<([A-Za-z_][\w.:-]*))");
   if (!std::regex_search(head, m, root)) {

@@ -16,6 +16,8 @@
 #include <system_error>
 #include <type_traits>
 
+#include "swarmdrive/common/text.hpp"
+
 namespace swarmdrive::sim {
 namespace po = boost::program_options;
 
@@ -111,10 +113,7 @@ bool allows_infinite(std::string_view name) {
 
 /// Shortest text that parses back to exactly v ("0.3", "1e-06", "-inf").
 std::string format_value(double v) {
-  if (std::isinf(v)) return v < 0 ? "-inf" : "inf";
-  std::array<char, 64> buf{};
-  const auto r = std::to_chars(buf.data(), buf.data() + buf.size(), v);
-  return {buf.data(), r.ptr};
+  return text::format_number(v);
 }
 std::string format_value(bool v) {
   return v ? "true" : "false";
@@ -135,12 +134,7 @@ const char* value_name() {
   }
 }
 
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
-    s.remove_suffix(1);
-  return s;
-}
+using text::trim;
 
 /// The value as shown in an error message: control characters escaped ("\\n") and cut after
 /// 60 characters, so the message stays one line (a .sumocfg value may span lines; found by

@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <array>
 #include <cerrno>
-#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -14,6 +13,7 @@
 #include <system_error>
 
 #include "swarmdrive/common/error.hpp"
+#include "swarmdrive/common/text.hpp"
 #include "swarmdrive/planner/cost_terms.hpp"
 
 namespace swarmdrive::sim {
@@ -21,26 +21,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// Shortest text that parses back to exactly v; "nan", "inf", "-inf" for non-finite values.
-void append_number(std::string& out, double v) {
-  std::array<char, 64> buf{};
-  const auto r = std::to_chars(buf.data(), buf.data() + buf.size(), v);
-  out.append(buf.data(), r.ptr);
-}
+using text::append_number;  // shortest round-trip text; "nan", "inf", "-inf" when not finite
 
-/// RFC 4180 quoting: only fields with a comma, quote or line break are quoted.
-void append_text(std::string& out, const std::string& s) {
-  if (s.find_first_of(",\"\r\n") == std::string::npos) {
-    out += s;
-    return;
-  }
-  out += '"';
-  for (const char ch : s) {
-    if (ch == '"') out += '"';
-    out += ch;
-  }
-  out += '"';
-}
+using text::append_csv_field;  // RFC 4180: quoted only with a comma, quote or line break
 
 template <class T>
 nlohmann::json or_null(const std::optional<T>& v) {
@@ -142,7 +125,7 @@ void Recorder::record(const CycleRecord& row) {
     line += row.plan->status == planner::PlanStatus::kFallback ? '1' : '0';
   }
   line += ',';
-  append_text(line, row.stop_line);
+  append_csv_field(line, row.stop_line);
   line += ',';
   line += std::to_string(row.obstacles);
   line += '\n';

@@ -16,9 +16,9 @@
 #include <system_error>
 
 #include "swarmdrive/common/error.hpp"
+#include "swarmdrive/common/text.hpp"
 
 // The planner keys come from the one binding the CLI uses as well.
-#include "number_text.hpp"
 #include "sumocfg.hpp"
 #include "swarmdrive/sim/options_binding.hpp"
 #include "xml_file.hpp"
@@ -32,14 +32,11 @@ namespace {
 const char* const kCommandLine = "command line";
 constexpr double kSumocfgDefaultDuration_s = 3600.0;
 
-using detail::format_number;
+using text::format_number;
 
+/// text::trim as a string.
 std::string trim_copy(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) {
-    s.remove_suffix(1);
-  }
-  return std::string(s);
+  return std::string(text::trim(s));
 }
 
 bool is_planner_key(const std::string& key) {

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <filesystem>
 
-#include "number_text.hpp"
 #include "sumocfg.hpp"
+#include "swarmdrive/common/text.hpp"
 #include "swarmdrive/sim/scenario.hpp"
 
 namespace swarmdrive::sim {
@@ -17,7 +17,7 @@ using detail::kSumoDefaultSeed;
 using detail::kSumoDefaultStep_s;
 using detail::whole_ms;
 
-using detail::format_number;
+using text::format_number;
 
 }  // namespace
 

@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "swarmdrive/common/error.hpp"
+#include "swarmdrive/common/text.hpp"
 #include "swarmdrive/sim/options_binding.hpp"
 #include "xml_file.hpp"
 
@@ -35,12 +36,7 @@ std::string canonical(std::string_view name) {
   return std::string(name);
 }
 
-std::string_view trim(std::string_view s) {
-  constexpr std::string_view kSpace = " \t\r\n";
-  const auto b = s.find_first_not_of(kSpace);
-  if (b == std::string_view::npos) return {};
-  return s.substr(b, s.find_last_not_of(kSpace) - b + 1);
-}
+using text::trim;
 
 /// Option name → value text, the first occurrence of each (SUMO rejects an option set twice).
 std::map<std::string, std::string> read_options(const std::string& path) {

@@ -12,8 +12,8 @@
 #include <system_error>
 #include <vector>
 
-#include "number_text.hpp"
 #include "swarmdrive/common/error.hpp"
+#include "swarmdrive/common/text.hpp"
 
 namespace swarmdrive::sim::detail {
 
@@ -47,13 +47,14 @@ void parse_xml(const std::string& path, const std::string& bytes, pugi::xml_docu
                    "): " + r.description());
 }
 
-std::optional<double> parse_sumo_time(std::string_view text) {
-  if (text.find(':') == std::string_view::npos) return parse_number<double>(text);
+std::optional<double> parse_sumo_time(std::string_view time_text) {
+  const std::string_view s = text::trim(time_text);
+  if (s.find(':') == std::string_view::npos) return text::parse_number<double>(s);
   // SUMO's string2time: "H:M:S" or "D:H:M:S" (seconds may have a fraction).
   std::vector<std::string_view> parts;
   for (std::size_t begin = 0;;) {
-    const std::size_t colon = text.find(':', begin);
-    parts.push_back(text.substr(begin, colon == std::string_view::npos ? colon : colon - begin));
+    const std::size_t colon = s.find(':', begin);
+    parts.push_back(s.substr(begin, colon == std::string_view::npos ? colon : colon - begin));
     if (colon == std::string_view::npos) break;
     begin = colon + 1;
   }
@@ -62,7 +63,7 @@ std::optional<double> parse_sumo_time(std::string_view text) {
   const std::size_t first = 4 - parts.size();
   double seconds = 0.0;
   for (std::size_t i = 0; i < parts.size(); ++i) {
-    const std::optional<double> v = parse_number<double>(parts[i]);
+    const std::optional<double> v = text::parse_number<double>(text::trim(parts[i]));
     if (!v) return std::nullopt;
     seconds += *v * kFactor[first + i];
   }

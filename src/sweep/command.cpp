@@ -15,7 +15,7 @@
 #include <cstring>
 #include <filesystem>
 
-#include "swarmdrive/sweep/text.hpp"
+#include "swarmdrive/common/text.hpp"
 
 extern char** environ;
 
@@ -26,7 +26,7 @@ std::string find_program(const std::string& name) {
   if (name.empty()) return {};
   if (name.find('/') != std::string::npos) return ::access(name.c_str(), X_OK) == 0 ? name : "";
   const char* path = std::getenv("PATH");
-  for (const std::string& dir : split(path != nullptr ? path : "/usr/bin:/bin", ':')) {
+  for (const std::string& dir : text::split(path != nullptr ? path : "/usr/bin:/bin", ':')) {
     if (dir.empty()) continue;
     const std::string candidate = (fs::path(dir) / name).string();
     std::error_code ec;
@@ -130,8 +130,8 @@ std::string describe_failure(const std::vector<std::string>& argv, const Command
   const std::string name = argv.empty() ? std::string("command") : argv[0];
   if (!r.started) return name + ": cannot run it (" + r.err + ")";
   if (r.timed_out) return name + ": no answer (killed after its time limit)";
-  std::string line = trim(r.err.substr(0, r.err.find('\n')));
-  if (line.empty()) line = trim(r.out.substr(0, r.out.find('\n')));
+  std::string line(text::trim(std::string_view(r.err).substr(0, r.err.find('\n'))));
+  if (line.empty()) line = text::trim(std::string_view(r.out).substr(0, r.out.find('\n')));
   return name + ": exit code " + std::to_string(r.exit_code) + (line.empty() ? "" : ": " + line);
 }
 

@@ -10,7 +10,8 @@
 #include <system_error>
 
 #include "swarmdrive/common/error.hpp"
-#include "swarmdrive/sweep/text.hpp"
+#include "swarmdrive/common/text.hpp"
+#include "swarmdrive/sweep/files.hpp"
 
 namespace swarmdrive::sweep {
 namespace po = boost::program_options;
@@ -32,7 +33,7 @@ ScenarioInfo read_scenario_info(const std::string& ini) {
     std::istringstream in(text);
     const po::options_description none;
     for (const po::option& o : po::parse_config_file(in, none, true).options) {
-      if (!o.value.empty()) values.emplace(o.string_key, trim(o.value.front()));
+      if (!o.value.empty()) values.emplace(o.string_key, text::trim(o.value.front()));
     }
   } catch (const po::error& e) {
     throw InputError(ini + ": " + e.what());
@@ -44,12 +45,12 @@ ScenarioInfo read_scenario_info(const std::string& ini) {
     }
     return it->second;
   };
-  double density = 0.0;
-  if (!parse_number(get("traffic.density"), density)) {
+  const std::optional<double> density = text::parse_number<double>(get("traffic.density"));
+  if (!density) {
     throw InputError(ini + ": traffic.density: expected a number, got '" + get("traffic.density") +
                      "'");
   }
-  info.density = format_number(density);
+  info.density = text::format_number(*density);
   info.seed = get("sim.seed");
   fs::path templ(get("traffic.routes"));
   if (templ.is_relative()) templ = fs::absolute(ini).parent_path() / templ;
@@ -77,12 +78,11 @@ std::vector<std::string> shipped_densities(const std::string& traffic_template,
         name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0) {
       continue;
     }
-    double d = 0.0;
     const std::string middle =
         name.substr(prefix.size(), name.size() - prefix.size() - suffix.size());
-    if (parse_number(middle, d) && d >= 0.0 && middle == format_number(d) &&
-        entry.is_regular_file(ec)) {
-      found.push_back(d);
+    const std::optional<double> d = text::parse_number<double>(middle);
+    if (d && *d >= 0.0 && middle == text::format_number(*d) && entry.is_regular_file(ec)) {
+      found.push_back(*d);
     }
   }
   if (found.empty()) {
@@ -90,7 +90,7 @@ std::vector<std::string> shipped_densities(const std::string& traffic_template,
   }
   std::sort(found.begin(), found.end());
   std::vector<std::string> out;
-  for (const double d : found) out.push_back(format_number(d));
+  for (const double d : found) out.push_back(text::format_number(d));
   return out;
 }
 
@@ -99,7 +99,7 @@ std::string name_token(const std::string& value, bool is_path) {
   if (is_path) {
     // A path list names its files' stems joined by '+'.
     std::string stems;
-    for (const std::string& p : split(value, ',')) {
+    for (const std::string& p : text::split(value, ',')) {
       if (!stems.empty()) stems += '+';
       stems += fs::path(p).stem().string();
     }

@@ -12,7 +12,7 @@
 #include <map>
 #include <sstream>
 
-#include "swarmdrive/sweep/text.hpp"
+#include "swarmdrive/common/text.hpp"
 
 namespace swarmdrive::sweep {
 namespace {
@@ -36,9 +36,9 @@ std::optional<double> mean_of(const std::vector<const std::vector<std::string>*>
   double sum = 0.0;
   int n = 0;
   for (const auto* r : rows) {
-    double v = 0.0;
-    if (col >= 0 && parse_number((*r)[col], v)) {
-      sum += v;
+    const std::optional<double> v = col >= 0 ? text::parse_number<double>((*r)[col]) : std::nullopt;
+    if (v) {
+      sum += *v;
       ++n;
     }
   }
@@ -49,8 +49,8 @@ std::optional<double> mean_of(const std::vector<const std::vector<std::string>*>
 std::optional<double> min_of(const std::vector<const std::vector<std::string>*>& rows, int col) {
   std::optional<double> m;
   for (const auto* r : rows) {
-    double v = 0.0;
-    if (col >= 0 && parse_number((*r)[col], v)) m = m ? std::min(*m, v) : v;
+    const std::optional<double> v = col >= 0 ? text::parse_number<double>((*r)[col]) : std::nullopt;
+    if (v) m = m ? std::min(*m, *v) : *v;
   }
   return m;
 }
@@ -70,7 +70,7 @@ std::string machine_description() {
   std::string line;
   while (std::getline(in, line)) {
     if (line.rfind("model name", 0) == 0) {
-      model = trim(line.substr(line.find(':') + 1));
+      model = text::trim(std::string_view(line).substr(line.find(':') + 1));
       break;
     }
   }
@@ -154,12 +154,10 @@ std::string report_markdown(const Table& jobs, const ReportHeader& h) {
   for (const std::string& sc : scenarios) {
     auto& list = groups[sc];
     std::stable_sort(list.begin(), list.end(), [](const Group& a, const Group& b) {
-      double x = 0.0;
-      double y = 0.0;
-      const bool nx = parse_number(a.density, x);
-      const bool ny = parse_number(b.density, y);
-      if (nx && ny) return x < y;
-      return nx && !ny;
+      const std::optional<double> x = text::parse_number<double>(a.density);
+      const std::optional<double> y = text::parse_number<double>(b.density);
+      if (x && y) return *x < *y;
+      return x && !y;
     });
     md << "\n## " << sc << "\n\n| density (veh/h/lane) |";
     if (show_driver) md << " driver |";
@@ -177,10 +175,10 @@ std::string report_markdown(const Table& jobs, const ReportHeader& h) {
       int success = 0;
       long collisions = 0;
       for (const auto* r : ran) {
-        double coll = 0.0;
-        const bool has_coll = c_coll >= 0 && parse_number((*r)[c_coll], coll);
-        if (has_coll) collisions += std::lround(coll);
-        if (c_goal >= 0 && (*r)[c_goal] == "1" && has_coll && coll == 0.0) ++success;
+        const std::optional<double> coll =
+            c_coll >= 0 ? text::parse_number<double>((*r)[c_coll]) : std::nullopt;
+        if (coll) collisions += std::lround(*coll);
+        if (c_goal >= 0 && (*r)[c_goal] == "1" && coll && *coll == 0.0) ++success;
       }
       md << "| " << g.density << " |";
       if (show_driver) md << ' ' << g.driver << " |";

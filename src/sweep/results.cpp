@@ -6,10 +6,9 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include "swarmdrive/common/exit_code.hpp"
-#include "swarmdrive/sweep/text.hpp"
+#include "swarmdrive/common/text.hpp"
 
 namespace swarmdrive::sweep {
 namespace fs = std::filesystem;
@@ -51,7 +50,7 @@ std::string cell(const nlohmann::json& v) {
   if (v.is_boolean()) return v.get<bool>() ? "1" : "0";
   if (v.is_number_integer()) return std::to_string(v.get<long long>());
   if (v.is_number_unsigned()) return std::to_string(v.get<unsigned long long>());
-  if (v.is_number()) return format_number(v.get<double>());
+  if (v.is_number()) return text::format_number(v.get<double>());
   if (v.is_string()) return v.get<std::string>();
   return {};
 }
@@ -173,7 +172,7 @@ std::string jobs_csv(const Grid& grid, const std::vector<JobResult>& results,
   const auto line = [&out](const std::vector<std::string>& fields) {
     for (std::size_t i = 0; i < fields.size(); ++i) {
       if (i > 0) out += ',';
-      out += csv_field(fields[i]);
+      text::append_csv_field(out, fields[i]);
     }
     out += '\n';
   };
@@ -199,7 +198,7 @@ std::string jobs_csv(const Grid& grid, const std::vector<JobResult>& results,
       }
       f.push_back(v);
     }
-    f.push_back(r.wall_s >= 0.0 ? format_number(r.wall_s) : std::string());
+    f.push_back(r.wall_s >= 0.0 ? text::format_number(r.wall_s) : std::string());
     f.push_back(dirs[i]);
     line(f);
   }
@@ -213,19 +212,12 @@ int Table::column(const std::string& name) const {
 
 Table parse_table(const std::string& csv_text) {
   Table t;
-  std::istringstream in(csv_text);
-  std::string line;
-  bool first = true;
-  while (std::getline(in, line)) {
-    if (trim(line).empty()) continue;
-    std::vector<std::string> fields = parse_csv_line(line);
-    if (first) {
-      t.header = std::move(fields);
-      first = false;
-      continue;
-    }
-    fields.resize(t.header.size());
-    t.rows.push_back(std::move(fields));
+  std::vector<std::vector<std::string>> records = text::parse_csv(csv_text);
+  if (records.empty()) return t;
+  t.header = std::move(records.front());
+  for (std::size_t i = 1; i < records.size(); ++i) {
+    records[i].resize(t.header.size());
+    t.rows.push_back(std::move(records[i]));
   }
   return t;
 }

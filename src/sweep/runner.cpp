@@ -17,9 +17,10 @@
 #include <ostream>
 
 #include "swarmdrive/common/error.hpp"
+#include "swarmdrive/common/text.hpp"
+#include "swarmdrive/sweep/files.hpp"
 #include "swarmdrive/sweep/progress.hpp"
 #include "swarmdrive/sweep/slurm.hpp"  // shell_quote
-#include "swarmdrive/sweep/text.hpp"
 
 namespace swarmdrive::sweep {
 namespace fs = std::filesystem;
@@ -248,8 +249,9 @@ RunOutcome run_grid(const Grid& grid, const RunnerOptions& options, std::ostream
       append_line(
           log_path(options.out_dir, job),
           std::string("# sweep: ") + to_string(r.status) + ", exit code " +
-              std::to_string(*r.exit_code) + ", " + format_number(r.wall_s) + " s" +
-              (s.timed_out ? " (timeout after " + format_number(options.timeout_s) + " s)" : ""));
+              std::to_string(*r.exit_code) + ", " + text::format_number(r.wall_s) + " s" +
+              (s.timed_out ? " (timeout after " + text::format_number(options.timeout_s) + " s)"
+                           : ""));
       progress.finished(job, r, static_cast<int>(running.size()));
       update();
     }

@@ -6,7 +6,7 @@
 #include <regex>
 
 #include "swarmdrive/common/error.hpp"
-#include "swarmdrive/sweep/text.hpp"
+#include "swarmdrive/common/text.hpp"
 
 namespace swarmdrive::sweep {
 namespace fs = std::filesystem;
@@ -26,7 +26,7 @@ void set_slurm_option(SlurmOptions& o, const std::string& key_in, const std::str
                       const std::string& what) {
   std::string key = key_in;
   std::replace(key.begin(), key.end(), '_', '-');
-  const std::string v = trim(value);
+  const std::string v(text::trim(value));
   const auto bad = [&](const std::string& expected) {
     return InputError(what + ": expected " + expected + ", got '" + value + "'");
   };
@@ -41,24 +41,23 @@ void set_slurm_option(SlurmOptions& o, const std::string& key_in, const std::str
     }
     o.time = v;
   } else if (key == "max-parallel") {
-    double n = 0.0;
-    if (!parse_number(v, n) || n < 1.0 || n != static_cast<double>(static_cast<long>(n)) ||
-        n > 1e6) {
+    const std::optional<double> n = text::parse_number<double>(v);
+    if (!n || *n < 1.0 || *n != static_cast<double>(static_cast<long>(*n)) || *n > 1e6) {
       throw bad("an integer >= 1");
     }
-    o.max_parallel = static_cast<int>(n);
+    o.max_parallel = static_cast<int>(*n);
   } else if (key == "extra") {
     o.extra = split_shell_words(v, what);
   } else if (key == "setup") {
     if (v.empty() || v.find('\n') != std::string::npos) throw bad("one non-empty shell line");
     o.setup.push_back(v);
   } else if (key == "poll" || key == "wait-timeout") {
-    double s = 0.0;
+    const std::optional<double> s = text::parse_number<double>(v);
     const bool zero_ok = key == "wait-timeout";
-    if (!parse_number(v, s) || s < 0.0 || (!zero_ok && s == 0.0)) {
+    if (!s || *s < 0.0 || (!zero_ok && *s == 0.0)) {
       throw bad(zero_ok ? "seconds >= 0 (0: none)" : "seconds > 0");
     }
-    (zero_ok ? o.wait_timeout_s : o.poll_s) = s;
+    (zero_ok ? o.wait_timeout_s : o.poll_s) = *s;
   } else {
     std::string names;
     for (const std::string& n : slurm_option_names()) names += (names.empty() ? "" : ", ") + n;

@@ -11,10 +11,11 @@
 #include <ostream>
 
 #include "swarmdrive/common/error.hpp"
+#include "swarmdrive/common/text.hpp"
 #include "swarmdrive/sweep/command.hpp"
+#include "swarmdrive/sweep/files.hpp"
 #include "swarmdrive/sweep/progress.hpp"
 #include "swarmdrive/sweep/runner.hpp"
-#include "swarmdrive/sweep/text.hpp"
 
 namespace swarmdrive::sweep {
 namespace fs = std::filesystem;
@@ -129,7 +130,7 @@ std::string last_job_id(const std::string& out_dir) {
   std::ifstream in(job_id_path(out_dir));
   std::string id;
   std::getline(in, id);
-  return trim(id);
+  return std::string(text::trim(id));
 }
 
 std::string submit(const Submission& s, const SlurmSweep& sweep) {
@@ -159,7 +160,7 @@ std::string submit(const Submission& s, const SlurmSweep& sweep) {
   fs::remove(job_id_path(sweep.out_dir), ec);
   const CommandOutput r = run_command(s.sbatch, kCommandTimeoutS);
   // --parsable: "<id>" or "<id>;<cluster>"
-  const std::string id = trim(r.out.substr(0, r.out.find_first_of(";\n")));
+  const std::string id(text::trim(std::string_view(r.out).substr(0, r.out.find_first_of(";\n"))));
   if (!r.started || r.exit_code != 0 || id.empty() ||
       id.find_first_not_of("0123456789") != std::string::npos) {
     throw Error("the sweep was not submitted: " + describe_failure(s.sbatch, r));

@@ -4,7 +4,7 @@
 #include <set>
 #include <sstream>
 
-#include "swarmdrive/sweep/text.hpp"
+#include "swarmdrive/common/text.hpp"
 
 namespace swarmdrive::sweep {
 
@@ -32,7 +32,7 @@ std::string field(const std::string& line, const std::string& key) {
 }
 
 std::string first_word(const std::string& s) {
-  const std::string t = trim(s);
+  const std::string t(text::trim(s));
   return t.substr(0, t.find(' '));
 }
 
@@ -46,7 +46,7 @@ bool expand_task_ids(const std::string& text_in, std::vector<std::size_t>& out) 
   text = text.substr(0, text.find('%'));
   if (text.empty()) return false;
   std::vector<std::size_t> ids;
-  for (const std::string& part : split(text, ',')) {
+  for (const std::string& part : text::split(text, ',')) {
     const std::size_t dash = part.find('-');
     std::size_t a = 0;
     std::size_t b = 0;
@@ -69,7 +69,7 @@ TaskStates parse_sacct(const std::string& text, const std::string& job_id) {
   std::string line;
   const std::string prefix = job_id + "_";
   while (std::getline(in, line)) {
-    const std::vector<std::string> f = split(line, '|');
+    const std::vector<std::string> f = text::split(line, '|');
     if (f.size() < 2 || f[0].rfind(prefix, 0) != 0) continue;
     const std::string task = f[0].substr(prefix.size());
     if (task.find('.') != std::string::npos) continue;  // a step: ID_i.batch, ID_i.extern

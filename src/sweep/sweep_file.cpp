@@ -9,7 +9,8 @@
 #include <system_error>
 
 #include "swarmdrive/common/error.hpp"
-#include "swarmdrive/sweep/text.hpp"
+#include "swarmdrive/common/text.hpp"
+#include "swarmdrive/sweep/files.hpp"
 
 namespace swarmdrive::sweep {
 namespace po = boost::program_options;
@@ -63,9 +64,9 @@ void check_sections(const std::string& text, const std::string& file,
   while (std::getline(in, line)) {
     ++number;
     if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
-    const std::string s = trim(line);
+    const std::string s(text::trim(line));
     if (s.size() >= 2 && s.front() == '[' && s.back() == ']') {
-      const std::string name = trim(s.substr(1, s.size() - 2));
+      const std::string name(text::trim(std::string_view(s).substr(1, s.size() - 2)));
       if (allowed.count(name) == 0 && own_sections().count(name) == 0) {
         throw InputError(file + ": line " + std::to_string(number) + ": unknown section '[" + name +
                          "]'");
@@ -94,24 +95,24 @@ std::vector<std::string> parse_densities(const std::string& text, const std::str
   }
   std::set<double> seen;
   for (std::string& v : values) {
-    double d = 0.0;
-    if (!parse_number(v, d) || d < 0.0) {
+    const std::optional<double> d = text::parse_number<double>(v);
+    if (!d || *d < 0.0) {
       throw InputError(what + ": expected densities >= 0 (veh/h/lane) or '" +
                        std::string(kShipped) + "', got '" + v + "'");
     }
-    if (!seen.insert(d).second) throw InputError(what + ": density " + v + " given twice");
-    v = format_number(d);
+    if (!seen.insert(*d).second) throw InputError(what + ": density " + v + " given twice");
+    v = text::format_number(*d);
   }
   return values;
 }
 
 double parse_seconds(const std::string& text, const std::string& what, bool allow_zero) {
-  double v = 0.0;
-  if (!parse_number(text, v) || v < 0.0 || (!allow_zero && v == 0.0)) {
+  const std::optional<double> v = text::parse_number<double>(text);
+  if (!v || *v < 0.0 || (!allow_zero && *v == 0.0)) {
     throw InputError(what + ": expected a number of seconds " + (allow_zero ? ">= 0" : "> 0") +
                      ", got '" + text + "'");
   }
-  return v;
+  return *v;
 }
 
 }  // namespace
@@ -125,15 +126,16 @@ std::vector<std::string> parse_value_list(const std::string& text, const std::st
     if (!seen.insert(v).second) throw InputError(what + ": value '" + v + "' given twice");
     out.push_back(v);
   };
-  for (const std::string& item : split(text, bar ? '|' : ',')) {
+  for (const std::string& item : text::split(text, bar ? '|' : ',')) {
     if (item.empty()) {
       throw InputError(what + ": empty entry in the list '" + text + "'");
     }
     const auto dots = item.find("..");
     long a = 0;
     long b = 0;
-    if (dots != std::string::npos && parse_integer(trim(item.substr(0, dots)), a) &&
-        parse_integer(trim(item.substr(dots + 2)), b)) {
+    if (dots != std::string::npos &&
+        parse_integer(std::string(text::trim(std::string_view(item).substr(0, dots))), a) &&
+        parse_integer(std::string(text::trim(std::string_view(item).substr(dots + 2))), b)) {
       if (b < a || b - a >= kMaxRange) {
         throw InputError(what + ": range '" + item + "' must go upwards and span at most " +
                          std::to_string(kMaxRange) + " values");
@@ -169,7 +171,8 @@ SweepFile parse_sweep_file(const std::string& path, const KeyCatalog& catalog) {
   std::vector<std::pair<std::string, std::string>> density_entries;  // [density], file order
   for (const po::option& o : parsed.options) {
     const std::string& key = o.string_key;
-    const std::string value = o.value.empty() ? std::string() : trim(o.value.front());
+    const std::string value =
+        o.value.empty() ? std::string() : std::string(text::trim(o.value.front()));
     const std::string where = path + ": " + key;
     if (!seen.insert(key).second)
       throw InputError(path + ": key '" + key + "' given more than once");
@@ -235,7 +238,7 @@ SweepFile parse_sweep_file(const std::string& path, const KeyCatalog& catalog) {
             continue;
           }
           std::string joined;
-          for (const std::string& part : split(v, ',')) {
+          for (const std::string& part : text::split(v, ',')) {
             if (part.empty()) {
               throw InputError(where + ": empty entry in the path list '" + v + "'");
             }

@@ -5,8 +5,8 @@
 #include <ostream>
 
 #include "swarmdrive/common/error.hpp"
+#include "swarmdrive/sweep/files.hpp"
 #include "swarmdrive/sweep/runner.hpp"
-#include "swarmdrive/sweep/text.hpp"
 
 namespace swarmdrive::sweep {
 

@@ -21,6 +21,7 @@
 #include <thread>
 #include <vector>
 
+#include "swarmdrive/common/text.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -110,13 +111,7 @@ std::size_t count_lines(const fs::path& p) {
 
 /// Fields of one CSV line (RFC 4180 quotes).
 std::size_t csv_fields(const std::string& line) {
-  std::size_t n = 1;
-  bool quoted = false;
-  for (const char ch : line) {
-    if (ch == '"') quoted = !quoted;
-    if (ch == ',' && !quoted) ++n;
-  }
-  return n;
+  return swarmdrive::text::parse_csv_record(line).size();
 }
 
 /// cycles.csv: every line ends with '\n' and has the header's column count; returns the rows.

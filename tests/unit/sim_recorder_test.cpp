@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "swarmdrive/common/error.hpp"
+#include "swarmdrive/common/text.hpp"
 #include "swarmdrive/planner/cost_terms.hpp"
 #include "swarmdrive/sim/recorder.hpp"
 #include "test_support.hpp"
@@ -34,38 +35,9 @@ namespace planner = swarmdrive::planner;
 
 using TempDir = swarmdrive::test::ScratchDir;
 
-/// Splits one CSV line (RFC 4180 quotes).
-std::vector<std::string> split_csv(const std::string& line) {
-  std::vector<std::string> fields(1);
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char ch = line[i];
-    if (quoted) {
-      if (ch == '"' && i + 1 < line.size() && line[i + 1] == '"') {
-        fields.back() += '"';
-        ++i;
-      } else if (ch == '"') {
-        quoted = false;
-      } else {
-        fields.back() += ch;
-      }
-    } else if (ch == '"') {
-      quoted = true;
-    } else if (ch == ',') {
-      fields.emplace_back();
-    } else {
-      fields.back() += ch;
-    }
-  }
-  return fields;
-}
-
+/// The records of a CSV file (common/text.hpp's reader, RFC 4180 quotes).
 std::vector<std::vector<std::string>> read_csv(const std::string& path) {
-  std::ifstream in(path);
-  std::vector<std::vector<std::string>> rows;
-  std::string line;
-  while (std::getline(in, line)) rows.push_back(split_csv(line));
-  return rows;
+  return swarmdrive::text::parse_csv(swarmdrive::test::slurp(path));
 }
 
 /// The whole field as a double (fails the test if it is not one).

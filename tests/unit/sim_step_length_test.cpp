@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "swarmdrive/common/text.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -82,12 +83,7 @@ struct StepRun {
   }
 
   static std::vector<std::string> split(const std::string& line) {
-    std::vector<std::string> cells;
-    std::istringstream in(line);
-    std::string cell;
-    while (std::getline(in, cell, ',')) cells.push_back(cell);
-    if (!line.empty() && line.back() == ',') cells.emplace_back();
-    return cells;
+    return swarmdrive::text::parse_csv_record(line);
   }
 
   int plans() const { return summary.at("plan_ms").at("count").get<int>(); }

@@ -17,8 +17,8 @@
 #include <thread>
 #include <vector>
 
+#include "swarmdrive/common/text.hpp"
 #include "swarmdrive/sweep/results.hpp"
-#include "swarmdrive/sweep/text.hpp"
 #include "sweep_test_support.hpp"
 #include "test_support.hpp"
 
@@ -149,10 +149,10 @@ TEST(SweepCli, RealJobsFillJobsCsvAndReportAndResumeSkipsFinishedJobs) {
     // The metrics are the job's own summary.json.
     const auto summary = nlohmann::json::parse(slurp(fs::path(out) / jobs[i] / "summary.json"));
     EXPECT_EQ(cell(t, i, "mean_speed_mps"),
-              swarmdrive::sweep::format_number(summary["mean_speed_mps"].get<double>()));
+              swarmdrive::text::format_number(summary["mean_speed_mps"].get<double>()));
     EXPECT_EQ(summary["seed"].get<int>(), i < 2 ? 1 : 2);
     EXPECT_EQ(cell(t, i, "sim_time_s"),
-              swarmdrive::sweep::format_number(summary["sim_time_s"].get<double>()));
+              swarmdrive::text::format_number(summary["sim_time_s"].get<double>()));
     EXPECT_EQ(cell(t, i, "goal_reached"), summary["goal_reached"].get<bool>() ? "1" : "0");
     // The log is outside the job folder, with the command line.
     const std::string log = slurp(fs::path(out) / "logs" / (jobs[i] + ".log"));

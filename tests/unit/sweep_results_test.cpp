@@ -6,8 +6,8 @@
 #include <nlohmann/json.hpp>
 
 #include "swarmdrive/common/error.hpp"
+#include "swarmdrive/sweep/files.hpp"
 #include "swarmdrive/sweep/results.hpp"
-#include "swarmdrive/sweep/text.hpp"
 #include "test_support.hpp"
 
 namespace {
