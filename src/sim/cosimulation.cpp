@@ -13,6 +13,7 @@
 #include <optional>
 
 #include "swarmdrive/common/error.hpp"
+#include "swarmdrive/common/run_files.hpp"
 #include "swarmdrive/common/text.hpp"
 #include "swarmdrive/common/version.hpp"
 #include "swarmdrive/sim/ego_motion.hpp"
@@ -179,8 +180,9 @@ void CoSimulation::start_sumo() {
   sumo::Bridge::Options bridge_options;
   bridge_options.args = scenario_.sumo_args(options_.out_dir);
   if (options_.fcd) {
-    bridge_options.args.insert(bridge_options.args.end(),
-                               {"--fcd-output", (fs::path(options_.out_dir) / "fcd.xml").string()});
+    bridge_options.args.insert(
+        bridge_options.args.end(),
+        {"--fcd-output", (fs::path(options_.out_dir) / run_files::kFcd).string()});
   }
   bridge_options.gui = options_.gui;
   if (options_.gui) {  // a view big enough for the whole horizon (screenshots have this size)
@@ -190,7 +192,7 @@ void CoSimulation::start_sumo() {
   try {
     bridge_ = sumo::open_bridge(bridge_options);
   } catch (const SimulationError& e) {
-    startup_stderr.finish((fs::path(options_.out_dir) / "sumo.log").string());
+    startup_stderr.finish((fs::path(options_.out_dir) / run_files::kSumoLog).string());
     const std::string prefix = "sumo: Simulation::start failed: ";
     const std::string what = e.what();
     if (what.rfind(prefix, 0) != 0) throw;

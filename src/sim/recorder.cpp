@@ -13,6 +13,7 @@
 #include <system_error>
 
 #include "swarmdrive/common/error.hpp"
+#include "swarmdrive/common/run_files.hpp"
 #include "swarmdrive/common/text.hpp"
 #include "swarmdrive/planner/cost_terms.hpp"
 
@@ -79,7 +80,7 @@ Recorder::Recorder(const std::string& dir) : dir_(dir) {
     throw InputError(dir + ": cannot create the output directory (" + ec.message() + ")");
   }
   if (!fs::is_directory(dir, ec)) throw InputError(dir + ": not a directory");
-  csv_path_ = (fs::path(dir) / "cycles.csv").string();
+  csv_path_ = (fs::path(dir) / run_files::kCycles).string();
   csv_.open(csv_path_, std::ios::out | std::ios::trunc | std::ios::binary);
   if (!csv_) {
     throw InputError(csv_path_ + ": cannot open for writing (" + std::strerror(errno) + ")");
@@ -187,8 +188,8 @@ void Recorder::write_summary(const Summary& s) const {
   j["message"] = s.message;
   j["notices"] = s.notices;
 
-  const fs::path final_path = fs::path(dir_) / "summary.json";
-  const fs::path tmp_path = fs::path(dir_) / "summary.json.tmp";
+  const fs::path final_path = fs::path(dir_) / run_files::kSummary;
+  const fs::path tmp_path = fs::path(dir_) / run_files::kSummaryTmp;
   {
     std::ofstream out(tmp_path, std::ios::out | std::ios::trunc | std::ios::binary);
     if (!out) {

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "sumocfg.hpp"
+#include "swarmdrive/common/run_files.hpp"
 #include "swarmdrive/common/text.hpp"
 #include "swarmdrive/sim/scenario.hpp"
 
@@ -70,11 +71,12 @@ std::vector<std::string> Scenario::sumo_args(const std::string& out_dir) const {
     // Our own traffic: no teleports (a .sumocfg keeps its own time-to-teleport).
     args.insert(args.end(), {"--time-to-teleport", "-1"});
   }
-  args.insert(args.end(), {"--collision.check-junctions", "true", "--collision.action", "warn",
-                           "--collision.mingap-factor", "0", "--collision-output",
-                           (out / "collisions.xml").string(), "--tripinfo-output",
-                           (out / "tripinfo.xml").string(), "--no-step-log", "true",
-                           "--duration-log.disable", "true", "--log", (out / "sumo.log").string()});
+  args.insert(args.end(),
+              {"--collision.check-junctions", "true", "--collision.action", "warn",
+               "--collision.mingap-factor", "0", "--collision-output",
+               (out / run_files::kCollisions).string(), "--tripinfo-output",
+               (out / run_files::kTripinfo).string(), "--no-step-log", "true",
+               "--duration-log.disable", "true", "--log", (out / run_files::kSumoLog).string()});
   return args;
 }
 

@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "swarmdrive/common/exit_code.hpp"
+#include "swarmdrive/common/run_files.hpp"
 #include "swarmdrive/common/text.hpp"
 
 namespace swarmdrive::sweep {
@@ -94,7 +95,7 @@ nlohmann::json read_json_file(const std::string& path) {
 }
 
 nlohmann::json read_summary(const std::string& job_dir) {
-  nlohmann::json j = read_json_file((fs::path(job_dir) / "summary.json").string());
+  nlohmann::json j = read_json_file((fs::path(job_dir) / run_files::kSummary).string());
   if (j.is_object() && j.contains("outcome") && j["outcome"].is_string()) return j;
   return nullptr;
 }

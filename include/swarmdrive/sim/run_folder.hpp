@@ -1,7 +1,7 @@
 #pragma once
 /// The run folder of `swarmdrive run` (docs/outputs.md): its file names, preparing it, removing
-/// the outputs of a run that failed before its first cycle, and the cycle dumps.
-#include <array>
+/// the outputs of a run that failed before its first cycle, and the cycle dumps. The file names are
+/// common/run_files.hpp.
 #include <string>
 
 #include "swarmdrive/planner/plan.hpp"
@@ -9,14 +9,9 @@
 
 namespace swarmdrive::sim {
 
-/// Every file a run writes directly into its folder (snapshots/ is a folder of its own).
-inline constexpr std::array<const char*, 7> kRunFolderFiles = {
-    "summary.json",   "summary.json.tmp", "cycles.csv", "tripinfo.xml",
-    "collisions.xml", "fcd.xml",          "sumo.log"};
-
 /// Creates the run folder. One with a summary.json or cycles.csv is an earlier run: InputError
-/// naming the folder unless `overwrite`, which removes that run's files (kRunFolderFiles and
-/// snapshots/) first. InputError if the folder cannot be created.
+/// naming the folder unless `overwrite`, which removes that run's files (run_files::kAll and
+/// run_files::kSnapshotsDir) first. InputError if the folder cannot be created.
 void prepare_out_dir(const std::string& out_dir, bool overwrite);
 
 /// Removes the outputs of a run that failed before its first cycle (bad input found by SUMO or
