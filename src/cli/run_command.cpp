@@ -113,7 +113,7 @@ std::string make_plots(const std::string& out_dir) {
   if (pid < 0) return "cannot start " + std::string(kPython);
   if (pid == 0) {
     ::execl(kPython, kPython, script.c_str(), out_dir.c_str(), static_cast<char*>(nullptr));
-    ::_exit(127);
+    ::_exit(to_int(ExitCode::kNotStarted));
   }
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0) {
@@ -121,7 +121,9 @@ std::string make_plots(const std::string& out_dir) {
   }
   const std::string cmd = std::string(kPython) + " " + script + " " + out_dir;
   if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return {};
-  if (WIFEXITED(status) && WEXITSTATUS(status) == 127) return cmd + ": cannot run " + kPython;
+  if (WIFEXITED(status) && WEXITSTATUS(status) == to_int(ExitCode::kNotStarted)) {
+    return cmd + ": cannot run " + kPython;
+  }
   if (WIFEXITED(status)) return cmd + " exited with " + std::to_string(WEXITSTATUS(status));
   return cmd + " was killed by signal " + std::to_string(WTERMSIG(status));
 }

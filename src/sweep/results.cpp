@@ -16,8 +16,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr int kExitInterrupted = 130;
-
 /// The metric columns and where each comes from in summary.json ("" = not from the summary).
 struct Metric {
   const char* column;
@@ -112,7 +110,9 @@ Status classify(int wait_status, bool timed_out, bool interrupted, const nlohman
   const bool finished = !summary.is_null() && summary.value("outcome", "") != "interrupted";
   if (exited && is_driving_outcome(code) && finished) return Status::ok;
   if (timed_out) return Status::timeout;
-  if (interrupted || (exited && code == kExitInterrupted)) return Status::interrupted;
+  if (interrupted || (exited && code == to_int(ExitCode::kInterrupted))) {
+    return Status::interrupted;
+  }
   if (WIFSIGNALED(wait_status)) return Status::crashed;
   return Status::failed;
 }

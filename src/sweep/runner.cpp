@@ -17,6 +17,7 @@
 #include <ostream>
 
 #include "swarmdrive/common/error.hpp"
+#include "swarmdrive/common/exit_code.hpp"
 #include "swarmdrive/common/text.hpp"
 #include "swarmdrive/sweep/files.hpp"
 #include "swarmdrive/sweep/progress.hpp"
@@ -29,7 +30,7 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 constexpr long kPollNs = 200'000'000;  ///< wake-up period for timeouts and the bar (0.2 s)
-constexpr int kExitNotStarted = 127;   ///< the child could not exec the program
+constexpr int kExitNotStarted = to_int(ExitCode::kNotStarted);  ///< the child could not exec
 
 /// A running job.
 struct Slot {

@@ -5,15 +5,11 @@
 #include <ostream>
 
 #include "swarmdrive/common/error.hpp"
+#include "swarmdrive/common/exit_code.hpp"
 #include "swarmdrive/sweep/files.hpp"
 #include "swarmdrive/sweep/runner.hpp"
 
 namespace swarmdrive::sweep {
-
-namespace {
-constexpr int kExitJobFailed = 3;
-constexpr int kExitInterrupted = 130;
-}  // namespace
 
 std::string task_list_json(const TaskList& list) {
   nlohmann::json tasks = nlohmann::json::array();
@@ -84,8 +80,8 @@ int run_task(const TaskList& list, std::size_t index, std::ostream& progress) {
   options.timeout_s = list.timeout_s;
   options.kill_grace_s = list.kill_grace_s;
   const RunOutcome outcome = run_grid(grid, options, progress);
-  if (outcome.interrupted) return kExitInterrupted;
-  return outcome.results.front().status == Status::ok ? 0 : kExitJobFailed;
+  if (outcome.interrupted) return to_int(ExitCode::kInterrupted);
+  return to_int(outcome.results.front().status == Status::ok ? ExitCode::kOk : ExitCode::kFailure);
 }
 
 }  // namespace swarmdrive::sweep

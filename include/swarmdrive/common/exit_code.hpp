@@ -1,7 +1,8 @@
 #pragma once
 /// The exit codes of every swarmdrive command, defined once (docs/cli.md "Exit codes").
 /// `run` maps its sim::Outcome to one of them (sim::exit_code); `plan` and `sweep` use the
-/// general ones (0, 2, 3, 130).
+/// general ones (0, 2, 3, 130); a child the sweep or `run --plots` forks exits 127 if its program
+/// cannot be executed.
 
 namespace swarmdrive {
 
@@ -13,6 +14,7 @@ enum class ExitCode : int {
   kFailure = 3,         ///< internal or simulation failure; sweep: a job did not run
   kStuck = 4,           ///< run: the ego made no progress for --stuck-after seconds
   kGoalNotReached = 5,  ///< run: the run's end came before the ego reached its destination
+  kNotStarted = 127,    ///< a child process could not execute its program (as a shell reports it)
   kInterrupted = 130,   ///< SIGINT/SIGTERM (128 + SIGINT, as a shell reports it)
 };
 
