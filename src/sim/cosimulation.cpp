@@ -27,6 +27,7 @@
 #include "swarmdrive/sim/signal_guard.hpp"
 #include "swarmdrive/sim/startup_stderr.hpp"
 #include "swarmdrive/sumo/bridge.hpp"
+#include "swarmdrive/sumo/start_error.hpp"
 #include "swarmdrive/sumo/world_builder.hpp"
 
 namespace swarmdrive::sim {
@@ -191,13 +192,12 @@ void CoSimulation::start_sumo() {
   StartupStderr startup_stderr;
   try {
     bridge_ = sumo::open_bridge(bridge_options);
-  } catch (const SimulationError& e) {
+  } catch (const sumo::StartError& e) {
     startup_stderr.finish((fs::path(options_.out_dir) / run_files::kSumoLog).string());
-    const std::string prefix = "sumo: Simulation::start failed: ";
-    const std::string what = e.what();
-    if (what.rfind(prefix, 0) != 0) throw;
-    throw InputError(scenario_.file +
-                     ": SUMO rejected the input files: " + one_line(what.substr(prefix.size())));
+    throw InputError(scenario_.file + ": SUMO rejected the input files: " + one_line(e.reason()));
+  } catch (const SimulationError&) {
+    startup_stderr.finish((fs::path(options_.out_dir) / run_files::kSumoLog).string());
+    throw;
   }
 }
 

@@ -44,8 +44,7 @@ void StartupStderr::restore() {
   file_ = nullptr;
 }
 
-std::string one_line(std::string what) {
-  if (const auto cmd = what.find("; command line: "); cmd != std::string::npos) what.erase(cmd);
+std::string one_line(const std::string& what) {
   std::string out;
   bool space = false;
   for (const char ch : what) {

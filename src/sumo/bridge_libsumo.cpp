@@ -5,6 +5,7 @@
 
 #include "bridge_api.hpp"
 #include "bridge_stderr_capture.hpp"
+#include "swarmdrive/sumo/start_error.hpp"
 
 namespace swarmdrive::sumo::detail {
 
@@ -44,9 +45,9 @@ class LibsumoSession {
         libsumo::Simulation::start(c.cmd);
       } catch (const std::exception& e) {
         const std::string sumo_says = sumo_error_lines(capture.finish());
-        throw SimulationError("sumo: Simulation::start failed: " + std::string(e.what()) +
-                              (sumo_says.empty() ? "" : " (SUMO: " + sumo_says + ")") +
-                              "; command line: " + c.cmdline);
+        throw StartError(
+            std::string(e.what()) + (sumo_says.empty() ? "" : " (SUMO: " + sumo_says + ")"),
+            c.cmdline);
       }
     } catch (...) {
       // A start that fails late (e.g. a bad route file after the net loaded) leaves libsumo

@@ -24,7 +24,7 @@ constexpr int kPortAttempts = 3;
 
 /// Connects libtraci to SUMO on its port, one attempt every kConnectRetryMs while SUMO starts
 /// (refused until it listens); false if SUMO exited because another process took its port;
-/// SimulationError quoting SUMO if it exits otherwise or kTraciStartTimeoutS passes.
+/// StartError quoting SUMO if it exits otherwise or kTraciStartTimeoutS passes.
 bool connect(SumoProcess& process) {
   const auto deadline =
       std::chrono::steady_clock::now() + std::chrono::duration<double>(kTraciStartTimeoutS);
@@ -40,12 +40,12 @@ bool connect(SumoProcess& process) {
         if (process.port_was_taken()) {
           return false;
         }
-        throw SimulationError(process.failure(e.what()));
+        throw process.failure(e.what());
       }
       if (std::chrono::steady_clock::now() > deadline) {
-        throw SimulationError(process.failure(
-            "SUMO did not accept a TraCI connection within " +
-            std::to_string(static_cast<int>(kTraciStartTimeoutS)) + " s (" + e.what() + ")"));
+        throw process.failure("SUMO did not accept a TraCI connection within " +
+                              std::to_string(static_cast<int>(kTraciStartTimeoutS)) + " s (" +
+                              e.what() + ")");
       }
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(kConnectRetryMs));
@@ -108,8 +108,7 @@ class LibtraciSession {
           break;
         }
         if (attempt == kPortAttempts) {
-          throw SimulationError(
-              process_->failure("its TraCI port was taken " + std::to_string(attempt) + " times"));
+          throw process_->failure("its TraCI port was taken " + std::to_string(attempt) + " times");
         }
       }
     } catch (...) {

@@ -115,11 +115,11 @@ bool SumoProcess::port_was_taken() {
   return !running() && output().find("Address already in use") != std::string::npos;
 }
 
-std::string SumoProcess::failure(const std::string& what) {
+StartError SumoProcess::failure(const std::string& what) {
   for (int i = 0; i < 60 && running(); ++i) {
     sleep_ms(50);
   }
-  std::string s = "sumo: Simulation::start failed: " + what;
+  std::string s = what;
   if (!running()) {
     const std::string text = output();
     std::string says = sumo_error_lines(text);
@@ -133,7 +133,7 @@ std::string SumoProcess::failure(const std::string& what) {
     }
     s += ": SUMO exited (" + exit_text_ + ")" + (says.empty() ? "" : " (SUMO: " + says + ")");
   }
-  return s + "; command line: " + cmdline_;
+  return {s, cmdline_};
 }
 
 std::string SumoProcess::output() const {

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "swarmdrive/sumo/start_error.hpp"
+
 namespace swarmdrive::sumo::detail {
 
 /// A `sumo`/`sumo-gui` child process serving TraCI on a local port (--remote-port). Its output
@@ -28,9 +30,9 @@ class SumoProcess {
   /// SUMO has exited and its output says its TraCI port was taken (it bound after us).
   bool port_was_taken();
 
-  /// "sumo: Simulation::start failed: <what>[: SUMO exited (...) (SUMO: <its errors>)]; command
-  /// line: ...", after giving SUMO up to 3 s to exit.
-  std::string failure(const std::string& what);
+  /// The failed start to throw: StartError with reason "<what>[: SUMO exited (...) (SUMO: <its
+  /// errors>)]", after giving SUMO up to 3 s to exit.
+  StartError failure(const std::string& what);
 
   /// A local TCP port the kernel considers free now (bound to port 0, read back, released):
   /// SUMO may still lose it to another process before it binds (then port_was_taken()).

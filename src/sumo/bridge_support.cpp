@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "swarmdrive/common/error.hpp"
+#include "swarmdrive/sumo/start_error.hpp"
 
 namespace swarmdrive::sumo::detail {
 
@@ -111,11 +112,9 @@ void rethrow_start_failure(const std::string& cmdline) {
   } catch (const Error&) {
     throw;
   } catch (const std::exception& e) {
-    throw SimulationError("sumo: Simulation::start failed: " + std::string(e.what()) +
-                          "; command line: " + cmdline);
+    throw StartError(e.what(), cmdline);
   } catch (...) {
-    throw SimulationError("sumo: Simulation::start failed (unknown exception); command line: " +
-                          cmdline);
+    throw StartError("unknown exception", cmdline);
   }
 }
 

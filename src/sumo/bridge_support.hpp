@@ -37,7 +37,7 @@ struct StartCommand {
 StartCommand start_command(const Bridge::Options& options);
 
 /// Rethrows the exception in flight of a failed start: swarmdrive's errors unchanged, others as
-/// SimulationError "sumo: Simulation::start failed: <what>; command line: <cmdline>".
+/// StartError(<what>, cmdline).
 [[noreturn]] void rethrow_start_failure(const std::string& cmdline);
 
 /// The "Error: ..." lines of SUMO's output and their indented continuations, joined by "; ".

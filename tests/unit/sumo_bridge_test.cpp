@@ -19,6 +19,7 @@
 
 #include "swarmdrive/common/error.hpp"
 #include "swarmdrive/sumo/bridge.hpp"
+#include "swarmdrive/sumo/start_error.hpp"
 
 namespace swarmdrive::sumo {
 namespace {
@@ -853,11 +854,16 @@ TEST_F(SumoBridge, FailedStartsNameSumoErrorAndLeaveNoHalfOpenSimulation) {
   try {
     open_bridge({{"-n", bad_net}});
     ADD_FAILURE() << "no exception";
-  } catch (const SimulationError& e) {
+  } catch (const swarmdrive::sumo::StartError& e) {  // typed: SUMO refused its inputs
     const std::string what = e.what();
     EXPECT_NE(what.find(bad_net), std::string::npos) << what;
     EXPECT_NE(what.find("unexpected end of input"), std::string::npos) << "SUMO's own message";
     EXPECT_NE(what.find("command line: sumo -n"), std::string::npos) << what;
+    // The parts as fields: the reason without the command line, the command line on its own.
+    EXPECT_NE(e.reason().find("unexpected end of input"), std::string::npos) << e.reason();
+    EXPECT_EQ(e.reason().find("command line"), std::string::npos) << e.reason();
+    EXPECT_EQ(e.command_line().rfind("sumo -n ", 0), 0u) << e.command_line();
+    EXPECT_NE(e.command_line().find(bad_net), std::string::npos) << e.command_line();
   }
   // Fails after the net loaded (libsumo is left "loaded" unless the Bridge closes it).
   const std::string bad_routes =
@@ -867,13 +873,14 @@ TEST_F(SumoBridge, FailedStartsNameSumoErrorAndLeaveNoHalfOpenSimulation) {
   try {
     open_bridge({{"-n", net_path("straight_test"), "-r", bad_routes}});
     ADD_FAILURE() << "no exception";
-  } catch (const SimulationError& e) {
+  } catch (const swarmdrive::sumo::StartError& e) {
     EXPECT_NE(std::string(e.what()).find("nowhere"), std::string::npos) << e.what();
+    EXPECT_NE(e.reason().find("nowhere"), std::string::npos) << e.reason();
   }
   try {
     open_bridge({{"-n", net_path("straight_test"), "--no-such-option"}});
     ADD_FAILURE() << "no exception";
-  } catch (const SimulationError& e) {
+  } catch (const swarmdrive::sumo::StartError& e) {
     EXPECT_NE(std::string(e.what()).find("no-such-option"), std::string::npos) << e.what();
   }
   const std::unique_ptr<Bridge> ok_owner =

@@ -24,7 +24,8 @@ class StartupStderr {
   int saved_ = -1;
 };
 
-/// SUMO's start-up error as one line: line breaks folded, the long command line dropped.
-std::string one_line(std::string what);
+/// SUMO's start-up error (sumo::StartError::reason()) as one line: line breaks and runs of
+/// blanks folded into one space.
+std::string one_line(const std::string& what);
 
 }  // namespace swarmdrive::sim
