@@ -68,10 +68,10 @@ void validate_jobs(const sweep::SweepFile& file, const sweep::Grid& grid) {
     try {
       (void)sim::load_scenario(job.scenario_file, job.scenario_overrides());
     } catch (const InputError& e) {
-      std::string what = e.what();
-      const std::string cl = "command line: ";
-      if (what.rfind(cl, 0) == 0) what = what.substr(cl.size());
-      throw InputError(file.file + ": " + job.scenario + ": " + what);
+      // The job's overrides are the sweep file's values, not the user's command line.
+      const bool override = e.source() == sim::kCommandLineSource;
+      throw InputError(file.file, job.scenario,
+                       override ? InputError::compose("", e.key(), e.message()) : e.what());
     }
   }
 }

@@ -194,7 +194,7 @@ void CoSimulation::start_sumo() {
     bridge_ = sumo::open_bridge(bridge_options);
   } catch (const sumo::StartError& e) {
     startup_stderr.finish((fs::path(options_.out_dir) / run_files::kSumoLog).string());
-    throw InputError(scenario_.file + ": SUMO rejected the input files: " + one_line(e.reason()));
+    throw InputError(scenario_.file, "", "SUMO rejected the input files: " + one_line(e.reason()));
   } catch (const SimulationError&) {
     startup_stderr.finish((fs::path(options_.out_dir) / run_files::kSumoLog).string());
     throw;

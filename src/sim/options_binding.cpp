@@ -170,7 +170,7 @@ bool parse_option_value<bool>(const std::string& key, const std::string& text, b
   const std::string_view s = trim(text);
   if (s == "true" || s == "1" || s == "yes" || s == "on") return true;
   if (s == "false" || s == "0" || s == "no" || s == "off") return false;
-  throw InputError(key + ": expected true or false, got '" + shown(text) + "'");
+  throw InputError("", key, "expected true or false, got '" + shown(text) + "'");
 }
 
 template <class T>
@@ -181,7 +181,7 @@ T parse_option_value(const std::string& key, const std::string& text, bool allow
   const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
   const bool complete = ec == std::errc() && ptr == s.data() + s.size() && !s.empty();
   const auto fail = [&](const std::string& expected) {
-    return InputError(key + ": expected " + expected + ", got '" + shown(text) + "'");
+    return InputError("", key, "expected " + expected + ", got '" + shown(text) + "'");
   };
   if constexpr (std::is_floating_point_v<T>) {
     if (ec == std::errc::result_out_of_range) throw fail("a finite number");
@@ -269,11 +269,12 @@ InputError to_input_error(const po::error& e, const std::string& source) {
   } else {
     what = e.what();
   }
-  std::string message = name.empty() ? what : name + ": " + what;
-  for (char& ch : message) {
-    if (ch == '\n') ch = ' ';
+  for (std::string* part : {&name, &what}) {
+    for (char& ch : *part) {
+      if (ch == '\n') ch = ' ';
+    }
   }
-  return InputError(source.empty() ? message : source + ": " + message);
+  return InputError(source, name, what);
 }
 
 planner::Options parse_planner_config(std::istream& in, const std::string& source,
@@ -286,7 +287,7 @@ planner::Options parse_planner_config(std::istream& in, const std::string& sourc
     for (const po::option& o : parsed.options) {
       const bool planner_key = o.string_key.rfind("planner.", 0) == 0;
       if (o.unregistered && (planner_key || !other_sections_allowed)) {
-        throw InputError(o.string_key + ": unknown key");
+        throw InputError("", o.string_key, "unknown key");
       }
     }
     po::variables_map vm;
@@ -296,7 +297,7 @@ planner::Options parse_planner_config(std::istream& in, const std::string& sourc
   } catch (const po::error& e) {
     throw to_input_error(e, source);
   } catch (const InputError& e) {
-    throw InputError(source + ": " + e.what());
+    throw e.with_source(source);
   }
   return options;
 }

@@ -29,7 +29,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const char* const kCommandLine = "command line";
+const char* const kCommandLine = kCommandLineSource;
 constexpr double kSumocfgDefaultDuration_s = 3600.0;
 
 using text::format_number;
@@ -67,7 +67,7 @@ class Values {
   }
   const std::string& text(const std::string& key) const { return vm_.at(key).as<std::string>(); }
   [[noreturn]] void fail(const std::string& key, const std::string& what) const {
-    throw InputError(source(key) + ": " + key + ": " + what);
+    throw InputError(source(key), key, what);
   }
   /// The key's value as T ("<source>: <key>: expected a number, got 'x'").
   template <class T>
@@ -75,7 +75,7 @@ class Values {
     try {
       return parse_option_value<T>(key, text(key));
     } catch (const InputError& e) {
-      throw InputError(source(key) + ": " + e.what());
+      throw e.with_source(source(key));
     }
   }
   template <class T>
@@ -308,16 +308,15 @@ std::set<std::string> store_overrides(
       known = nullptr;
     }
     if (known == nullptr) {
-      throw InputError(std::string(kCommandLine) + ": unknown key '" + key + "'");
+      throw InputError(kCommandLine, "", "unknown key '" + key + "'");
     }
     if (from_sumocfg && is_file_key(key)) {
-      throw InputError(std::string(kCommandLine) + ": " + key +
-                       ": not applicable to a .sumocfg scenario (SUMO reads net and routes "
-                       "from " +
-                       path + ")");
+      throw InputError(
+          kCommandLine, key,
+          "not applicable to a .sumocfg scenario (SUMO reads net and routes from " + path + ")");
     }
     if (!overridden.insert(key).second) {
-      throw InputError(std::string(kCommandLine) + ": key '" + key + "' given more than once");
+      throw InputError(kCommandLine, "", "key '" + key + "' given more than once");
     }
     po::option o(key, {value});
     o.original_tokens = {"--" + key, value};
@@ -360,16 +359,18 @@ void apply_planner_keys(const po::options_description& desc, const po::variables
     try {
       desc.find(key, false).semantic()->notify(value.value());
     } catch (const InputError& e) {
-      throw InputError(v.source(key) + ": " + e.what());
+      throw e.with_source(v.source(key));
     }
   }
   try {
     validate_options(planner);
   } catch (const InputError& e) {
-    // The message starts with the key ("planner.particles: must be ..."): name its source.
+    // Name the key's source. planner::Options::validate() names the key only at the start of
+    // its message ("planner.particles: must be ..."), so it is read from there unless the error
+    // carries it (issue 14: src/planner is to throw keyed InputErrors).
     const std::string what = e.what();
-    const std::string key = what.substr(0, what.find(':'));
-    throw InputError(v.source(key) + ": " + what);
+    const std::string key = !e.key().empty() ? e.key() : what.substr(0, what.find(':'));
+    throw InputError(v.source(key), "", what);
   }
 }
 

@@ -10,6 +10,10 @@
 
 namespace swarmdrive::sim {
 
+/// The InputError::source() of a key given as an override (`run --sim.duration 60`) instead of
+/// in the scenario file.
+inline constexpr const char* kCommandLineSource = "command line";
+
 /// What a .sumocfg sets itself (empty / nullopt: not set there), read with SUMO's rules (any
 /// section, synonyms such as <net>/<b>/<e>, `value`/`v` attribute or element text). Paths are
 /// absolute (SUMO resolves them relative to the .sumocfg).
