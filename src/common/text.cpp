@@ -114,22 +114,4 @@ std::vector<std::vector<std::string>> parse_csv(std::string_view text) {
   return records;
 }
 
-std::string strip_xml_comments(std::string_view xml) {
-  std::string out;
-  out.reserve(xml.size());
-  std::size_t pos = 0;
-  while (pos < xml.size()) {
-    const std::size_t open = xml.find("<!--", pos);
-    if (open == std::string_view::npos) {
-      out += xml.substr(pos);
-      break;
-    }
-    out += xml.substr(pos, open - pos);
-    const std::size_t close = xml.find("-->", open + 4);
-    if (close == std::string_view::npos) break;
-    pos = close + 3;
-  }
-  return out;
-}
-
 }  // namespace swarmdrive::text

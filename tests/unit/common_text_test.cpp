@@ -1,5 +1,5 @@
 // The text toolkit (common/text.hpp): shortest round-trip numbers, strict parsing, trim/split,
-// CSV fields and records (RFC 4180), XML comment stripping.
+// CSV fields and records (RFC 4180).
 #include <gtest/gtest.h>
 
 #include <bit>
@@ -163,26 +163,6 @@ TEST(CommonTextCsv, LastRecordWithoutLineFeedAndBlankLinesSkipped) {
   EXPECT_EQ(text::parse_csv("h1,h2\n\n  \n1,2"), (std::vector<Fields>{{"h1", "h2"}, {"1", "2"}}));
   EXPECT_TRUE(text::parse_csv("").empty());
   EXPECT_TRUE(text::parse_csv("\n\r\n").empty());
-}
-
-// ------------------------------------------------------------------------------- XML comments
-
-TEST(CommonTextXml, CommentsRemovedEverythingElseKept) {
-  EXPECT_EQ(text::strip_xml_comments("<a><!-- x --><b/></a>"), "<a><b/></a>");
-  EXPECT_EQ(text::strip_xml_comments("<!--1--><!--2-->x<!--3-->"), "x");
-  EXPECT_EQ(text::strip_xml_comments("<!-- <net> -->\n<routes/>"), "\n<routes/>");
-  EXPECT_EQ(text::strip_xml_comments("<a/><!-- unclosed"), "<a/>");
-  EXPECT_EQ(text::strip_xml_comments("no comment"), "no comment");
-  EXPECT_EQ(text::strip_xml_comments("<!---->"), "");
-  EXPECT_EQ(text::strip_xml_comments("a-->b"), "a-->b");  // a stray end is text
-}
-
-TEST(CommonTextXml, ManyCommentsAllRemoved) {
-  // 200 000 comments (the former erase-from-the-front copy was quadratic in their number).
-  std::string xml;
-  for (int i = 0; i < 200000; ++i) xml += "<!--c-->x";
-  const std::string out = text::strip_xml_comments(xml);
-  EXPECT_EQ(out, std::string(200000, 'x'));
 }
 
 }  // namespace

@@ -1,7 +1,7 @@
 #pragma once
 /// The text toolkit of every module: numbers as the shortest text that reads back exactly, strict
-/// number parsing, trimming and splitting, CSV fields and records (RFC 4180), XML comments
-/// removed. One copy for the whole project (issue 14); SUMO-free and allocation-light.
+/// number parsing, trimming and splitting, CSV fields and records (RFC 4180). One copy for the
+/// whole project (issue 14); SUMO-free and allocation-light.
 #include <charconv>
 #include <cmath>
 #include <optional>
@@ -58,9 +58,5 @@ std::vector<std::string> parse_csv_record(std::string_view record);
 /// A whole CSV text: one entry per record, each the fields of parse_csv_record. Records end at a
 /// line feed outside quotes (so a quoted field may hold line breaks); blank lines are skipped.
 std::vector<std::vector<std::string>> parse_csv(std::string_view text);
-
-/// `xml` with every comment (<!-- ... -->) removed; an unclosed comment runs to the end. Linear
-/// in the size of `xml`.
-std::string strip_xml_comments(std::string_view xml);
 
 }  // namespace swarmdrive::text
