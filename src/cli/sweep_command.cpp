@@ -22,18 +22,15 @@
 
 #include "swarmdrive/common/error.hpp"
 #include "swarmdrive/common/exit_code.hpp"
+#include "swarmdrive/common/version.hpp"
 #include "swarmdrive/sim/options_binding.hpp"
 #include "swarmdrive/sim/scenario.hpp"
+#include "swarmdrive/sweep/files.hpp"
 #include "swarmdrive/sweep/grid.hpp"
 #include "swarmdrive/sweep/report.hpp"
 #include "swarmdrive/sweep/runner.hpp"
 #include "swarmdrive/sweep/slurm_executor.hpp"
 #include "swarmdrive/sweep/sweep_file.hpp"
-#include "swarmdrive/sweep/text.hpp"
-
-#ifndef SWARMDRIVE_VERSION
-#define SWARMDRIVE_VERSION "unknown"
-#endif
 
 namespace swarmdrive::cli {
 namespace {
@@ -71,10 +68,10 @@ void validate_jobs(const sweep::SweepFile& file, const sweep::Grid& grid) {
     try {
       (void)sim::load_scenario(job.scenario_file, job.scenario_overrides());
     } catch (const InputError& e) {
-      std::string what = e.what();
-      const std::string cl = "command line: ";
-      if (what.rfind(cl, 0) == 0) what = what.substr(cl.size());
-      throw InputError(file.file + ": " + job.scenario + ": " + what);
+      // The job's overrides are the sweep file's values, not the user's command line.
+      const bool override = e.source() == sim::kCommandLineSource;
+      throw InputError(file.file, job.scenario,
+                       override ? InputError::compose("", e.key(), e.message()) : e.what());
     }
   }
 }
@@ -138,7 +135,8 @@ std::string sumo_version(const std::vector<sweep::JobResult>& results) {
 
 sweep::ReportHeader report_header(const std::string& sweep_arg, const std::string& out,
                                   const std::string& sumo) {
-  return {sweep_arg, out, sweep::utc_now(), sweep::machine_description(), SWARMDRIVE_VERSION, sumo};
+  return {sweep_arg, out, sweep::utc_now(), sweep::machine_description(), std::string(kVersion),
+          sumo};
 }
 
 /// `sweep --slurm-task TASKS.json [--task-index N]`: one array task (default index:

@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <array>
-#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -14,6 +13,9 @@
 #include <optional>
 
 #include "swarmdrive/common/error.hpp"
+#include "swarmdrive/common/run_files.hpp"
+#include "swarmdrive/common/text.hpp"
+#include "swarmdrive/common/version.hpp"
 #include "swarmdrive/sim/ego_motion.hpp"
 #include "swarmdrive/sim/ego_trip.hpp"
 #include "swarmdrive/sim/input_checks.hpp"
@@ -25,23 +27,15 @@
 #include "swarmdrive/sim/signal_guard.hpp"
 #include "swarmdrive/sim/startup_stderr.hpp"
 #include "swarmdrive/sumo/bridge.hpp"
+#include "swarmdrive/sumo/start_error.hpp"
 #include "swarmdrive/sumo/world_builder.hpp"
-
-#ifndef SWARMDRIVE_VERSION
-#define SWARMDRIVE_VERSION "0.1.0"
-#endif
 
 namespace swarmdrive::sim {
 namespace {
 
 namespace fs = std::filesystem;
 
-/// Shortest text that parses back to exactly v ("3", "0.05").
-std::string format_number(double v) {
-  std::array<char, 64> buf{};
-  const auto r = std::to_chars(buf.data(), buf.data() + buf.size(), v);
-  return {buf.data(), r.ptr};
-}
+using text::format_number;
 
 /// The ego's executed motion, for the statistics of the summary.
 struct Stats {
@@ -151,7 +145,7 @@ CoSimulation::CoSimulation(const Scenario& scenario, const RunOptions& options)
   summary_.scenario = scenario.name;
   summary_.seed = scenario.seed;
   summary_.driver = driver_name(options.driver);
-  summary_.swarmdrive_version = SWARMDRIVE_VERSION;
+  summary_.swarmdrive_version = kVersion;
   summary_.sumo_version = sumo::Bridge::sumo_version();
   summary_.outcome = Outcome::kCompleted;
   summary_.notices = scenario.notices;
@@ -193,8 +187,9 @@ void CoSimulation::start_sumo() {
   bridge_options.args = scenario_.sumo_args(options_.out_dir);
   scenario_.write_sumo_files(options_.out_dir);
   if (options_.fcd) {
-    bridge_options.args.insert(bridge_options.args.end(),
-                               {"--fcd-output", (fs::path(options_.out_dir) / "fcd.xml").string()});
+    bridge_options.args.insert(
+        bridge_options.args.end(),
+        {"--fcd-output", (fs::path(options_.out_dir) / run_files::kFcd).string()});
   }
   bridge_options.gui = options_.gui;
   if (options_.gui) {  // a view big enough for the whole horizon (screenshots have this size)
@@ -203,13 +198,12 @@ void CoSimulation::start_sumo() {
   StartupStderr startup_stderr;
   try {
     bridge_ = sumo::open_bridge(bridge_options);
-  } catch (const SimulationError& e) {
-    startup_stderr.finish((fs::path(options_.out_dir) / "sumo.log").string());
-    const std::string prefix = "sumo: Simulation::start failed: ";
-    const std::string what = e.what();
-    if (what.rfind(prefix, 0) != 0) throw;
-    throw InputError(scenario_.file +
-                     ": SUMO rejected the input files: " + one_line(what.substr(prefix.size())));
+  } catch (const sumo::StartError& e) {
+    startup_stderr.finish((fs::path(options_.out_dir) / run_files::kSumoLog).string());
+    throw InputError(scenario_.file, "", "SUMO rejected the input files: " + one_line(e.reason()));
+  } catch (const SimulationError&) {
+    startup_stderr.finish((fs::path(options_.out_dir) / run_files::kSumoLog).string());
+    throw;
   }
 }
 

@@ -16,9 +16,9 @@
 #include <system_error>
 
 #include "swarmdrive/common/error.hpp"
+#include "swarmdrive/common/text.hpp"
 
 // The planner keys come from the one binding the CLI uses as well.
-#include "number_text.hpp"
 #include "sumocfg.hpp"
 #include "swarmdrive/sim/options_binding.hpp"
 #include "xml_file.hpp"
@@ -29,17 +29,14 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const char* const kCommandLine = "command line";
+const char* const kCommandLine = kCommandLineSource;
 constexpr double kSumocfgDefaultDuration_s = 3600.0;
 
-using detail::format_number;
+using text::format_number;
 
+/// text::trim as a string.
 std::string trim_copy(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) {
-    s.remove_suffix(1);
-  }
-  return std::string(s);
+  return std::string(text::trim(s));
 }
 
 bool is_planner_key(const std::string& key) {
@@ -70,7 +67,7 @@ class Values {
   }
   const std::string& text(const std::string& key) const { return vm_.at(key).as<std::string>(); }
   [[noreturn]] void fail(const std::string& key, const std::string& what) const {
-    throw InputError(source(key) + ": " + key + ": " + what);
+    throw InputError(source(key), key, what);
   }
   /// The key's value as T ("<source>: <key>: expected a number, got 'x'").
   template <class T>
@@ -78,7 +75,7 @@ class Values {
     try {
       return parse_option_value<T>(key, text(key));
     } catch (const InputError& e) {
-      throw InputError(source(key) + ": " + e.what());
+      throw e.with_source(source(key));
     }
   }
   template <class T>
@@ -339,16 +336,15 @@ std::set<std::string> store_overrides(
       known = nullptr;
     }
     if (known == nullptr) {
-      throw InputError(std::string(kCommandLine) + ": unknown key '" + key + "'");
+      throw InputError(kCommandLine, "", "unknown key '" + key + "'");
     }
     if (from_sumocfg && is_file_key(key)) {
-      throw InputError(std::string(kCommandLine) + ": " + key +
-                       ": not applicable to a .sumocfg scenario (SUMO reads net and routes "
-                       "from " +
-                       path + ")");
+      throw InputError(
+          kCommandLine, key,
+          "not applicable to a .sumocfg scenario (SUMO reads net and routes from " + path + ")");
     }
     if (!overridden.insert(key).second) {
-      throw InputError(std::string(kCommandLine) + ": key '" + key + "' given more than once");
+      throw InputError(kCommandLine, "", "key '" + key + "' given more than once");
     }
     po::option o(key, {value});
     o.original_tokens = {"--" + key, value};
@@ -391,16 +387,18 @@ void apply_planner_keys(const po::options_description& desc, const po::variables
     try {
       desc.find(key, false).semantic()->notify(value.value());
     } catch (const InputError& e) {
-      throw InputError(v.source(key) + ": " + e.what());
+      throw e.with_source(v.source(key));
     }
   }
   try {
     validate_options(planner);
   } catch (const InputError& e) {
-    // The message starts with the key ("planner.particles: must be ..."): name its source.
+    // Name the key's source. planner::Options::validate() names the key only at the start of
+    // its message ("planner.particles: must be ..."), so it is read from there unless the error
+    // carries it (issue 14: src/planner is to throw keyed InputErrors).
     const std::string what = e.what();
-    const std::string key = what.substr(0, what.find(':'));
-    throw InputError(v.source(key) + ": " + what);
+    const std::string key = !e.key().empty() ? e.key() : what.substr(0, what.find(':'));
+    throw InputError(v.source(key), "", what);
   }
 }
 

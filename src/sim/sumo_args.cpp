@@ -6,9 +6,10 @@
 #include <filesystem>
 #include <fstream>
 
-#include "number_text.hpp"
 #include "sumocfg.hpp"
 #include "swarmdrive/common/error.hpp"
+#include "swarmdrive/common/run_files.hpp"
+#include "swarmdrive/common/text.hpp"
 #include "swarmdrive/sim/scenario.hpp"
 #include "swarmdrive/sumo/bridge.hpp"
 
@@ -20,11 +21,11 @@ using detail::kSumoDefaultSeed;
 using detail::kSumoDefaultStep_s;
 using detail::whole_ms;
 
-using detail::format_number;
+using text::format_number;
 
 /// The ego's no-teleport vType file in the run folder.
 fs::path no_teleport_file(const std::string& out_dir) {
-  return fs::path(out_dir) / "ego_no_teleport.add.xml";
+  return fs::path(out_dir) / run_files::kNoTeleportType;
 }
 
 }  // namespace
@@ -98,11 +99,12 @@ std::vector<std::string> Scenario::sumo_args(const std::string& out_dir) const {
     // Our own traffic: no teleports (a .sumocfg keeps its own time-to-teleport).
     args.insert(args.end(), {"--time-to-teleport", "-1"});
   }
-  args.insert(args.end(), {"--collision.check-junctions", "true", "--collision.action", "warn",
-                           "--collision.mingap-factor", "0", "--collision-output",
-                           (out / "collisions.xml").string(), "--tripinfo-output",
-                           (out / "tripinfo.xml").string(), "--no-step-log", "true",
-                           "--duration-log.disable", "true", "--log", (out / "sumo.log").string()});
+  args.insert(args.end(),
+              {"--collision.check-junctions", "true", "--collision.action", "warn",
+               "--collision.mingap-factor", "0", "--collision-output",
+               (out / run_files::kCollisions).string(), "--tripinfo-output",
+               (out / run_files::kTripinfo).string(), "--no-step-log", "true",
+               "--duration-log.disable", "true", "--log", (out / run_files::kSumoLog).string()});
   return args;
 }
 

@@ -6,17 +6,15 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include "swarmdrive/common/exit_code.hpp"
-#include "swarmdrive/sweep/text.hpp"
+#include "swarmdrive/common/run_files.hpp"
+#include "swarmdrive/common/text.hpp"
 
 namespace swarmdrive::sweep {
 namespace fs = std::filesystem;
 
 namespace {
-
-constexpr int kExitInterrupted = 130;
 
 /// The metric columns and where each comes from in summary.json ("" = not from the summary).
 struct Metric {
@@ -40,6 +38,7 @@ const std::vector<Metric>& metrics() {
       {"plan_ms_p99", "plan_ms", "p99"},
       {"fallback_cycles", "fallback_cycles", nullptr},
       {"real_time_factor", "real_time_factor", nullptr},
+      {"swarmdrive_version", "swarmdrive_version", nullptr},  // of the build that ran the job
   };
   return m;
 }
@@ -50,7 +49,7 @@ std::string cell(const nlohmann::json& v) {
   if (v.is_boolean()) return v.get<bool>() ? "1" : "0";
   if (v.is_number_integer()) return std::to_string(v.get<long long>());
   if (v.is_number_unsigned()) return std::to_string(v.get<unsigned long long>());
-  if (v.is_number()) return format_number(v.get<double>());
+  if (v.is_number()) return text::format_number(v.get<double>());
   if (v.is_string()) return v.get<std::string>();
   return {};
 }
@@ -94,7 +93,7 @@ nlohmann::json read_json_file(const std::string& path) {
 }
 
 nlohmann::json read_summary(const std::string& job_dir) {
-  nlohmann::json j = read_json_file((fs::path(job_dir) / "summary.json").string());
+  nlohmann::json j = read_json_file((fs::path(job_dir) / run_files::kSummary).string());
   if (j.is_object() && j.contains("outcome") && j["outcome"].is_string()) return j;
   return nullptr;
 }
@@ -111,7 +110,9 @@ Status classify(int wait_status, bool timed_out, bool interrupted, const nlohman
   const bool finished = !summary.is_null() && summary.value("outcome", "") != "interrupted";
   if (exited && is_driving_outcome(code) && finished) return Status::ok;
   if (timed_out) return Status::timeout;
-  if (interrupted || (exited && code == kExitInterrupted)) return Status::interrupted;
+  if (interrupted || (exited && code == to_int(ExitCode::kInterrupted))) {
+    return Status::interrupted;
+  }
   if (WIFSIGNALED(wait_status)) return Status::crashed;
   return Status::failed;
 }
@@ -172,7 +173,7 @@ std::string jobs_csv(const Grid& grid, const std::vector<JobResult>& results,
   const auto line = [&out](const std::vector<std::string>& fields) {
     for (std::size_t i = 0; i < fields.size(); ++i) {
       if (i > 0) out += ',';
-      out += csv_field(fields[i]);
+      text::append_csv_field(out, fields[i]);
     }
     out += '\n';
   };
@@ -198,7 +199,7 @@ std::string jobs_csv(const Grid& grid, const std::vector<JobResult>& results,
       }
       f.push_back(v);
     }
-    f.push_back(r.wall_s >= 0.0 ? format_number(r.wall_s) : std::string());
+    f.push_back(r.wall_s >= 0.0 ? text::format_number(r.wall_s) : std::string());
     f.push_back(dirs[i]);
     line(f);
   }
@@ -212,19 +213,12 @@ int Table::column(const std::string& name) const {
 
 Table parse_table(const std::string& csv_text) {
   Table t;
-  std::istringstream in(csv_text);
-  std::string line;
-  bool first = true;
-  while (std::getline(in, line)) {
-    if (trim(line).empty()) continue;
-    std::vector<std::string> fields = parse_csv_line(line);
-    if (first) {
-      t.header = std::move(fields);
-      first = false;
-      continue;
-    }
-    fields.resize(t.header.size());
-    t.rows.push_back(std::move(fields));
+  std::vector<std::vector<std::string>> records = text::parse_csv(csv_text);
+  if (records.empty()) return t;
+  t.header = std::move(records.front());
+  for (std::size_t i = 1; i < records.size(); ++i) {
+    records[i].resize(t.header.size());
+    t.rows.push_back(std::move(records[i]));
   }
   return t;
 }

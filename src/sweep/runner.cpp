@@ -17,9 +17,11 @@
 #include <ostream>
 
 #include "swarmdrive/common/error.hpp"
+#include "swarmdrive/common/exit_code.hpp"
+#include "swarmdrive/common/text.hpp"
+#include "swarmdrive/sweep/files.hpp"
 #include "swarmdrive/sweep/progress.hpp"
 #include "swarmdrive/sweep/slurm.hpp"  // shell_quote
-#include "swarmdrive/sweep/text.hpp"
 
 namespace swarmdrive::sweep {
 namespace fs = std::filesystem;
@@ -28,7 +30,7 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 constexpr long kPollNs = 200'000'000;  ///< wake-up period for timeouts and the bar (0.2 s)
-constexpr int kExitNotStarted = 127;   ///< the child could not exec the program
+constexpr int kExitNotStarted = to_int(ExitCode::kNotStarted);  ///< the child could not exec
 
 /// A running job.
 struct Slot {
@@ -248,8 +250,9 @@ RunOutcome run_grid(const Grid& grid, const RunnerOptions& options, std::ostream
       append_line(
           log_path(options.out_dir, job),
           std::string("# sweep: ") + to_string(r.status) + ", exit code " +
-              std::to_string(*r.exit_code) + ", " + format_number(r.wall_s) + " s" +
-              (s.timed_out ? " (timeout after " + format_number(options.timeout_s) + " s)" : ""));
+              std::to_string(*r.exit_code) + ", " + text::format_number(r.wall_s) + " s" +
+              (s.timed_out ? " (timeout after " + text::format_number(options.timeout_s) + " s)"
+                           : ""));
       progress.finished(job, r, static_cast<int>(running.size()));
       update();
     }
