@@ -18,8 +18,7 @@ inline constexpr const char* kSnapshotsDir = "snapshots";       ///< the cycle d
 inline constexpr const char* kNoTeleportType = "ego_no_teleport.add.xml";
 
 /// Every file a run writes directly into its folder (kSnapshotsDir is a folder of its own).
-inline constexpr std::array<const char*, 8> kAll = {kSummary,    kSummaryTmp, kCycles,
-                                                    kTripinfo,   kCollisions, kFcd,
-                                                    kSumoLog,    kNoTeleportType};
+inline constexpr std::array<const char*, 8> kAll = {
+    kSummary, kSummaryTmp, kCycles, kTripinfo, kCollisions, kFcd, kSumoLog, kNoTeleportType};
 
 }  // namespace swarmdrive::run_files
