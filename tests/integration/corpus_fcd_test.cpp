@@ -16,23 +16,17 @@
 #include <string>
 #include <vector>
 
+#include "integration_support.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
+using swarmdrive::integration::shell;
+using swarmdrive::integration::text_of;
 
 /// The corpus networks these tests run: short ego routes (about 1.1 km), low density.
 const std::vector<std::string> kScenarios = {"grid_1l_tls_s21", "ramps_3l_s41", "rand_1l_s14"};
 const char* kDensity = "30";
-
-int shell(const std::string& cmd) {
-  const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string text_of(const fs::path& p) {
-  std::ifstream in(p);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
 
 struct Checked {
   int run_exit = -1;

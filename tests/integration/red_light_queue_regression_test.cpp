@@ -16,19 +16,13 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "integration_support.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
-
-int shell(const std::string& cmd) {
-  const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string text_of(const fs::path& p) {
-  std::ifstream in(p);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+using swarmdrive::integration::shell;
+using swarmdrive::integration::text_of;
 
 TEST(RedLightQueueRegression, RandomNetworkSeed4FollowsIntoTheQueueWithoutCollision) {
   const fs::path dir = fs::temp_directory_path() / "swarmdrive_it_red_light_queue_seed4";

@@ -17,9 +17,12 @@
 #include <string>
 #include <vector>
 
+#include "integration_support.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
+using swarmdrive::integration::text_of;
 
 struct RunResult {
   fs::path out_dir;
@@ -68,11 +71,6 @@ RunResult run_scenario(const std::string& name, const std::string& extra = "",
 
 double num(const std::map<std::string, std::string>& row, const std::string& key) {
   return std::stod(row.at(key));
-}
-
-std::string text_of(const fs::path& p) {
-  std::ifstream in(p);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 /// summary.json's timing split: the phases are ≥ 0 and add up to wall_s.

@@ -9,45 +9,35 @@
 // independent safety monitor; the net (the turn of rand_1l_s11's junction 4) is built with
 // netconvert from plain XML in a scratch dir of its own.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
 #include <memory>
 #include <string>
-#include <vector>
 
+#include "sim_planner_drive.hpp"
 #include "swarmdrive/geometry/polygon.hpp"
-#include "swarmdrive/planner/planner.hpp"
-#include "swarmdrive/sim/ego_motion.hpp"
-#include "swarmdrive/sim/outcome.hpp"
-#include "swarmdrive/sim/safety_monitor.hpp"
 #include "swarmdrive/sumo/bridge.hpp"
 #include "swarmdrive/sumo/world_builder.hpp"
 
 namespace swarmdrive::sim {
 namespace {
 
-namespace fs = std::filesystem;
 using geometry::Vec2;
+using test::describe;
+using test::Drive;
+using test::into_edge;
+using test::NetconvertNet;
 
-/// A scratch dir with the net: a three-way priority junction B; AB (200 m, from the west) turns
-/// right into BC by 110°, BD continues straight on; every road two-way, one lane, 13.89 m/s.
-class SharpTurn {
- public:
-  SharpTurn() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("swarmdrive_turn_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::create_directories(dir_);
-    std::ofstream(dir_ / "t.nod.xml") << R"(<nodes>
+/// The net: a three-way priority junction B; AB (200 m, from the west) turns right into BC by
+/// 110°, BD continues straight on; every road two-way, one lane, 13.89 m/s.
+NetconvertNet sharp_turn_net() {
+  return NetconvertNet("swarmdrive_turn_",
+                       {{"t.nod.xml", R"(<nodes>
   <node id="A" x="-200" y="0"/> <node id="B" x="0" y="0" type="priority"/>
   <node id="C" x="-68.40" y="-187.94"/> <node id="D" x="150" y="100"/>
 </nodes>
-)";
-    std::ofstream(dir_ / "t.edg.xml") << R"(<edges>
+)"},
+                        {"t.edg.xml", R"(<edges>
   <edge id="AB" from="A" to="B" numLanes="1" speed="13.89" priority="1"/>
   <edge id="BA" from="B" to="A" numLanes="1" speed="13.89" priority="1"/>
   <edge id="BC" from="B" to="C" numLanes="1" speed="13.89" priority="1"/>
@@ -55,112 +45,36 @@ class SharpTurn {
   <edge id="BD" from="B" to="D" numLanes="1" speed="13.89" priority="2"/>
   <edge id="DB" from="D" to="B" numLanes="1" speed="13.89" priority="2"/>
 </edges>
-)";
-    const std::string cmd = "cd '" + dir_.string() +
-                            "' && netconvert -n t.nod.xml -e t.edg.xml --no-turnarounds "
-                            "-o t.net.xml > netconvert.log 2>&1";
-    ok_ = std::system(cmd.c_str()) == 0 && fs::exists(dir_ / "t.net.xml");
-  }
-  ~SharpTurn() {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  bool ok() const { return ok_; }
+)"}},
+                       "-n t.nod.xml -e t.edg.xml --no-turnarounds");
+}
 
-  /// A SUMO run on the net with the ego on AB → BC, departing at rest 20 m into AB.
-  std::unique_ptr<sumo::Bridge> start() const {
-    const fs::path routes = dir_ / "routes.rou.xml";
-    std::ofstream(routes) << R"(<routes>
+/// The ego on AB → BC, departing at rest 20 m into AB.
+constexpr const char* kTurnRoutes = R"(<routes>
   <vType id="ego_type" vClass="passenger" length="4.5" width="1.8" accel="2.6" decel="4.5"
          sigma="0" maxSpeed="13.89"/>
   <route id="turn" edges="AB BC"/>
   <vehicle id="ego" type="ego_type" route="turn" depart="0" departPos="20" departSpeed="0"/>
 </routes>
 )";
-    const std::vector<std::string> args{"-n",
-                                        (dir_ / "t.net.xml").string(),
-                                        "-r",
-                                        routes.string(),
-                                        "--step-length",
-                                        "0.05",
-                                        "--no-step-log",
-                                        "--no-warnings",
-                                        "--collision.action",
-                                        "warn"};
-    return sumo::open_bridge(sumo::Bridge::Options{args, false});
-  }
 
- private:
-  fs::path dir_;
-  bool ok_ = false;
-};
-
-/// How a drive ended.
-struct Drive {
-  bool reached = false;  ///< SUMO had the ego 30 m into BC
-  double end_time_s = 0.0;
-  double distance_m = 0.0;
-  int collisions = 0;
-  int area_exits = 0;
-  std::string last_lane;
-  double last_pos_m = 0.0;
-};
-
-std::string describe(const Drive& d) {
-  return "t = " + std::to_string(d.end_time_s) + " s, " + std::to_string(d.distance_m) +
-         " m driven, last on " + d.last_lane + " at " + std::to_string(d.last_pos_m) + " m";
-}
-
-/// The co-simulation's loop for at most `duration_s` of simulated time.
+/// The co-simulation's loop for at most `duration_s`, until SUMO has the ego 30 m into BC.
 /// drivable_turns: WorldOptions::junction_area and turn_min_radius_m as by default; false: both
 /// off (the lanes' shapes and strips only, the behaviour before).
 Drive drive(sumo::Bridge& b, bool drivable_turns, double duration_s) {
-  while (!b.has_vehicle("ego")) b.step();
-  b.take_over("ego");
-  planner::Options popt;
-  planner::Planner planner(popt);
   sumo::WorldOptions wo;
-  wo.prediction_steps = popt.controls();
-  wo.prediction_dt_s = popt.dt_s;
   if (!drivable_turns) {
     wo.junction_area = false;
     wo.turn_min_radius_m = 0.0;
   }
-  sumo::WorldBuilder world(b, wo);
-  const double step = b.step_length_s();
-  EgoMotion ego(b.vehicle("ego"), popt.dt_s, step, b.time_s());
-  SafetyMonitor monitor;
-  Drive out;
-  const double t_end = b.time_s() + duration_s;
-  while (b.time_s() < t_end) {
-    const world::Snapshot snap = world.build(ego.track());
-    const planner::Plan plan = planner.plan(snap);
-    const EgoMotion::Step next = ego.advance(plan, b.time_s() + step);
-    out.distance_m += next.distance_m;
-    b.move_ego("ego", next.front, next.speed_mps, 3);
-    b.step();
-    if (!b.has_vehicle("ego")) break;
-    const sumo::VehicleInfo v = b.vehicle("ego");
-    out.last_lane = v.lane_id;
-    out.last_pos_m = v.lane_pos_m;
-    monitor.check(b.time_s(), ego.footprint(), {}, snap.area.rings);
-    if (v.lane_id == "BC_0" && v.lane_pos_m > 30.0) {
-      out.reached = true;
-      break;
-    }
-  }
-  out.end_time_s = b.time_s();
-  out.collisions = monitor.collisions();
-  for (const SafetyEvent& e : monitor.events())
-    out.area_exits += e.kind == Outcome::kLeftDrivingArea;
-  return out;
+  return test::drive(b, wo, duration_s, into_edge("BC"));
 }
 
 TEST(SharpTurn, TheEgoTurnsThroughTheJunction) {
   // 180 m to the junction, the turn and 30 m beyond (at the lanes' speed about 16 s).
-  const SharpTurn net;
+  const NetconvertNet net = sharp_turn_net();
   ASSERT_TRUE(net.ok()) << "netconvert failed";
-  const auto bridge = net.start();
+  const auto bridge = net.start(kTurnRoutes);
   const Drive d = drive(*bridge, true, 60.0);
   EXPECT_TRUE(d.reached) << describe(d);
   EXPECT_LT(d.end_time_s, 40.0) << describe(d);
@@ -171,9 +85,9 @@ TEST(SharpTurn, TheEgoTurnsThroughTheJunction) {
 TEST(SharpTurn, AlongTheLaneShapesAloneTheEgoIsStuckInTheJunction) {
   // The control: along SUMO's lane shapes, inside their strips (the behaviour before), the ego
   // does not get round the corner.
-  const SharpTurn net;
+  const NetconvertNet net = sharp_turn_net();
   ASSERT_TRUE(net.ok()) << "netconvert failed";
-  const auto bridge = net.start();
+  const auto bridge = net.start(kTurnRoutes);
   const Drive d = drive(*bridge, false, 60.0);
   EXPECT_FALSE(d.reached) << describe(d);
 }
@@ -181,9 +95,9 @@ TEST(SharpTurn, AlongTheLaneShapesAloneTheEgoIsStuckInTheJunction) {
 /// The corners of junction B's shape, each moved 0.2 m towards the shape's centre where that
 /// point is inside the shape, that the driving area built 30 m before B does not hold.
 int junction_corners_outside_area(bool junction_area) {
-  const SharpTurn net;
+  const NetconvertNet net = sharp_turn_net();
   EXPECT_TRUE(net.ok()) << "netconvert failed";
-  const auto bridge = net.start();
+  const auto bridge = net.start(kTurnRoutes);
   sumo::Bridge& b = *bridge;
   while (!b.has_vehicle("ego")) b.step();
   b.take_over("ego");
