@@ -10,10 +10,21 @@
 namespace swarmdrive::planner {
 namespace {
 
+/// The config key of an Options field path ("particles" -> "planner.particles").
+std::string config_key(const std::string& field) {
+  return "planner." + field;
+}
+
+/// The config key of a PsoOptions field: planner.<field>, with max_iterations exposed as
+/// planner.iterations.
+std::string pso_config_key(const std::string& field) {
+  return config_key(field == "max_iterations" ? "iterations" : field);
+}
+
 [[noreturn]] void fail(const std::string& key, const std::string& expected, double value) {
   std::ostringstream os;
-  os << "planner." << key << ": " << expected << ", got " << value;
-  throw InputError(os.str());
+  os << expected << ", got " << value;
+  throw InputError("", config_key(key), os.str());
 }
 
 void require_finite(const std::string& key, double v) {
@@ -46,24 +57,15 @@ void Options::validate() const {
   require_non_negative("frozen_horizon", frozen_horizon_s);
   if (frozen_controls() >= controls()) {
     std::ostringstream os;
-    os << "planner.frozen_horizon: must be shorter than the trajectory ((poses - 2) * dt = "
-       << (poses - 2) * dt_s << " s), got " << frozen_horizon_s;
-    throw InputError(os.str());
+    os << "must be shorter than the trajectory ((poses - 2) * dt = " << (poses - 2) * dt_s
+       << " s), got " << frozen_horizon_s;
+    throw InputError("", config_key("frozen_horizon"), os.str());
   }
   if (particles < 2 || particles > 100000) {
     fail("particles", "must be in [2, 100000]", particles);
   }
-  if (std::string err = pso.validate(); !err.empty()) {
-    // PsoOptions names its fields "pso.<field>"; the config keys are planner.<field>, with
-    // pso.max_iterations exposed as planner.iterations.
-    const std::string prefix = "pso.";
-    if (err.rfind(prefix, 0) == 0) {
-      err.erase(0, prefix.size());
-    }
-    if (err.rfind("max_iterations", 0) == 0) {
-      err.replace(0, 14, "iterations");
-    }
-    throw InputError("planner." + err);
+  if (const auto invalid = pso.first_invalid()) {
+    throw InputError("", pso_config_key(invalid->field), invalid->message);
   }
   if (threads < 1 || threads > 256) {
     fail("threads", "must be in [1, 256]", threads);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -18,19 +19,22 @@ std::string format_value(double v) {
   return buf;
 }
 
-/// "pso.field: must be <what>, got <value>" (the planner prefixes "planner.").
-std::string bad(const char* field, const char* what, const std::string& value) {
-  return std::string("pso.") + field + ": must be " + what + ", got " + value;
+using Invalid = PsoOptions::Invalid;
+
+/// `field` is invalid: "must be <what>, got <value>".
+std::optional<Invalid> bad(const char* field, const char* what, const std::string& value) {
+  return Invalid{field, std::string("must be ") + what + ", got " + value};
 }
 
-std::string check_nonnegative(const char* field, double v) {
-  return std::isfinite(v) && v >= 0.0 ? std::string()
-                                      : bad(field, "finite and >= 0", format_value(v));
+std::optional<Invalid> check_nonnegative(const char* field, double v) {
+  if (std::isfinite(v) && v >= 0.0) return std::nullopt;
+  return bad(field, "finite and >= 0", format_value(v));
 }
 
-std::string check_fraction(const char* field, double v, bool zero_ok) {
+std::optional<Invalid> check_fraction(const char* field, double v, bool zero_ok) {
   const bool ok = (zero_ok ? v >= 0.0 : v > 0.0) && v <= 1.0;  // false for NaN
-  return ok ? std::string() : bad(field, zero_ok ? "in [0, 1]" : "in (0, 1]", format_value(v));
+  if (ok) return std::nullopt;
+  return bad(field, zero_ok ? "in [0, 1]" : "in (0, 1]", format_value(v));
 }
 
 }  // namespace
@@ -40,31 +44,36 @@ std::string check_fraction(const char* field, double v, bool zero_ok) {
 /// particle and iteration otherwise).
 #define SWARMDRIVE_PARTICLE_STEP [[gnu::always_inline]] inline
 
-std::string PsoOptions::validate() const {
-  const std::string checks[] = {
+std::optional<PsoOptions::Invalid> PsoOptions::first_invalid() const {
+  const std::optional<Invalid> checks[] = {
       check_nonnegative("w_v", w_v),
       check_nonnegative("w_p", w_p),
       check_nonnegative("w_g", w_g),
       check_fraction("max_velocity_fraction", max_velocity_fraction, false),
       check_fraction("initial_velocity_fraction", initial_velocity_fraction, true),
-      max_iterations >= 0 ? std::string()
+      max_iterations >= 0 ? std::nullopt
                           : bad("max_iterations", ">= 0", std::to_string(max_iterations)),
-      std::isnan(target_fitness) ? bad("target_fitness", "a number", "nan") : std::string(),
+      std::isnan(target_fitness) ? bad("target_fitness", "a number", "nan") : std::nullopt,
       check_nonnegative("time_budget_ms", time_budget_ms),
       // Its history buffer has stagnation_iterations + 1 entries: bounded, so a typo cannot ask
       // for gigabytes (2e9 -> 16 GB).
       stagnation_iterations >= 0 && stagnation_iterations <= 1000000
-          ? std::string()
+          ? std::nullopt
           : bad("stagnation_iterations", "in [0, 1000000]", std::to_string(stagnation_iterations)),
       check_nonnegative("stagnation_tolerance", stagnation_tolerance),
       check_nonnegative("min_diversity", min_diversity),
   };
-  for (const auto& message : checks) {
-    if (!message.empty()) {
-      return message;
+  for (const auto& invalid : checks) {
+    if (invalid) {
+      return invalid;
     }
   }
-  return {};
+  return std::nullopt;
+}
+
+std::string PsoOptions::validate() const {
+  const std::optional<Invalid> invalid = first_invalid();
+  return invalid ? "pso." + invalid->field + ": " + invalid->message : std::string();
 }
 
 Termination make_termination(const PsoOptions& o, Termination::Clock::time_point start) {

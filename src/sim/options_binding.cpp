@@ -244,9 +244,9 @@ void validate_options(const planner::Options& options) {
       std::isfinite(options.dt_s) && std::isfinite(options.frozen_horizon_s) &&
       options.frozen_horizon_s >= 0.0 && !(steps < options.controls())) {
     std::ostringstream os;
-    os << "planner.frozen_horizon: must be shorter than the trajectory ((poses - 2) * dt = "
+    os << "must be shorter than the trajectory ((poses - 2) * dt = "
        << (options.poses - 2) * options.dt_s << " s), got " << options.frozen_horizon_s;
-    throw InputError(os.str());
+    throw InputError("", "planner.frozen_horizon", os.str());
   }
   options.validate();
 }

@@ -393,12 +393,7 @@ void apply_planner_keys(const po::options_description& desc, const po::variables
   try {
     validate_options(planner);
   } catch (const InputError& e) {
-    // Name the key's source. planner::Options::validate() names the key only at the start of
-    // its message ("planner.particles: must be ..."), so it is read from there unless the error
-    // carries it (issue 14: src/planner is to throw keyed InputErrors).
-    const std::string what = e.what();
-    const std::string key = !e.key().empty() ? e.key() : what.substr(0, what.find(':'));
-    throw InputError(v.source(key), "", what);
+    throw e.with_source(v.source(e.key()));  // the key's source: the file or the command line
   }
 }
 

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <string>
 
@@ -59,6 +60,42 @@ TEST(PlannerBudget, InvalidBudgetsAreRejectedWithTheKey) {
       ADD_FAILURE() << "accepted time_budget_ms = " << bad;
     } catch (const InputError& e) {
       EXPECT_NE(std::string(e.what()).find("time_budget_ms"), std::string::npos) << e.what();
+      EXPECT_EQ(e.key(), "planner.time_budget_ms") << e.what();
+    }
+  }
+}
+
+// Options::validate() throws keyed errors (issue 14): the key is the config key (pso fields
+// renamed, max_iterations as planner.iterations), the message what is wrong, no source; what()
+// is "<key>: <message>", the line users see.
+TEST(PlannerBudget, ValidationErrorsCarryTheConfigKey) {
+  struct Case {
+    std::function<void(planner::Options&)> edit;
+    std::string key;
+    std::string message;
+  };
+  const Case cases[] = {
+      {[](planner::Options& o) { o.particles = 0; }, "planner.particles",
+       "must be in [2, 100000], got 0"},
+      {[](planner::Options& o) { o.pso.max_iterations = -1; }, "planner.iterations",
+       "must be >= 0, got -1"},
+      {[](planner::Options& o) { o.pso.w_v = -2.0; }, "planner.w_v",
+       "must be finite and >= 0, got -2"},
+      {[](planner::Options& o) { o.frozen_horizon_s = 100.0; }, "planner.frozen_horizon",
+       "must be shorter than the trajectory"},
+      {[](planner::Options& o) { o.weights[0] = -1.0; }, "planner.weight.", "must be >= 0, got -1"},
+  };
+  for (const Case& c : cases) {
+    planner::Options options;
+    c.edit(options);
+    try {
+      options.validate();
+      ADD_FAILURE() << "accepted an invalid " << c.key;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.key().rfind(c.key, 0), 0U) << e.what();
+      EXPECT_EQ(e.message().rfind(c.message, 0), 0U) << e.what();
+      EXPECT_TRUE(e.source().empty()) << e.what();
+      EXPECT_EQ(std::string(e.what()), e.key() + ": " + e.message());
     }
   }
 }

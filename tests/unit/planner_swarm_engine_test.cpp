@@ -104,6 +104,18 @@ TEST(PsoOptionsTest, MessageCarriesTheValue) {
   EXPECT_EQ(o.validate(), "pso.max_iterations: must be >= 0, got -7");
 }
 
+TEST(PsoOptionsTest, FirstInvalidNamesTheFieldApartFromTheMessage) {
+  PsoOptions o;
+  EXPECT_FALSE(o.first_invalid().has_value());
+  o.max_iterations = -7;
+  o.min_diversity = -1.0;  // checked after max_iterations: not the first
+  const auto invalid = o.first_invalid();
+  ASSERT_TRUE(invalid.has_value());
+  EXPECT_EQ(invalid->field, "max_iterations");
+  EXPECT_EQ(invalid->message, "must be >= 0, got -7");
+  EXPECT_EQ(o.validate(), "pso." + invalid->field + ": " + invalid->message);
+}
+
 TEST(PsoOptionsTest, BoundaryValuesAreValid) {
   PsoOptions o;
   o.w_v = 0.0;

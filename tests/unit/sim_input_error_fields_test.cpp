@@ -46,6 +46,20 @@ TEST(ScenarioInputError, OverrideNotANumberNamesCommandLineAndKey) {
   EXPECT_NE(e.message().find("'many'"), std::string::npos) << e.what();
 }
 
+// Values that convert but fail planner::Options::validate(): the key comes from the error's
+// field (not read back out of its message), the source from where the key was given.
+TEST(ScenarioInputError, InvalidPlannerOverrideNamesCommandLineAndKey) {
+  const InputError e = error_of(kScenario, {{"planner.particles", "1"}});
+  EXPECT_EQ(e.source(), swarmdrive::sim::kCommandLineSource);
+  EXPECT_EQ(e.key(), "planner.particles");
+  EXPECT_EQ(e.message(), "must be in [2, 100000], got 1");
+  EXPECT_EQ(std::string(e.what()),
+            "command line: planner.particles: must be in [2, 100000], got 1");
+  const InputError pso = error_of(kScenario, {{"planner.iterations", "-1"}});
+  EXPECT_EQ(pso.key(), "planner.iterations") << pso.what();
+  EXPECT_EQ(pso.message(), "must be >= 0, got -1");
+}
+
 TEST(ScenarioInputError, BadValueInTheFileNamesTheFileAndKey) {
   // The shipped scenario with absolute paths, elsewhere, and a duration that is no number.
   const std::string dir_of = (fs::path(SWARMDRIVE_SOURCE_DIR) / "scenarios").string() + "/";

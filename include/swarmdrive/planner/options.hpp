@@ -68,8 +68,9 @@ struct Options {
   // --- Fallback ---
   double fallback_decel_mps2 = 3.0;  ///< braking of the fallback trajectory (<= max_decel)
 
-  /// Throws swarmdrive::InputError naming the first invalid field and its value
-  /// (e.g. "planner.particles: must be >= 2, got 0").
+  /// Throws swarmdrive::InputError for the first invalid field: key() is its config key
+  /// ("planner.particles", "planner.iterations" for pso.max_iterations), message() says what is
+  /// wrong with the value ("must be in [2, 100000], got 0"), source() is empty.
   void validate() const;
   /// Number of controls per trajectory (poses − 1).
   int controls() const { return poses - 1; }

@@ -20,6 +20,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -71,7 +72,16 @@ struct PsoOptions {
   /// Seed of the per-particle random streams.
   std::uint64_t seed = 1;
 
-  /// Empty string if valid, else a message naming the bad field and value.
+  /// The first invalid field and what is wrong with it ("w_p", "must be finite and >= 0, got
+  /// -0.5"), so that a caller naming the fields otherwise (the planner's config keys) renames the
+  /// field, never message text.
+  struct Invalid {
+    std::string field;    ///< the field's name in this struct ("max_iterations")
+    std::string message;  ///< what is wrong, with the value
+  };
+  /// The first invalid field, or nullopt if every field is valid.
+  std::optional<Invalid> first_invalid() const;
+  /// Empty string if valid, else "pso.<field>: <message>" (first_invalid() as one line).
   std::string validate() const;
 };
 

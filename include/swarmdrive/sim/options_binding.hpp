@@ -30,9 +30,10 @@ std::vector<OptionInfo> planner_option_table(const planner::Options& defaults = 
 void add_planner_options(boost::program_options::options_description& desc,
                          planner::Options& target);
 
-/// options.validate() with messages that name this binding's keys: PsoOptions::validate() says
-/// "planner.pso.<field>", which becomes the CLI key ("planner.pso.max_iterations" →
-/// "planner.iterations", "planner.pso.w_v" → "planner.w_v"). Throws InputError.
+/// options.validate(), with a horizon too long for Options::frozen_controls() rejected first.
+/// Throws InputError whose key() is this binding's key ("planner.iterations" for
+/// pso.max_iterations, "planner.w_v" for pso.w_v) and whose source() is empty (the caller knows
+/// the file: InputError::with_source).
 void validate_options(const planner::Options& options);
 
 /// Parses one option value of type T (int, std::uint64_t or double; doubles must be finite unless
