@@ -1,11 +1,13 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <functional>
 #include <stdexcept>
 #include <thread>
 #include <vector>
 
 #include "swarmdrive/common/thread_pool.hpp"
+#include "thread_sync.hpp"
 
 namespace swarmdrive {
 namespace {
@@ -45,26 +47,36 @@ TEST(ThreadPoolTest, CoversEveryIndexExactlyOnce) {
   }
 }
 
-TEST(ThreadPoolTest, UnevenWorkIsShared) {
-  // Indices are handed out dynamically: when the first half of the indices is slow, the other
-  // worker still takes part of it (static halves would leave it idle), and with one thread
-  // everything runs on the caller.
+TEST(ThreadPoolTest, AWorkerStuckInOneIndexHoldsBackOnlyItsChunk) {
+  // Indices are handed out dynamically in guided chunks: the first claim of 40 indices on two
+  // workers is [0, 10) (1/(2·2) of what is left). While the worker that claimed it is stuck in
+  // index 0, the other one runs all of [10, 40); static halves would leave [10, 20) stuck too,
+  // and the wait below would fail. With one thread everything runs on the caller.
   ThreadPool pool(2);
-  Coverage c(40);
+  constexpr std::size_t kN = 40;
+  constexpr std::size_t kFirstChunk = 10;
+  std::vector<std::atomic<int>> hits(kN);
+  std::vector<int> worker(kN, -1);
+  test::Monitor m;
+  std::size_t done_outside = 0;  // indices >= kFirstChunk finished (under m)
+  bool waited = false;
   const std::function<void(std::size_t, int)> fn = [&](std::size_t i, int w) {
-    if (i < 20) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    hits[i].fetch_add(1);
+    worker[i] = w;
+    if (i == 0) {
+      waited = m.wait([&] { return done_outside == kN - kFirstChunk; });
+    } else if (i >= kFirstChunk) {
+      m.update([&] { ++done_outside; });
     }
-    c.hits[i].fetch_add(1);
-    c.worker[i] = w;
   };
-  pool.parallel_for(40, fn);
-  int slow_on_1 = 0;
-  for (std::size_t i = 0; i < 40; ++i) {
-    EXPECT_EQ(c.hits[i].load(), 1);
-    slow_on_1 += i < 20 && c.worker[i] == 1 ? 1 : 0;
+  pool.parallel_for(kN, fn);
+  EXPECT_TRUE(waited) << "indices outside the stuck chunk did not all run: " << done_outside;
+  for (std::size_t i = 0; i < kN; ++i) {
+    EXPECT_EQ(hits[i].load(), 1) << i;
+    if (i >= kFirstChunk) {
+      EXPECT_NE(worker[i], worker[0]) << i;
+    }
   }
-  EXPECT_GE(slow_on_1, 5) << "worker 1 shared the slow half";
   ThreadPool single(1);
   Coverage d(10);
   d.run(single);
@@ -86,18 +98,27 @@ TEST(ThreadPoolTest, RepeatedCallsWork) {
 }
 
 TEST(ThreadPoolTest, UsesOtherThreads) {
-  // Worker 0 is the caller; worker 1 is another thread and gets work when indices take time.
+  // Worker 0 is the caller; worker 1 is another thread. Each waits in its first index until the
+  // other has started one: both take part in the call (a pool that ran everything on one thread
+  // would fail the wait).
   ThreadPool pool(2);
   std::vector<std::thread::id> by_worker(2);
-  std::vector<std::atomic<int>> ran(2);
+  std::vector<int> ran(2, 0);
+  test::Monitor m;
+  std::atomic<bool> met{true};
   const std::function<void(std::size_t, int)> fn = [&](std::size_t, int w) {
-    by_worker[static_cast<std::size_t>(w)] = std::this_thread::get_id();
-    ran[static_cast<std::size_t>(w)].fetch_add(1);
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    const auto k = static_cast<std::size_t>(w);
+    bool first = false;
+    m.update([&] {
+      by_worker[k] = std::this_thread::get_id();
+      first = ran[k]++ == 0;
+    });
+    if (first && !m.wait([&] { return ran[0] > 0 && ran[1] > 0; })) met = false;
   };
   pool.parallel_for(6, fn);
-  ASSERT_GT(ran[0].load(), 0);
-  ASSERT_GT(ran[1].load(), 0);
+  EXPECT_TRUE(met) << "the workers never ran at the same time";
+  ASSERT_GT(ran[0], 0);
+  ASSERT_GT(ran[1], 0);
   EXPECT_EQ(by_worker[0], std::this_thread::get_id());
   EXPECT_NE(by_worker[1], std::this_thread::get_id());
 }

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <functional>
@@ -11,6 +13,7 @@
 
 #include "planner_swarm_test_problems.hpp"
 #include "swarmdrive/planner/swarm_engine.hpp"
+#include "thread_sync.hpp"
 
 namespace swarmdrive::planner {
 namespace {
@@ -585,24 +588,40 @@ TEST(SwarmEngineTest, TerminationNames) {
 
 // --- worker ids ---------------------------------------------------------------------------
 
+/// Records the workers that evaluate; each worker's first evaluation waits until every worker
+/// has started one, so the test needs all of them in the first parallel call, not luck with the
+/// scheduler.
 class WorkerRecorder : public Sphere {
  public:
   explicit WorkerRecorder(int threads) : Sphere(2), seen_(static_cast<std::size_t>(threads)) {}
   bool evaluate(std::span<const double> x, int worker, double* f) const override {
-    seen_.at(static_cast<std::size_t>(worker)) = 1;  // distinct workers: distinct bytes
-    // Indices are handed out dynamically: a slow evaluation makes sure every worker gets some.
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    bool first = false;
+    monitor_.update([&] {
+      first = seen_.at(static_cast<std::size_t>(worker)) == 0;
+      seen_[static_cast<std::size_t>(worker)] = 1;
+    });
+    if (first && !monitor_.wait([&] { return all_seen(); })) timed_out_ = true;
     return Sphere::evaluate(x, worker, f);
   }
+  bool all_seen() const {
+    return std::all_of(seen_.begin(), seen_.end(), [](std::uint8_t s) { return s == 1; });
+  }
   mutable std::vector<std::uint8_t> seen_;
+  mutable std::atomic<bool> timed_out_{false};
+
+ private:
+  mutable test::Monitor monitor_;
 };
 
 TEST(SwarmEngineTest, EvaluatesOnEveryWorker) {
+  // 9 particles on 3 workers: the first claims are of 1 index (9 / (2·3)), so a worker waiting
+  // in its first evaluation leaves enough for the others to join.
   const WorkerRecorder problem(3);
   ThreadPool pool(3);
   SwarmEngine engine(problem, iterations(3), pool);
   engine.initialise(uniform_positions(problem, 9, 1));
   engine.run();
+  EXPECT_FALSE(problem.timed_out_.load()) << "not every worker evaluated in the first call";
   EXPECT_EQ(problem.seen_, (std::vector<std::uint8_t>{1, 1, 1}));
 }
 

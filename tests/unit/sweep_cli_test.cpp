@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -269,20 +270,24 @@ TEST(SweepCli, SigintStopsRunningJobsRecordsThemInterruptedAndResumeRunsThemAgai
       s.write("sweeps/int.ini", "[sweep]\nscenarios = ../tiny.ini\nseed = 8, 3, 1, 6\n");
   const std::string out = s.path("out");
 
-  const pid_t pid = spawn_swarmdrive_quiet({"sweep", file, "--out", out, "--jobs", "2"});
+  const std::string err = s.path("sweep.err");
+  const pid_t pid = spawn_swarmdrive({"sweep", file, "--out", out, "--jobs", "2"}, err);
   ASSERT_GE(pid, 0);
-  // Wait (bounded) until both running jobs have set up their SIGTERM handling.
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (!(fs::exists(out + "/tiny/swarmdrive/d0_s8/started") &&
-           fs::exists(out + "/tiny/swarmdrive/d0_s3/started")) &&
-         std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  // Both running jobs have set up their SIGTERM handling (the fake writes `started` then); the
+  // sweep blocked its signals before it started them.
+  if (!eventually([&] {
+        return fs::exists(out + "/tiny/swarmdrive/d0_s8/started") &&
+               fs::exists(out + "/tiny/swarmdrive/d0_s3/started");
+      })) {
+    ::kill(pid, SIGKILL);
+    ::waitpid(pid, nullptr, 0);
+    FAIL() << "the two jobs never started; the sweep's stderr:\n" << slurp(err);
   }
-  ::kill(pid, SIGINT);
-  int status = 0;
-  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 130);
+  ASSERT_EQ(::kill(pid, SIGINT), 0);
+  const std::optional<int> status = exit_status(pid);
+  ASSERT_TRUE(status.has_value()) << "still running after SIGINT; stderr:\n" << slurp(err);
+  ASSERT_TRUE(WIFEXITED(*status)) << slurp(err);
+  EXPECT_EQ(WEXITSTATUS(*status), 130) << slurp(err);
   Table t = read_jobs(out);
   ASSERT_EQ(t.rows.size(), 4u);
   EXPECT_EQ(cell(t, 0, "status"), "interrupted");

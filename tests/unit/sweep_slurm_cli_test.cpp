@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -216,20 +217,25 @@ TEST(SweepSlurmCli, InterruptWhileWaitingCancelsTheArrayAndExits130) {
   const std::string file =
       s.write("sweeps/t.ini", "[sweep]\nscenarios = ../tiny.ini\nseed = 1, 6\n");
   const std::string out = s.path("out");
-  const pid_t pid = spawn_swarmdrive_quiet(
-      {"sweep", file, "--out", out, "--backend", "slurm", "--slurm.poll", "0.1"});
+  const std::string err = s.path("sweep.err");
+  const pid_t pid = spawn_swarmdrive(
+      {"sweep", file, "--out", out, "--backend", "slurm", "--slurm.poll", "0.1"}, err);
   ASSERT_GE(pid, 0);
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  // Waiting: the first poll has written the tasks' states into jobs.csv.
-  while (slurp(out + "/jobs.csv").find("PENDING") == std::string::npos &&
-         std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  // Waiting: the sweep prints the array's states once its first poll is in, and it polls only
+  // after blocking SIGINT to take it with sigtimedwait (wait_for_array): from this line on, an
+  // interrupt is the sweep's to handle.
+  if (!eventually(
+          [&] { return slurp(err).find("sweep: Slurm job 42: 2 pending") != std::string::npos; })) {
+    ::kill(pid, SIGKILL);
+    ::waitpid(pid, nullptr, 0);
+    FAIL() << "the sweep never reported waiting for job 42; its stderr:\n" << slurp(err);
   }
-  ::kill(pid, SIGINT);
-  int status = 0;
-  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 130);
+  ASSERT_EQ(::kill(pid, SIGINT), 0);
+  const std::optional<int> status = exit_status(pid);
+  ASSERT_TRUE(status.has_value()) << "still running after SIGINT; stderr:\n" << slurp(err);
+  ASSERT_TRUE(WIFEXITED(*status)) << "killed by signal " << WTERMSIG(*status) << "; stderr:\n"
+                                  << slurp(err);
+  EXPECT_EQ(WEXITSTATUS(*status), 130) << slurp(err);
   EXPECT_EQ(slurp(s.path("slurm/scancel.log")), "42\n");
   const Table t = read_jobs(out);
   EXPECT_EQ(cell(t, 0, "status"), "interrupted");

@@ -3,11 +3,16 @@
 // a fake `swarmdrive run` (the SWARMDRIVE_SWEEP_CHILD hook), jobs.csv cells, environment variables.
 #include <fcntl.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "swarmdrive/sweep/results.hpp"
@@ -20,20 +25,48 @@ using swarmdrive::sweep::parse_table;
 using swarmdrive::sweep::Table;
 using Scratch = swarmdrive::test::ScratchDir;
 
-/// Starts `swarmdrive ARGS...` as a child process with its stderr discarded (for tests that
-/// signal a running sweep); the caller waits for it. Returns the child's pid (< 0: fork failed).
-inline pid_t spawn_swarmdrive_quiet(const std::vector<std::string>& args) {
+/// Starts `swarmdrive ARGS...` as a child process with its stderr written to `stderr_path`
+/// (discarded if empty), for tests that signal a running sweep; the caller waits for it
+/// (exit_status). Returns the child's pid (< 0: fork failed).
+inline pid_t spawn_swarmdrive(const std::vector<std::string>& args,
+                              const std::string& stderr_path = "") {
+  std::vector<char*> argv{const_cast<char*>(SWARMDRIVE_BINARY)};
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  const char* err = stderr_path.empty() ? "/dev/null" : stderr_path.c_str();
   const pid_t pid = ::fork();
   if (pid == 0) {
-    const int null_fd = ::open("/dev/null", O_WRONLY);
-    ::dup2(null_fd, 2);
-    std::vector<char*> argv{const_cast<char*>(SWARMDRIVE_BINARY)};
-    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
+    const int fd = ::open(err, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) ::dup2(fd, 2);
     ::execv(SWARMDRIVE_BINARY, argv.data());
     ::_exit(127);
   }
   return pid;
+}
+
+/// Longest a test waits (s) for a child to reach a state or to end: far more than a loaded
+/// machine needs, only so that a child that never gets there fails the test instead of hanging.
+constexpr int kChildDeadlineS = 60;
+
+/// Polls `reached` (every 20 ms) until it holds; false after kChildDeadlineS.
+template <class P>
+bool eventually(P&& reached) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(kChildDeadlineS);
+  while (!reached()) {
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return true;
+}
+
+/// The child's wait status once it ended; nullopt (and the child killed and reaped) if it still
+/// ran after kChildDeadlineS.
+inline std::optional<int> exit_status(pid_t pid) {
+  int status = 0;
+  if (eventually([&] { return ::waitpid(pid, &status, WNOHANG) == pid; })) return status;
+  ::kill(pid, SIGKILL);
+  ::waitpid(pid, &status, 0);
+  return std::nullopt;
 }
 
 /// A tiny, fast scenario in `s`: the straight test net, the ego alone, 2 s, a small swarm.
