@@ -132,271 +132,287 @@ std::size_t expect_complete_csv(const std::string& path) {
   return rows;
 }
 
-// --- The scenario file itself.
+// --- Inputs the run refuses before it starts (docs/cli.md "Errors"): one table, one shape.
 
-TEST(CliRunBadInput, MissingScenarioFile) {
-  const Scratch d;
-  const Result r = run(sh(d.path("nope.ini")) + " --out " + sh(d.path("out")));
-  expect_error(r, 2, {"nope.ini", "cannot open file", "No such file"});
-  expect_no_run_folder(d.path("out"));
+/// What a refused run may leave in its --out folder.
+enum class Leaves {
+  kNothing,   ///< found while loading the scenario: no run folder at all
+  kNoOutputs  ///< found by SUMO or the ego check: no cycles.csv or summary.json (sumo.log may stay)
+};
+
+/// The unprivileged reader for the unreadable-file case: as root, chmod 000 stops nobody, so the
+/// run is started without the capabilities that bypass file permissions (util-linux setpriv).
+std::string without_root_read_override() {
+  if (::geteuid() != 0) return "";
+  return "setpriv --bounding-set=-dac_override,-dac_read_search "
+         "--inh-caps=-dac_override,-dac_read_search";
 }
 
-TEST(CliRunBadInput, UnreadableScenarioFile) {
-  if (::geteuid() == 0) {
-    GTEST_SKIP() << "running as root: chmod 000 does not stop root from reading the file";
+struct RefusedCase {
+  const char* name;
+  /// Edits the good tiny scenario's folder; returns the scenario argument (usually t.ini).
+  std::function<std::string(Tiny&)> setup;
+  std::string extra_args;  ///< appended to "run SCENARIO --out OUT" (already shell-quoted)
+  std::vector<std::string> parts;
+  Leaves leaves;
+  std::string prefix = {};  ///< runs the program (run_swarmdrive's prefix)
+};
+
+/// gtest prints a case by its name (not its bytes).
+void PrintTo(const RefusedCase& c, std::ostream* os) {
+  *os << c.name;
+}
+
+class CliRunRefused : public ::testing::TestWithParam<RefusedCase> {};
+
+TEST_P(CliRunRefused, ExitsTwoWithOneLineNamingTheCulprit) {
+  const RefusedCase& c = GetParam();
+  Tiny t;
+  const std::string scenario = c.setup(t);
+  const Result r = swarmdrive::test::run_swarmdrive(
+      "run " + sh(scenario) + " --out " + sh(t.out()) + c.extra_args, c.prefix);
+  expect_error(r, 2, {});
+  for (const std::string& p : c.parts)
+    EXPECT_NE(r.err.find(p), std::string::npos) << p << " / " << r.err;
+  if (c.leaves == Leaves::kNothing) {
+    expect_no_run_folder(t.out());
+  } else {
+    expect_no_run_outputs(t.out());
   }
-  Tiny t;
-  ASSERT_EQ(::chmod(t.ini.c_str(), 0), 0);
-  const Result r = run(sh(t.ini) + " --out " + sh(t.out()));
-  expect_error(r, 2, {"scenario.ini", "cannot open file", "Permission denied"});
-  expect_no_run_folder(t.out());
 }
 
-TEST(CliRunBadInput, NetFileDoesNotExist) {
-  Tiny t;
-  t.dir.write("scenario.ini", tiny_ini("missing.net.xml"));
-  const Result r = run(sh(t.ini) + " --out " + sh(t.out()));
-  expect_error(r, 2, {"scenario.ini", "sim.net", "file not found", "missing.net.xml"});
-  expect_no_run_folder(t.out());
+std::string good(Tiny& t) {
+  return t.ini;
 }
 
-TEST(CliRunBadInput, RoutesFileDoesNotExist) {
-  Tiny t;
-  fs::remove(t.dir.path("ego.rou.xml"));
-  const Result r = run(sh(t.ini) + " --out " + sh(t.out()));
-  expect_error(r, 2, {"scenario.ini", "sim.routes", "file not found", "ego.rou.xml"});
-  expect_no_run_folder(t.out());
+/// The scenario with the net key pointing at `net`.
+std::function<std::string(Tiny&)> with_net(const std::string& net) {
+  return [net](Tiny& t) {
+    t.dir.write("scenario.ini", tiny_ini(net));
+    return t.ini;
+  };
 }
 
-TEST(CliRunBadInput, MissingSumocfgFile) {
-  const Scratch d;
-  const Result r = run(sh(d.path("nope.sumocfg")) + " --out " + sh(d.path("out")));
-  expect_error(r, 2, {"nope.sumocfg", "cannot open file", "No such file"});
-  expect_no_run_folder(d.path("out"));
+/// The scenario with `file` of its folder replaced by `text`.
+std::function<std::string(Tiny&)> with_file(const std::string& file, const std::string& text) {
+  return [file, text](Tiny& t) {
+    t.dir.write(file, text);
+    return t.ini;
+  };
 }
 
-TEST(CliRunBadInput, NetFileIsMalformedXml) {
-  Tiny t;
-  t.dir.write("broken.net.xml", "<net version=\"1.9\">\n  <edge id=\"east\"\n");
-  t.dir.write("scenario.ini", tiny_ini("broken.net.xml"));
-  const Result r = run(sh(t.ini) + " --out " + sh(t.out()));
-  expect_error(r, 2, {"scenario.ini", "broken.net.xml"});
-  expect_no_run_outputs(t.out());
+/// The ego's route file with `edges="east"` replaced by `edges`.
+std::function<std::string(Tiny&)> with_ego_edges(const std::string& edges) {
+  return [edges](Tiny& t) {
+    std::string routes = ego_routes();
+    routes.replace(routes.find("edges=\"east\""), 12, "edges=\"" + edges + "\"");
+    t.dir.write("ego.rou.xml", routes);
+    return t.ini;
+  };
 }
 
-// A file that exists but SUMO rejects is invalid input (2), not a simulation failure (3).
-TEST(CliRunBadInput, RoutesFileIsMalformedXml) {
-  Tiny t;
-  t.dir.write("ego.rou.xml", "<routes>\n  <vehicle id=\"ego\" depart=\"0\"\n");
-  const Result r = run(sh(t.ini) + " --out " + sh(t.out()));
-  expect_error(r, 2, {"scenario.ini", "SUMO rejected", "ego.rou.xml", "line/column"});
-  expect_no_run_outputs(t.out());
-}
-
-TEST(CliRunBadInput, NetFileIsNotASumoNetwork) {
-  Tiny t;
-  t.dir.write("scenario.ini", tiny_ini("ego.rou.xml"));  // a routes file given as the net
-  const Result r = run(sh(t.ini) + " --out " + sh(t.out()));
-  expect_error(r, 2, {"scenario.ini", "sim.net", "ego.rou.xml", "not a SUMO network", "<routes>"});
-  expect_no_run_folder(t.out());
-}
-
-TEST(CliRunBadInput, RoutesReferenceUnknownEdge) {
-  Tiny t;
-  std::string routes = ego_routes();
-  routes.replace(routes.find("edges=\"east\""), 12, "edges=\"nowhere\"");
-  t.dir.write("ego.rou.xml", routes);
-  const Result r = run(sh(t.ini) + " --out " + sh(t.out()));
-  expect_error(r, 2, {"scenario.ini", "SUMO rejected", "nowhere"});
-  expect_no_run_outputs(t.out());
-}
+INSTANTIATE_TEST_SUITE_P(
+    ScenarioFile, CliRunRefused,
+    ::testing::Values(
+        RefusedCase{"MissingScenarioFile",
+                    [](Tiny& tiny) { return tiny.dir.path("nope.ini"); },
+                    "",
+                    {"nope.ini", "cannot open file", "No such file"},
+                    Leaves::kNothing},
+        // Runs as root too: the program runs without root's override of file permissions.
+        RefusedCase{"UnreadableScenarioFile",
+                    [](Tiny& tiny) {
+                      EXPECT_EQ(::chmod(tiny.ini.c_str(), 0), 0);
+                      return tiny.ini;
+                    },
+                    "",
+                    {"scenario.ini", "cannot open file", "Permission denied"},
+                    Leaves::kNothing,
+                    without_root_read_override()},
+        RefusedCase{"ScenarioFileIsADirectory",
+                    [](Tiny& tiny) {
+                      fs::remove(tiny.ini);
+                      fs::create_directory(tiny.ini);
+                      return tiny.ini;
+                    },
+                    "",
+                    {"scenario.ini", "is a directory, not a file"},
+                    Leaves::kNothing},
+        RefusedCase{"MissingSumocfgFile",
+                    [](Tiny& tiny) { return tiny.dir.path("nope.sumocfg"); },
+                    "",
+                    {"nope.sumocfg", "cannot open file", "No such file"},
+                    Leaves::kNothing},
+        RefusedCase{"NetFileDoesNotExist",
+                    with_net("missing.net.xml"),
+                    "",
+                    {"scenario.ini", "sim.net", "file not found", "missing.net.xml"},
+                    Leaves::kNothing},
+        RefusedCase{"RoutesFileDoesNotExist",
+                    [](Tiny& tiny) {
+                      fs::remove(tiny.dir.path("ego.rou.xml"));
+                      return tiny.ini;
+                    },
+                    "",
+                    {"scenario.ini", "sim.routes", "file not found", "ego.rou.xml"},
+                    Leaves::kNothing},
+        RefusedCase{"NetFileIsMalformedXml",
+                    [](Tiny& tiny) {
+                      tiny.dir.write("broken.net.xml",
+                                     "<net version=\"1.9\">\n  <edge id=\"east\"\n");
+                      return with_net("broken.net.xml")(tiny);
+                    },
+                    "",
+                    {"scenario.ini", "broken.net.xml"},
+                    Leaves::kNoOutputs},
+        // A file that exists but SUMO rejects is invalid input (2), not a simulation failure (3).
+        RefusedCase{"RoutesFileIsMalformedXml",
+                    with_file("ego.rou.xml", "<routes>\n  <vehicle id=\"ego\" depart=\"0\"\n"),
+                    "",
+                    {"scenario.ini", "SUMO rejected", "ego.rou.xml", "line/column"},
+                    Leaves::kNoOutputs},
+        RefusedCase{"NetFileIsNotASumoNetwork",
+                    with_net("ego.rou.xml"),  // a routes file given as the net
+                    "",
+                    {"scenario.ini", "sim.net", "ego.rou.xml", "not a SUMO network", "<routes>"},
+                    Leaves::kNothing},
+        RefusedCase{"RoutesReferenceUnknownEdge",
+                    with_ego_edges("nowhere"),
+                    "",
+                    {"scenario.ini", "SUMO rejected", "nowhere"},
+                    Leaves::kNoOutputs}),
+    [](const auto& p) { return std::string(p.param.name); });
 
 // --- Keys and values of the .ini.
 
-struct IniCase {
-  const char* name;
-  std::string planner_extra;
-  std::string sim_extra;
-  std::vector<std::string> parts;
-};
+/// A key or value the scenario reader refuses: `planner_extra` appended to the [planner]
+/// section (or adding sections), `sim_extra` to [sim].
+RefusedCase ini_case(const char* name, const std::string& planner_extra,
+                     const std::string& sim_extra, std::vector<std::string> parts) {
+  parts.insert(parts.begin(), "scenario.ini");
+  return {name,
+          [planner_extra, sim_extra](Tiny& t) {
+            t.dir.write("scenario.ini", tiny_ini(straight_net(), planner_extra, sim_extra));
+            return t.ini;
+          },
+          "", std::move(parts), Leaves::kNothing};
+}
 
-class CliRunBadIni : public ::testing::TestWithParam<IniCase> {};
-
-TEST_P(CliRunBadIni, ExitsTwoNamingTheKey) {
-  const IniCase& c = GetParam();
-  Tiny t(c.planner_extra, c.sim_extra);
-  const Result r = run(sh(t.ini) + " --out " + sh(t.out()));
-  EXPECT_EQ(r.code, 2) << r.err;
-  expect_error(r, 2, {"scenario.ini"});
-  for (const std::string& p : c.parts)
-    EXPECT_NE(r.err.find(p), std::string::npos) << p << " / " << r.err;
-  expect_no_run_folder(t.out());
+/// A value that replaces one of the good scenario (`from` becomes `to`: the file must not
+/// repeat the key).
+RefusedCase value_case(const char* name, const std::string& from, const std::string& to,
+                       std::vector<std::string> parts) {
+  parts.insert(parts.begin(), "scenario.ini");
+  return {name,
+          [from, to](Tiny& t) {
+            std::string ini = tiny_ini(straight_net());
+            EXPECT_NE(ini.find(from), std::string::npos) << from;
+            if (ini.find(from) != std::string::npos) ini.replace(ini.find(from), from.size(), to);
+            t.dir.write("scenario.ini", ini);
+            return t.ini;
+          },
+          "", std::move(parts), Leaves::kNothing};
 }
 
 INSTANTIATE_TEST_SUITE_P(
-    Cases, CliRunBadIni,
+    BadKeys, CliRunRefused,
     ::testing::Values(
-        IniCase{"UnknownPlannerKey", "particls = 30\n", "", {"planner.particls", "unknown key"}},
-        IniCase{"UnknownSimKey", "", "stepsize = 0.1\n", {"sim.stepsize", "unknown key"}},
-        IniCase{
-            "UnknownSection", "[physics]\ngravity = 9.8\n", "", {"[physics]", "unknown section"}},
-        IniCase{"DuplicateKey", "particles = 30\n", "", {"planner.particles", "more than once"}},
-        IniCase{"DuplicateSimKey", "", "seed = 2\n", {"sim.seed", "more than once"}},
-        IniCase{"NaNWeight", "weight.velocity = nan\n", "", {"planner.weight.velocity", "nan"}},
-        IniCase{"FrozenHorizonTooLong",
-                "frozen_horizon = 100\n",
-                "",
-                {"planner.frozen_horizon", "shorter than the trajectory", "100"}},
+        ini_case("UnknownPlannerKey", "particls = 30\n", "", {"planner.particls", "unknown key"}),
+        ini_case("UnknownSimKey", "", "stepsize = 0.1\n", {"sim.stepsize", "unknown key"}),
+        ini_case("UnknownSection", "[physics]\ngravity = 9.8\n", "",
+                 {"[physics]", "unknown section"}),
+        ini_case("DuplicateKey", "particles = 30\n", "", {"planner.particles", "more than once"}),
+        ini_case("DuplicateSimKey", "", "seed = 2\n", {"sim.seed", "more than once"}),
+        ini_case("NaNWeight", "weight.velocity = nan\n", "", {"planner.weight.velocity", "nan"}),
+        ini_case("FrozenHorizonTooLong", "frozen_horizon = 100\n", "",
+                 {"planner.frozen_horizon", "shorter than the trajectory", "100"}),
         // 1e300 / Δt overflowed the int conversion of the frozen steps (found by tests/fuzz).
-        IniCase{"FrozenHorizonHuge",
-                "frozen_horizon = 1e300\n",
-                "",
-                {"planner.frozen_horizon", "shorter than the trajectory", "1e+300"}},
-        IniCase{"InfiniteWeight",
-                "weight.obstacle = inf\n",
-                "",
-                {"planner.weight.obstacle", "expected a finite number", "'inf'"}},
-        IniCase{"ZeroDt", "dt = 0\n", "", {"planner.dt", "must be > 0", "got 0"}},
-        IniCase{
-            "NegativeHorizon", "poses = -3\n", "", {"planner.poses", "must be in [3, 200]", "-3"}},
-        IniCase{"NegativeSafetyMargin",
-                "safety_margin = -0.5\n",
-                "",
-                {"planner.safety_margin", "must be >= 0", "-0.5"}},
-        IniCase{"NegativeFallbackDecel",
-                "fallback_decel = -3\n",
-                "",
-                {"planner.fallback_decel", "must be > 0", "-3"}}),
+        ini_case("FrozenHorizonHuge", "frozen_horizon = 1e300\n", "",
+                 {"planner.frozen_horizon", "shorter than the trajectory", "1e+300"}),
+        ini_case("InfiniteWeight", "weight.obstacle = inf\n", "",
+                 {"planner.weight.obstacle", "expected a finite number", "'inf'"}),
+        ini_case("ZeroDt", "dt = 0\n", "", {"planner.dt", "must be > 0", "got 0"}),
+        ini_case("NegativeHorizon", "poses = -3\n", "",
+                 {"planner.poses", "must be in [3, 200]", "-3"}),
+        ini_case("NegativeSafetyMargin", "safety_margin = -0.5\n", "",
+                 {"planner.safety_margin", "must be >= 0", "-0.5"}),
+        ini_case("NegativeFallbackDecel", "fallback_decel = -3\n", "",
+                 {"planner.fallback_decel", "must be > 0", "-3"})),
     [](const auto& p) { return std::string(p.param.name); });
-
-// Values that replace a key of the good scenario (the file must not repeat the key).
-struct ValueCase {
-  const char* name;
-  std::string from;
-  std::string to;
-  std::vector<std::string> parts;
-};
-
-class CliRunBadValue : public ::testing::TestWithParam<ValueCase> {};
-
-TEST_P(CliRunBadValue, ExitsTwoNamingKeyAndValue) {
-  const ValueCase& c = GetParam();
-  Tiny t;
-  std::string ini = tiny_ini(straight_net());
-  ASSERT_NE(ini.find(c.from), std::string::npos) << c.from;
-  ini.replace(ini.find(c.from), c.from.size(), c.to);
-  t.dir.write("scenario.ini", ini);
-  const Result r = run(sh(t.ini) + " --out " + sh(t.out()));
-  expect_error(r, 2, {"scenario.ini"});
-  for (const std::string& p : c.parts)
-    EXPECT_NE(r.err.find(p), std::string::npos) << p << " / " << r.err;
-  expect_no_run_folder(t.out());
-}
 
 INSTANTIATE_TEST_SUITE_P(
-    Cases, CliRunBadValue,
+    BadValues, CliRunRefused,
     ::testing::Values(
-        ValueCase{"ParticlesMany",
-                  "particles = 20",
-                  "particles = many",
-                  {"planner.particles", "expected an integer", "'many'"}},
-        ValueCase{"ParticlesZero",
-                  "particles = 20",
-                  "particles = 0",
-                  {"planner.particles", "must be in [2, 100000]", "got 0"}},
-        ValueCase{"NegativeStepLength",
-                  "step_length = 0.05",
-                  "step_length = -0.05",
-                  {"sim.step_length", "must be in (0, 1]", "-0.05"}},
-        ValueCase{"DurationNotANumber",
-                  "duration = 3",
-                  "duration = soon",
-                  {"sim.duration", "expected a number", "'soon'"}},
-        ValueCase{"MissingRequiredKey", "seed = 1\n", "", {"sim.seed", "missing required key"}},
-        ValueCase{"IterationsNegative",
-                  "iterations = 10",
-                  "iterations = -1",
-                  {"planner.iterations", "must be >= 0", "-1"}},
-        ValueCase{"NegativeParticles",
-                  "particles = 20",
-                  "particles = -4",
-                  {"planner.particles", "must be in [2, 100000]", "got -4"}},
-        ValueCase{"ZeroDuration",
-                  "duration = 3",
-                  "duration = 0",
-                  {"sim.duration", "must be > 0 s", "got 0"}},
-        ValueCase{"NegativeDesiredSpeed",
-                  "desired_speed = 13.9",
-                  "desired_speed = -1",
-                  {"ego.desired_speed", "must be > 0 m/s", "-1"}}),
+        value_case("ParticlesMany", "particles = 20", "particles = many",
+                   {"planner.particles", "expected an integer", "'many'"}),
+        value_case("ParticlesZero", "particles = 20", "particles = 0",
+                   {"planner.particles", "must be in [2, 100000]", "got 0"}),
+        value_case("NegativeStepLength", "step_length = 0.05", "step_length = -0.05",
+                   {"sim.step_length", "must be in (0, 1]", "-0.05"}),
+        value_case("DurationNotANumber", "duration = 3", "duration = soon",
+                   {"sim.duration", "expected a number", "'soon'"}),
+        value_case("MissingRequiredKey", "seed = 1\n", "", {"sim.seed", "missing required key"}),
+        value_case("IterationsNegative", "iterations = 10", "iterations = -1",
+                   {"planner.iterations", "must be >= 0", "-1"}),
+        value_case("NegativeParticles", "particles = 20", "particles = -4",
+                   {"planner.particles", "must be in [2, 100000]", "got -4"}),
+        value_case("ZeroDuration", "duration = 3", "duration = 0",
+                   {"sim.duration", "must be > 0 s", "got 0"}),
+        value_case("NegativeDesiredSpeed", "desired_speed = 13.9", "desired_speed = -1",
+                   {"ego.desired_speed", "must be > 0 m/s", "-1"})),
     [](const auto& p) { return std::string(p.param.name); });
 
-// --- The command line.
+INSTANTIATE_TEST_SUITE_P(
+    CommandLine, CliRunRefused,
+    ::testing::Values(
+        RefusedCase{
+            "UnknownOption", good, " --bogus", {"--bogus", "unknown option"}, Leaves::kNothing},
+        RefusedCase{"UnknownPlannerKeyOnCommandLine",
+                    good,
+                    " --planner.bogus 3",
+                    {"command line", "planner.bogus", "unknown key"},
+                    Leaves::kNothing},
+        RefusedCase{"DensityNotANumber",
+                    good,
+                    " --density abc",
+                    {"command line", "traffic.density", "expected a number", "'abc'"},
+                    Leaves::kNothing},
+        RefusedCase{"OverrideWithoutValue",
+                    good,
+                    " --planner.particles",
+                    {"--planner.particles", "expected a value"},
+                    Leaves::kNothing}),
+    [](const auto& p) { return std::string(p.param.name); });
 
-TEST(CliRunBadInput, UnknownOption) {
-  Tiny t;
-  const Result r = run(sh(t.ini) + " --out " + sh(t.out()) + " --bogus");
-  expect_error(r, 2, {"--bogus", "unknown option"});
-  expect_no_run_folder(t.out());
-}
+INSTANTIATE_TEST_SUITE_P(
+    Ego, CliRunRefused,
+    ::testing::Values(
+        RefusedCase{"EgoIdNotInRoutes",
+                    good,
+                    " --ego nobody",
+                    {"scenario.ini", "'nobody'", "ego.rou.xml", "no <vehicle> or <trip>"},
+                    Leaves::kNoOutputs},
+        RefusedCase{"EgoDepartsAfterTheEnd",
+                    with_file("ego.rou.xml", ego_routes("10")),
+                    "",
+                    {"scenario.ini", "'ego'", "departs at 10 s", "ego.rou.xml", "sim.duration = 3"},
+                    Leaves::kNoOutputs},
+        RefusedCase{"EgoRouteWithNoEdges",
+                    with_ego_edges(""),
+                    "",
+                    {"scenario.ini", "SUMO rejected", "route 'r'", "is empty"},
+                    Leaves::kNoOutputs},
+        // Found in the configuration's route files before the run (sim::read_ego_trip).
+        RefusedCase{"SumocfgEgoNeverAppears",
+                    [](Tiny&) {
+                      return std::string(SWARMDRIVE_SOURCE_DIR) + "/scenarios/multilane.sumocfg";
+                    },
+                    " --ego ghost --duration 1",
+                    {"multilane.sumocfg", "'ghost'", "no <vehicle> or <trip> with this id"},
+                    Leaves::kNoOutputs}),
+    [](const auto& p) { return std::string(p.param.name); });
 
-TEST(CliRunBadInput, UnknownPlannerKeyOnCommandLine) {
-  Tiny t;
-  const Result r = run(sh(t.ini) + " --out " + sh(t.out()) + " --planner.bogus 3");
-  expect_error(r, 2, {"command line", "planner.bogus", "unknown key"});
-  expect_no_run_folder(t.out());
-}
-
-TEST(CliRunBadInput, DensityNotANumber) {
-  Tiny t;
-  const Result r = run(sh(t.ini) + " --out " + sh(t.out()) + " --density abc");
-  expect_error(r, 2, {"command line", "traffic.density", "expected a number", "'abc'"});
-  expect_no_run_folder(t.out());
-}
-
-TEST(CliRunBadInput, OverrideWithoutValue) {
-  Tiny t;
-  const Result r = run(sh(t.ini) + " --out " + sh(t.out()) + " --planner.particles");
-  expect_error(r, 2, {"--planner.particles", "expected a value"});
-  expect_no_run_folder(t.out());
-}
-
-// --- The ego.
-
-TEST(CliRunBadInput, EgoIdNotInRoutes) {
-  Tiny t;
-  const Result r = run(sh(t.ini) + " --out " + sh(t.out()) + " --ego nobody");
-  expect_error(r, 2, {"scenario.ini", "'nobody'", "ego.rou.xml", "no <vehicle> or <trip>"});
-  expect_no_run_outputs(t.out());
-}
-
-TEST(CliRunBadInput, EgoDepartsAfterTheEnd) {
-  Tiny t;
-  t.dir.write("ego.rou.xml", ego_routes("10"));
-  const Result r = run(sh(t.ini) + " --out " + sh(t.out()));
-  expect_error(r, 2,
-               {"scenario.ini", "'ego'", "departs at 10 s", "ego.rou.xml", "sim.duration = 3"});
-  expect_no_run_outputs(t.out());
-}
-
-TEST(CliRunBadInput, EgoRouteWithNoEdges) {
-  Tiny t;
-  std::string routes = ego_routes();
-  routes.replace(routes.find("edges=\"east\""), 12, "edges=\"\"");
-  t.dir.write("ego.rou.xml", routes);
-  const Result r = run(sh(t.ini) + " --out " + sh(t.out()));
-  expect_error(r, 2, {"scenario.ini", "SUMO rejected", "route 'r'", "is empty"});
-  expect_no_run_outputs(t.out());
-}
-
-TEST(CliRunBadInput, SumocfgEgoNeverAppears) {
-  const Scratch d;
-  const std::string cfg = std::string(SWARMDRIVE_SOURCE_DIR) + "/scenarios/multilane.sumocfg";
-  const Result r = run(sh(cfg) + " --ego ghost --duration 1 --out " + sh(d.path("out")));
-  // Found in the configuration's route files before the run (sim::read_ego_trip).
-  expect_error(r, 2, {"multilane.sumocfg", "'ghost'", "no <vehicle> or <trip> with this id"});
-  expect_no_run_outputs(d.path("out"));
-}
+// --- The ego and the run folder.
 
 // A corrected re-run into the folder of a failed one needs no --overwrite.
 TEST(CliRunBadInput, FailedStartLeavesNoRunBehind) {

@@ -67,12 +67,13 @@ struct CommandResult {
   std::string err;
 };
 
-/// Runs `swarmdrive <args>` (args already shell-quoted where needed), stdin from /dev/null.
-inline CommandResult run_swarmdrive(const std::string& args) {
+/// Runs `swarmdrive <args>` (args already shell-quoted where needed), stdin from /dev/null;
+/// `prefix` (a shell command taking the program as its arguments, e.g. "setpriv ...") runs it.
+inline CommandResult run_swarmdrive(const std::string& args, const std::string& prefix = "") {
   const ScratchDir tmp;
   const std::string err_path = tmp.path("stderr");
-  const std::string command =
-      quote(SWARMDRIVE_BINARY) + " " + args + " 2>" + quote(err_path) + " </dev/null";
+  const std::string command = (prefix.empty() ? "" : prefix + " ") + quote(SWARMDRIVE_BINARY) +
+                              " " + args + " 2>" + quote(err_path) + " </dev/null";
   CommandResult r;
   FILE* pipe = popen(command.c_str(), "r");
   if (pipe == nullptr) return r;
