@@ -77,14 +77,15 @@ const Polyline& NetworkCache::polyline(const std::string& id) {
   std::vector<Vec2> fillet;
   if (lane.internal && options_.turn_min_radius_m > 0.0)
     fillet = widest_fillet(lane.shape, options_.turn_min_radius_m);
-  return polylines_.emplace(id, Polyline(fillet.empty() ? lane.shape : fillet)).first->second;
+  if (fillet.empty()) return polylines_.emplace(id, Polyline(lane.shape)).first->second;
+  sumo_shapes_.emplace(id, Polyline(lane.shape));  // SUMO's own, for sumo_polyline()
+  return polylines_.emplace(id, Polyline(fillet)).first->second;
 }
 
 const Polyline& NetworkCache::sumo_polyline(const std::string& id) {
-  auto it = sumo_polylines_.find(id);
-  if (it == sumo_polylines_.end())
-    it = sumo_polylines_.emplace(id, Polyline(bridge_.lane(id).shape)).first;
-  return it->second;
+  const Polyline& own = polyline(id);  // caches SUMO's shape apart only if this is a fillet
+  const auto it = sumo_shapes_.find(id);
+  return it == sumo_shapes_.end() ? own : it->second;
 }
 
 const std::vector<LinkInfo>& NetworkCache::links(const std::string& id) {

@@ -1,12 +1,16 @@
-// The network cache's SUMO-free parts: the .net.xml <neigh> scanner and the reverse-edge names.
+// The network cache: its SUMO-free parts (the .net.xml <neigh> scanner, the reverse-edge names)
+// and, on a shipped net, the lane polylines it keeps.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <deque>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <string>
 
+#include "sumo_test_run.hpp"
 #include "swarmdrive/sumo/network_cache.hpp"
 
 namespace swarmdrive::sumo {
@@ -60,6 +64,47 @@ TEST(SumoWorldNetworkCache, AnEmptyAllowListAdmitsEveryClass) {
   lane.allowed = {"bus", "taxi"};
   EXPECT_TRUE(allows(lane, "bus"));
   EXPECT_FALSE(allows(lane, "passenger"));
+}
+
+TEST(SumoWorldNetworkCache, KeepsSumosLaneShapeApartOnlyWhereThePolylineIsAFillet) {
+  // Every lane reachable from the side street junction's edges: sumo_polyline() is SUMO's shape
+  // for each; it is polyline()'s very object where that is SUMO's shape too (no second copy),
+  // and a separate one only for the tight turns polyline() replaces by a fillet.
+  test::SumoRun run("side_street_junction", R"(
+    <route id="r" edges="eb_e1 eb_e2"/>
+    <vehicle id="ego" type="ego_type" route="r" depart="0" departPos="8" departSpeed="0"/>)");
+  const WorldOptions options;
+  NetworkCache net(run.bridge(), options);
+  std::deque<std::string> todo;
+  for (const char* edge :
+       {"eb_e1", "eb_e2", "eb_w", "side_in", "side_out", "wb_e1", "wb_e2", "wb_w"}) {
+    for (const std::string& lane : net.lanes(edge)) todo.push_back(lane);
+  }
+  std::set<std::string> seen;
+  int filleted = 0;
+  while (!todo.empty()) {
+    const std::string id = todo.front();
+    todo.pop_front();
+    if (id.empty() || !seen.insert(id).second) continue;
+    const Polyline& sumo = net.sumo_polyline(id);
+    const Polyline& own = net.polyline(id);
+    const std::vector<Vec2> shape = Polyline(run.bridge().lane(id).shape).points();
+    EXPECT_EQ(sumo.points(), shape) << id;
+    if (own.points() == shape) {
+      EXPECT_EQ(&sumo, &own) << id << ": SUMO's shape is cached twice";
+    } else {
+      ++filleted;
+      EXPECT_TRUE(net.lane_info(id).internal) << id;
+      EXPECT_NE(&sumo, &own) << id;
+    }
+    EXPECT_EQ(&net.sumo_polyline(id), &sumo) << id << ": cached once";
+    for (const LinkInfo& link : net.links(id)) {
+      todo.push_back(link.via_lane);
+      todo.push_back(link.to_lane);
+    }
+  }
+  EXPECT_EQ(seen.size(), 17u);  // its 8 edge lanes and 9 internal lanes
+  EXPECT_GE(filleted, 1) << "no tight turn: the net no longer tests the fillet case";
 }
 
 }  // namespace

@@ -39,7 +39,8 @@ class NetworkCache {
   /// internal lane that turns tighter than WorldOptions::turn_min_radius_m its widest fillet
   /// (turn_fillet.hpp). The reference chain, the ego's localisation and the area use this one.
   const Polyline& polyline(const std::string& id);
-  /// SUMO's own lane shape, as SUMO's vehicles follow it (obstacle prediction).
+  /// SUMO's own lane shape, as SUMO's vehicles follow it (obstacle prediction): the very object
+  /// polyline(id) returns unless that is a fillet.
   const Polyline& sumo_polyline(const std::string& id);
   /// The links leaving lane `id` (their states are those of the first query: use Bridge::links
   /// for this step's signal states).
@@ -78,7 +79,8 @@ class NetworkCache {
   Bridge& bridge_;
   const WorldOptions& options_;
   std::unordered_map<std::string, Polyline> polylines_;
-  std::unordered_map<std::string, Polyline> sumo_polylines_;
+  /// SUMO's shape of the lanes whose polylines_ entry is a fillet (the others: polylines_ itself).
+  std::unordered_map<std::string, Polyline> sumo_shapes_;
   std::unordered_map<std::string, std::vector<LinkInfo>> topology_;
   std::unordered_map<std::string, std::vector<std::string>> lanes_of_edge_;
   std::unordered_map<std::string, std::string> opposites_;
