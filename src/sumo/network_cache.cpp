@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
-#include <fstream>
+#include <pugixml.hpp>
 #include <utility>
 
 #include "swarmdrive/common/error.hpp"
@@ -17,15 +17,6 @@ constexpr std::size_t kMaxViaLanes = 8;  ///< a link's internal lanes followed a
 bool ends_with(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() &&
          s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
-/// The value of attribute `name` in an XML line, "" if absent.
-std::string xml_attribute(const std::string& line, const std::string& name) {
-  const std::string key = name + "=\"";
-  const auto b = line.find(key);
-  if (b == std::string::npos) return {};
-  const auto e = line.find('"', b + key.size());
-  return e == std::string::npos ? std::string() : line.substr(b + key.size(), e - b - key.size());
 }
 
 }  // namespace
@@ -55,16 +46,13 @@ std::vector<std::string> reverse_edge_names(const std::string& edge) {
 
 std::unordered_map<std::string, std::string> read_net_neighbours(const std::string& path) {
   std::unordered_map<std::string, std::string> out;
-  std::ifstream in(path);
-  std::string line;
-  std::string lane;
-  while (std::getline(in, line)) {
-    if (line.find("<lane ") != std::string::npos) {
-      lane = line.find("/>") == std::string::npos ? xml_attribute(line, "id") : std::string();
-    } else if (line.find("<neigh ") != std::string::npos && !lane.empty()) {
-      out.emplace(lane, xml_attribute(line, "lane"));
-    } else if (line.find("</lane>") != std::string::npos) {
-      lane.clear();
+  pugi::xml_document doc;
+  if (!doc.load_file(path.c_str())) return out;
+  for (const pugi::xml_node edge : doc.child("net").children("edge")) {
+    for (const pugi::xml_node lane : edge.children("lane")) {
+      const std::string id = lane.attribute("id").value();
+      const pugi::xml_node neigh = lane.child("neigh");
+      if (!id.empty() && neigh) out.emplace(id, neigh.attribute("lane").value());
     }
   }
   return out;

@@ -38,12 +38,21 @@ TEST(SumoWorldNetworkCache, ReadsTheNeighPairingOfANetFile) {
         </lane>
         <lane id="-a_1" index="1" speed="13.9" length="100" shape="100,9.6 0,9.6"/>
     </edge>
+    <edge id="b" from="J1" to="J2">
+        <lane id="b_0" index="0" speed="13.9" length="50" shape="100,0 150,0"><neigh lane="-b_0"/></lane>
+        <lane id="b_1" index="1" speed="13.9" length="50" shape="100,3.2 150,3.2">
+            <!-- <neigh lane="-b_1"/> -->
+        </lane>
+    </edge>
 </net>
 )";
   const auto n = read_net_neighbours(path.string());
   fs::remove(path);
-  ASSERT_EQ(n.size(), 1u);  // only <neigh> children count, not other children or self-closed lanes
+  // Only <neigh> children count: not other children, comments or self-closed lanes; an element
+  // on one line with its lane counts (an XML parser, not a line scanner).
+  ASSERT_EQ(n.size(), 2u);
   EXPECT_EQ(n.at("a_1"), "-a_0");
+  EXPECT_EQ(n.at("b_0"), "-b_0");
   EXPECT_TRUE(read_net_neighbours("/nonexistent/file.net.xml").empty());
 }
 

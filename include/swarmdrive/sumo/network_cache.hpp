@@ -15,8 +15,8 @@
 
 namespace swarmdrive::sumo {
 
-/// Lane → <neigh lane> of a .net.xml (netconvert writes one element per line); empty map if the
-/// file cannot be read. (A line scanner, not an XML parser.)
+/// Lane → <neigh lane> of a .net.xml (net/edge/lane/neigh, read with pugixml); empty map if the
+/// file cannot be read or is not well-formed XML.
 std::unordered_map<std::string, std::string> read_net_neighbours(const std::string& path);
 
 /// Candidate ids of the reverse edge of `edge` by common naming conventions ("eb1"/"wb1",
