@@ -275,17 +275,11 @@ TEST(SweepCli, SigintStopsRunningJobsRecordsThemInterruptedAndResumeRunsThemAgai
   ASSERT_GE(pid, 0);
   // Both running jobs have set up their SIGTERM handling (the fake writes `started` then); the
   // sweep blocked its signals before it started them.
-  if (!eventually([&] {
-        return fs::exists(out + "/tiny/swarmdrive/d0_s8/started") &&
-               fs::exists(out + "/tiny/swarmdrive/d0_s3/started");
-      })) {
-    ::kill(pid, SIGKILL);
-    ::waitpid(pid, nullptr, 0);
-    FAIL() << "the two jobs never started; the sweep's stderr:\n" << slurp(err);
-  }
-  ASSERT_EQ(::kill(pid, SIGINT), 0);
-  const std::optional<int> status = exit_status(pid);
-  ASSERT_TRUE(status.has_value()) << "still running after SIGINT; stderr:\n" << slurp(err);
+  const std::optional<int> status = interrupt_when(pid, err, [&] {
+    return fs::exists(out + "/tiny/swarmdrive/d0_s8/started") &&
+           fs::exists(out + "/tiny/swarmdrive/d0_s3/started");
+  });
+  ASSERT_TRUE(status.has_value());
   ASSERT_TRUE(WIFEXITED(*status)) << slurp(err);
   EXPECT_EQ(WEXITSTATUS(*status), 130) << slurp(err);
   Table t = read_jobs(out);

@@ -224,15 +224,10 @@ TEST(SweepSlurmCli, InterruptWhileWaitingCancelsTheArrayAndExits130) {
   // Waiting: the sweep prints the array's states once its first poll is in, and it polls only
   // after blocking SIGINT to take it with sigtimedwait (wait_for_array): from this line on, an
   // interrupt is the sweep's to handle.
-  if (!eventually(
-          [&] { return slurp(err).find("sweep: Slurm job 42: 2 pending") != std::string::npos; })) {
-    ::kill(pid, SIGKILL);
-    ::waitpid(pid, nullptr, 0);
-    FAIL() << "the sweep never reported waiting for job 42; its stderr:\n" << slurp(err);
-  }
-  ASSERT_EQ(::kill(pid, SIGINT), 0);
-  const std::optional<int> status = exit_status(pid);
-  ASSERT_TRUE(status.has_value()) << "still running after SIGINT; stderr:\n" << slurp(err);
+  const std::optional<int> status = interrupt_when(pid, err, [&] {
+    return slurp(err).find("sweep: Slurm job 42: 2 pending") != std::string::npos;
+  });
+  ASSERT_TRUE(status.has_value());
   ASSERT_TRUE(WIFEXITED(*status)) << "killed by signal " << WTERMSIG(*status) << "; stderr:\n"
                                   << slurp(err);
   EXPECT_EQ(WEXITSTATUS(*status), 130) << slurp(err);

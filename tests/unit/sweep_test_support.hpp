@@ -2,6 +2,7 @@
 // Helpers of the sweep CLI tests (sweep_cli_test.cpp, sweep_slurm_cli_test.cpp): a tiny scenario,
 // a fake `swarmdrive run` (the SWARMDRIVE_SWEEP_CHILD hook), jobs.csv cells, environment variables.
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -67,6 +68,23 @@ inline std::optional<int> exit_status(pid_t pid) {
   ::kill(pid, SIGKILL);
   ::waitpid(pid, &status, 0);
   return std::nullopt;
+}
+
+/// Sends SIGINT to the child `pid` once `ready` holds and returns its wait status once it ended.
+/// nullopt (a test failure showing the child's stderr, `err_path`; the child killed) if it never
+/// got ready or still ran kChildDeadlineS after the signal.
+template <class P>
+std::optional<int> interrupt_when(pid_t pid, const std::string& err_path, P&& ready) {
+  if (!eventually(ready)) {
+    ::kill(pid, SIGKILL);
+    ::waitpid(pid, nullptr, 0);
+    ADD_FAILURE() << "the child never got ready for SIGINT; its stderr:\n" << slurp(err_path);
+    return std::nullopt;
+  }
+  ::kill(pid, SIGINT);
+  const std::optional<int> status = exit_status(pid);
+  if (!status) ADD_FAILURE() << "still running after SIGINT; stderr:\n" << slurp(err_path);
+  return status;
 }
 
 /// A tiny, fast scenario in `s`: the straight test net, the ego alone, 2 s, a small swarm.
