@@ -53,20 +53,11 @@ class LibsumoSession {
       // A start that fails late (e.g. a bad route file after the net loaded) leaves libsumo
       // loaded (isLoaded() == true): close it so a later start works and the process exits
       // cleanly.
-      try {
-        libsumo::Simulation::close();
-      } catch (...) {
-      }
+      close_quietly<libsumo::Simulation>();
       rethrow_start_failure(c.cmdline);
     }
   }
-  ~LibsumoSession() {
-    try {
-      libsumo::Simulation::close();
-    } catch (...) {
-      // closing a simulation that failed mid-step may throw again; nothing left to do
-    }
-  }
+  ~LibsumoSession() { close_quietly<libsumo::Simulation>(); }
   LibsumoSession(const LibsumoSession&) = delete;
   LibsumoSession& operator=(const LibsumoSession&) = delete;
 

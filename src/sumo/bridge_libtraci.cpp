@@ -116,13 +116,7 @@ class LibtraciSession {
       rethrow_start_failure(c.cmdline);
     }
   }
-  ~LibtraciSession() {
-    try {
-      libtraci::Simulation::close();
-    } catch (...) {
-      // closing a simulation that failed mid-step may throw again; nothing left to do
-    }
-  }
+  ~LibtraciSession() { close_quietly<libtraci::Simulation>(); }
   LibtraciSession(const LibtraciSession&) = delete;
   LibtraciSession& operator=(const LibtraciSession&) = delete;
 

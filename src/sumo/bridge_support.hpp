@@ -40,6 +40,17 @@ StartCommand start_command(const Bridge::Options& options);
 /// StartError(<what>, cmdline).
 [[noreturn]] void rethrow_start_failure(const std::string& cmdline);
 
+/// Simulation::close() of the API (libsumo::Simulation or libtraci::Simulation), anything it
+/// throws swallowed: closing a simulation that failed mid-step (or mid-start) may throw again,
+/// and there is nothing left to do then.
+template <class Simulation>
+void close_quietly() noexcept {
+  try {
+    Simulation::close();
+  } catch (...) {
+  }
+}
+
 /// The "Error: ..." lines of SUMO's output and their indented continuations, joined by "; ".
 std::string sumo_error_lines(const std::string& text);
 
