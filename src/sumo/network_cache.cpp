@@ -13,6 +13,8 @@ namespace swarmdrive::sumo {
 namespace {
 
 constexpr std::size_t kMaxViaLanes = 8;  ///< a link's internal lanes followed at most (loop guard)
+/// Links whose lateral offsets (lateral_offset_m) differ by at most this are a tie (m).
+constexpr double kLinkOffsetTie_m = 0.1;
 
 bool ends_with(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() &&
@@ -29,6 +31,15 @@ std::string xml_attribute(const std::string& line, const std::string& name) {
 }
 
 }  // namespace
+
+double lateral_offset_m(const std::vector<Vec2>& from, const std::vector<Vec2>& to) {
+  if (from.size() < 2 || to.empty()) return 0.0;
+  const Vec2 end = from.back();
+  const Vec2 d = end - from[from.size() - 2];
+  const double n = d.norm();
+  if (n <= 0.0) return (to.front() - end).norm();
+  return std::abs(geometry::cross(d / n, to.front() - end));
+}
 
 bool allows(const LaneInfo& lane, const std::string& vclass) {
   return lane.allowed.empty() ||
@@ -100,14 +111,27 @@ const std::vector<std::string>& NetworkCache::lanes(const std::string& edge) {
 }
 
 const LinkInfo* NetworkCache::link_to_edge(const std::string& from, const std::string& target) {
-  const int index = lane_info(from).index;
-  const auto score = [&](const LinkInfo& l) {
-    return (l.direction == "s" ? 2 : 0) + (lane_info(l.to_lane).index == index ? 1 : 0);
-  };
+  const LaneInfo& own = lane_info(from);
+  const auto straight = [](const LinkInfo& l) { return l.direction == "s"; };
   const LinkInfo* best = nullptr;
+  double best_offset = 0.0;
   for (const LinkInfo& l : links(from)) {
     if (edge_of(l.to_lane) != target) continue;
-    if (best == nullptr || score(l) > score(*best)) best = &l;
+    const LaneInfo& to = lane_info(l.to_lane);
+    const double offset = lateral_offset_m(own.shape, to.shape);
+    bool better = best == nullptr;
+    if (!better && straight(l) != straight(*best)) {
+      better = straight(l);  // a straight link first
+    } else if (!better && offset < best_offset - kLinkOffsetTie_m) {
+      better = true;  // then the one that continues the lane's line
+    } else if (!better && offset <= best_offset + kLinkOffsetTie_m) {
+      // a tie: the one keeping the lane index, else the first
+      better = to.index == own.index && lane_info(best->to_lane).index != own.index;
+    }
+    if (better) {
+      best = &l;
+      best_offset = offset;
+    }
   }
   return best;
 }

@@ -50,11 +50,13 @@ class NetconvertNet {
   NetconvertNet& operator=(const NetconvertNet&) = delete;
   bool ok() const { return ok_; }
 
-  /// A SUMO run (50 ms steps, collisions only warned) on the net with this <routes> file text.
-  std::unique_ptr<sumo::Bridge> start(const std::string& routes_xml) const {
+  /// A SUMO run (50 ms steps, collisions only warned) on the net with this <routes> file text and
+  /// `extra` SUMO arguments.
+  std::unique_ptr<sumo::Bridge> start(const std::string& routes_xml,
+                                      const std::vector<std::string>& extra = {}) const {
     const fs::path routes = dir_ / "routes.rou.xml";
     std::ofstream(routes) << routes_xml;
-    const std::vector<std::string> args{"-n",
+    std::vector<std::string> args{"-n",
                                         (dir_ / "net.xml").string(),
                                         "-r",
                                         routes.string(),
@@ -64,6 +66,7 @@ class NetconvertNet {
                                         "--no-warnings",
                                         "--collision.action",
                                         "warn"};
+    args.insert(args.end(), extra.begin(), extra.end());
     return sumo::open_bridge(sumo::Bridge::Options{args, false});
   }
 
@@ -98,9 +101,11 @@ inline std::string describe(const Drive& d) {
 
 /// The co-simulation's loop with the planner's default options and world options `wo` (its
 /// prediction steps set to the planner's), for at most `duration_s` of simulated time or until
-/// `reached` holds for SUMO's view of the ego.
+/// `reached` holds for SUMO's view of the ego; `each_step` (if any) sees that view after every
+/// SUMO step.
 inline Drive drive(sumo::Bridge& b, sumo::WorldOptions wo, double duration_s,
-                   const std::function<bool(const sumo::VehicleInfo&)>& reached) {
+                   const std::function<bool(const sumo::VehicleInfo&)>& reached,
+                   const std::function<void(const sumo::VehicleInfo&)>& each_step = {}) {
   while (!b.has_vehicle("ego")) b.step();
   b.take_over("ego");
   planner::Options popt;
@@ -123,6 +128,7 @@ inline Drive drive(sumo::Bridge& b, sumo::WorldOptions wo, double duration_s,
     b.step();
     if (!b.has_vehicle("ego")) break;
     const sumo::VehicleInfo v = b.vehicle("ego");
+    if (each_step) each_step(v);
     out.lanes.insert(v.lane_id);
     out.last_lane = v.lane_id;
     out.last_pos_m = v.lane_pos_m;

@@ -23,6 +23,10 @@ std::unordered_map<std::string, std::string> read_net_neighbours(const std::stri
 /// "east"/"west", "A_B"/"B_A", "x_in"/"x_out", "E"/"-E"), most specific first.
 std::vector<std::string> reverse_edge_names(const std::string& edge);
 
+/// How far (m) the start of lane shape `to` lies to the side of the line that continues lane
+/// shape `from` past its end (along its last segment): 0 for a lane that goes straight on.
+double lateral_offset_m(const std::vector<Vec2>& from, const std::vector<Vec2>& to);
+
 /// The lane admits vClass `vclass` (an empty allow list admits every class).
 bool allows(const LaneInfo& lane, const std::string& vclass);
 
@@ -47,8 +51,11 @@ class NetworkCache {
   /// The lanes of `edge`, rightmost first.
   const std::vector<std::string>& lanes(const std::string& edge);
 
-  /// The link from `from` to route edge `target`: straight first, then the one keeping the lane
-  /// index, else the first one; nullptr if none leads there.
+  /// The link from `from` to route edge `target`: a straight one ("s") first; among those, the
+  /// one whose lane on `target` starts nearest the line that continues `from` (lateral_offset_m:
+  /// on a --ramps.guess net lane 0 of a motorway leads both straight on and, shifted 3.2 m to the
+  /// side within the junction, onto the added exit lane); on a tie (0.1 m) the one keeping the
+  /// lane index, else the first; nullptr if none leads there.
   const LinkInfo* link_to_edge(const std::string& from, const std::string& target);
   /// The link leaving internal lane `from` towards `to_lane` (its next internal part or the lane).
   const LinkInfo* link_to_lane(const std::string& from, const std::string& to_lane);
