@@ -243,16 +243,32 @@ std::unordered_set<std::string> DrivingAreaBuilder::ego_lanes(const std::string&
   if (sumo_lane.empty()) return out;
   out.insert(sumo_lane);
   const LaneInfo& own = net_.lane_info(sumo_lane);
-  if (own.internal) return out;
+  // The lanes of its edge; on a junction-internal lane, those of the edges it leads to (SUMO's
+  // sublane model has the ego off its lane's centre while it changes lanes across a junction:
+  // its side may reach into a neighbour lane that does not continue the route, e.g. a lane drop).
+  std::vector<std::string> candidates;
+  if (!own.internal) {
+    candidates = net_.lanes(own.edge_id);
+  } else {
+    for (const LinkInfo& link : net_.links(sumo_lane)) {
+      const LaneInfo& to = net_.lane_info(link.to_lane);
+      if (to.internal) continue;
+      for (const std::string& l : net_.lanes(to.edge_id)) {
+        if (std::find(candidates.begin(), candidates.end(), l) == candidates.end())
+          candidates.push_back(l);
+      }
+    }
+  }
   const double radius =
       std::hypot(shape.length_m / 6.0, 0.5 * shape.width_m) + options_.ego_lane_margin_m;
-  for (const std::string& l : net_.lanes(own.edge_id)) {
+  for (const std::string& l : candidates) {
     const Polyline& pl = net_.polyline(l);
     const double reach = 0.5 * net_.lane_info(l).width_m + radius;
     for (int k = 0; k <= 4; ++k) {
       const double x = -shape.rear_overhang_m + shape.length_m * k / 4.0;
       const auto proj = pl.project(geometry::to_world(rear_axle, Vec2(x, 0.0)));
-      if (std::abs(proj.d_m) < reach && proj.s_m >= 0.0 && proj.s_m <= pl.length()) {
+      // ... up to a cover circle's radius before the lane's start (the ego drives into it).
+      if (std::abs(proj.d_m) < reach && proj.s_m >= -radius && proj.s_m <= pl.length()) {
         out.insert(l);
         break;
       }

@@ -70,9 +70,10 @@ class DrivingAreaBuilder {
   std::vector<AreaPiece> route_area(const Chain& c, const std::vector<std::string>& route,
                                     const std::string& vclass, double lo, double hi,
                                     const std::unordered_set<std::string>& ego_lanes = {});
-  /// `sumo_lane` and every lane of its edge that the ego's 3-circle cover, widened by
-  /// ego_lane_margin_m, reaches into at one of five points of its axis: the lanes the ego is on
-  /// (the one it leaves and the one it enters while it changes lanes).
+  /// `sumo_lane` and every lane of its edge (of a junction-internal lane: of the edges it leads
+  /// to) that the ego's 3-circle cover, widened by ego_lane_margin_m, reaches into at one of five
+  /// points of its axis: the lanes the ego is on (the one it leaves and the one it enters while
+  /// it changes lanes).
   std::unordered_set<std::string> ego_lanes(const std::string& sumo_lane, const Pose2& rear_axle,
                                             const geometry::VehicleShape& shape);
   /// The static obstacles that block the chain's lane near the ego.
