@@ -57,15 +57,15 @@ class NetconvertNet {
     const fs::path routes = dir_ / "routes.rou.xml";
     std::ofstream(routes) << routes_xml;
     std::vector<std::string> args{"-n",
-                                        (dir_ / "net.xml").string(),
-                                        "-r",
-                                        routes.string(),
-                                        "--step-length",
-                                        "0.05",
-                                        "--no-step-log",
-                                        "--no-warnings",
-                                        "--collision.action",
-                                        "warn"};
+                                  (dir_ / "net.xml").string(),
+                                  "-r",
+                                  routes.string(),
+                                  "--step-length",
+                                  "0.05",
+                                  "--no-step-log",
+                                  "--no-warnings",
+                                  "--collision.action",
+                                  "warn"};
     args.insert(args.end(), extra.begin(), extra.end());
     return sumo::open_bridge(sumo::Bridge::Options{args, false});
   }

@@ -10,8 +10,8 @@
 #include <string>
 
 #include "sim_planner_drive.hpp"
-#include "swarmdrive/planner/options.hpp"
 #include "swarmdrive/geometry/polygon.hpp"
+#include "swarmdrive/planner/options.hpp"
 #include "swarmdrive/sim/observed_motion.hpp"
 #include "swarmdrive/sim/safety_monitor.hpp"
 #include "swarmdrive/sumo/bridge.hpp"
@@ -204,11 +204,12 @@ SumoDrive sumo_drive(sumo::Bridge& b, double duration_s) {
     for (const SafetyEvent& e : monitor.check(b.time_s(), ego.footprint(), {}, snap.area.rings)) {
       out.events += " " + std::string(outcome_name(e.kind)) + "@" + std::to_string(e.time_s) +
                     " (" + v.lane_id + " at x " + std::to_string(v.front.x) + ", y " +
-                    std::to_string(v.front.y) + ", yaw " + std::to_string(v.front.yaw_rad) +
-                    ", " + std::to_string(e.overlap_m2) + " m2)";
+                    std::to_string(v.front.y) + ", yaw " + std::to_string(v.front.yaw_rad) + ", " +
+                    std::to_string(e.overlap_m2) + " m2)";
     }
   }
-  for (const SafetyEvent& e : monitor.events()) out.area_exits += e.kind == Outcome::kLeftDrivingArea;
+  for (const SafetyEvent& e : monitor.events())
+    out.area_exits += e.kind == Outcome::kLeftDrivingArea;
   return out;
 }
 
@@ -219,7 +220,8 @@ TEST(Ramps, SumosDriverStaysInTheAreaFromTheOnRampToTheOffRamp) {
   ASSERT_TRUE(net.ok()) << "netconvert failed";
   const auto bridge = net.start(ramps_routes(R"(
   <trip id="ego" type="ego_type" depart="0" from="r_on" to="r_off"/>
-)"), {"--lateral-resolution", "0.8"});
+)"),
+                                {"--lateral-resolution", "0.8"});
   const SumoDrive d = sumo_drive(*bridge, 120.0);
   EXPECT_TRUE(d.arrived) << d.lanes;
   EXPECT_EQ(d.area_exits, 0) << d.events << "; lanes:" << d.lanes;
@@ -231,7 +233,8 @@ TEST(Ramps, SumosDriverStaysInTheAreaThroughTheLaneDrop) {
   ASSERT_TRUE(net.ok()) << "netconvert failed";
   const auto bridge = net.start(ramps_routes(R"(
   <trip id="ego" type="ego_type" depart="0" from="m_w_on" to="m_off_e" departLane="0"/>
-)"), {"--lateral-resolution", "0.8"});
+)"),
+                                {"--lateral-resolution", "0.8"});
   const SumoDrive d = sumo_drive(*bridge, 150.0);
   EXPECT_TRUE(d.arrived) << d.lanes;
   EXPECT_EQ(d.area_exits, 0) << d.events << "; lanes:" << d.lanes;
