@@ -459,6 +459,19 @@ class ApiBridge final : public Bridge {
     return std::min(before.max_speed_mps, lane_speed * before.speed_factor);
   }
 
+  /// A foe link of foes_approaching as seen from its incoming lane: the edge it leads to and its
+  /// signal state ("" and '?' when the incoming lane has no link entering the internal lane).
+  struct FoeLink {
+    std::string to_edge;
+    char state = '?';
+  };
+  /// The link from `incoming` (a normal lane) that enters junction-internal lane `via`.
+  FoeLink foe_link(const std::string& incoming, const std::string& via) const;
+  /// True if `vehicle`, on the foe link's incoming lane distance_m before its stop line, is
+  /// coming through that link: its route's next edge is the link's, and at a red it could not
+  /// stop at its comfortable decel (SUMO's vehicles stop at a red when they can).
+  bool takes_foe_link(const std::string& vehicle, const FoeLink& link, double distance_m) const;
+
   /// The incoming (normal) lane a junction-internal lane is reached from (foes_approaching).
   std::string incoming_of(std::string l) const {
     for (int hops = 0; hops < 8 && !l.empty() && l.front() == ':'; ++hops) {

@@ -13,6 +13,37 @@
 namespace swarmdrive::sumo::detail {
 
 template <class Api>
+typename ApiBridge<Api>::FoeLink ApiBridge<Api>::foe_link(const std::string& incoming,
+                                                          const std::string& via) const {
+  for (const auto& c : Lane::getLinks(incoming)) {
+    if (c.approachedInternal == via) {
+      return {Lane::getEdgeID(c.approachedLane), c.state.empty() ? '?' : c.state.front()};
+    }
+  }
+  return {};  // not found: every vehicle on the lane stays a foe
+}
+
+template <class Api>
+bool ApiBridge<Api>::takes_foe_link(const std::string& vehicle, const FoeLink& link,
+                                    double distance_m) const {
+  if (link.to_edge.empty()) {
+    return true;
+  }
+  const auto& route = route_of(vehicle, Vehicle::getRouteID(vehicle));
+  const auto next = static_cast<std::size_t>(Vehicle::getRouteIndex(vehicle)) + 1;
+  if (next >= route.size() || route[next] != link.to_edge) {
+    return false;  // it leaves its lane by another link (or its route ends here)
+  }
+  if (link.state != 'r') {
+    return true;
+  }
+  // Red for the foe: it stops at the line unless it is too close to at its comfortable decel.
+  const double v = Vehicle::getSpeed(vehicle);
+  const double decel = std::max(Vehicle::getDecel(vehicle), 0.1);
+  return v * v / (2.0 * decel) > distance_m;
+}
+
+template <class Api>
 std::vector<std::pair<std::string, double>> ApiBridge<Api>::foes_approaching(
     const std::string& internal_lane, double range_m) const {
   if (internal_lane.empty() || internal_lane.front() != ':') {
@@ -54,20 +85,26 @@ std::vector<std::pair<std::string, double>> ApiBridge<Api>::foes_approaching(
       // internal parts are in the junction (distance 0), those on the incoming lane are at
       // lane length - lane position (front bumper to the stop line).
       std::string l = foe;
+      std::string via = foe;  // the internal lane the incoming lane's foe link enters
       for (int hops = 0; hops < 8 && !l.empty(); ++hops) {
-        const bool is_internal = l.front() == ':';
-        const double len = is_internal ? 0.0 : Lane::getLength(l);
+        if (l.front() == ':') {
+          for (const auto& v : Lane::getLastStepVehicleIDs(l)) {
+            add(v, 0.0);
+          }
+          via = l;
+          const auto it = pred.find(l);
+          l = it == pred.end() ? std::string() : it->second;
+          continue;
+        }
+        const FoeLink link = foe_link(l, via);
+        const double len = Lane::getLength(l);
         for (const auto& v : Lane::getLastStepVehicleIDs(l)) {
-          const double d = is_internal ? 0.0 : len - Vehicle::getLanePosition(v);
-          if (d <= range_m) {
-            add(v, std::max(d, 0.0));
+          const double d = std::max(len - Vehicle::getLanePosition(v), 0.0);
+          if (d <= range_m && takes_foe_link(v, link, d)) {
+            add(v, d);
           }
         }
-        if (!is_internal) {
-          break;
-        }
-        const auto it = pred.find(l);
-        l = it == pred.end() ? std::string() : it->second;
+        break;
       }
     }
   });

@@ -277,6 +277,60 @@ TEST_F(SumoBridge, FoesApproachingStopJunction) {
   EXPECT_THROW((void)b.foes_approaching("side_in_0", 100.0), InputError);
 }
 
+TEST_F(SumoBridge, FoesApproachingOnlyThoseComingThroughTheFoeLink) {
+  // The side street's right turn (:J_2_0) merges with the eastbound through link (:J_5_0). Of two
+  // eastbound cars on eb_w_0 only the one going straight comes through it; the one turning right
+  // into side_out (:J_4_0, no conflict) is on the same incoming lane but no foe.
+  const std::string r = routes(kCarType + kEgoType +
+                               "<route id=\"ego_r\" edges=\"side_in eb_e1 eb_e2\"/>\n"
+                               "<route id=\"eb\" edges=\"eb_w eb_e1\"/>\n"
+                               "<route id=\"eb_right\" edges=\"eb_w side_out\"/>\n" +
+                               vehicle_xml("ego", "ego_type", "ego_r", 0, 185.0, 0.0) +
+                               vehicle_xml("east_straight", "car", "eb", 0, 200.0, 0.0) +
+                               vehicle_xml("east_right", "car", "eb_right", 0, 180.0, 0.0));
+  const std::unique_ptr<Bridge> b_owner = open_bridge(options("side_street_junction", r));
+  Bridge& b = *b_owner;
+  b.step();
+  const auto right = b.foes_approaching(":J_2_0", 100.0);
+  ASSERT_EQ(right.size(), 1u);
+  EXPECT_EQ(right[0].first, "east_straight");
+}
+
+TEST_F(SumoBridge, FoesApproachingIgnoresFoesThatStopAtTheirRed) {
+  // urban_grid J11, phase 0 (0-31 s): the northbound left turn J21_J11_1 -> J11_J10 (:J11_6_0,
+  // 'g') yields to the southbound through traffic from J01_J11 (green); the eastbound through
+  // link from J10_J11 (:J11_8_0) crosses it too but is red, and a car 52 m before that line at
+  // 10 m/s stops there (10^2 / (2 * 4.5) = 11 m). Once its light is green (phase 3, 35-66 s)
+  // the same car is a foe again.
+  const std::string r = routes(kCarType + kEgoType +
+                               "<route id=\"south\" edges=\"J01_J11 J11_J21\"/>\n"
+                               "<route id=\"east\" edges=\"J10_J11 J11_J12\"/>\n" +
+                               vehicle_xml("oncoming", "car", "south", 0, 85.0, 10.0) +
+                               vehicle_xml("cross", "car", "east", 0, 80.0, 10.0));
+  const std::unique_ptr<Bridge> b_owner = open_bridge(options("urban_grid", r));
+  Bridge& b = *b_owner;
+  b.step();
+  const auto names = [&] {
+    std::set<std::string> ids;
+    for (const auto& [id, d] : b.foes_approaching(":J11_6_0", 200.0)) ids.insert(id);
+    return ids;
+  };
+  const auto cross_state = [&] {
+    for (const LinkInfo& l : b.links("J10_J11_0"))
+      if (l.to_lane == "J11_J12_0") return l.state;
+    return '?';
+  };
+  ASSERT_EQ(cross_state(), 'r');
+  EXPECT_EQ(names(), (std::set<std::string>{"oncoming"}));
+  while (b.time_s() < 30.0) b.step();
+  ASSERT_EQ(cross_state(), 'r');
+  EXPECT_NEAR(b.vehicle("cross").speed_mps, 0.0, 0.1);  // it waits at the line
+  EXPECT_EQ(names().count("cross"), 0u);
+  while (b.time_s() < 36.0) b.step();
+  ASSERT_EQ(cross_state(), 'G');
+  EXPECT_EQ(names().count("cross"), 1u);
+}
+
 // ---------------------------------------------------------------- vehicles and persons
 
 TEST_F(SumoBridge, NeighboursWithinRadiusParkedAndPersons) {

@@ -80,8 +80,10 @@ class Bridge {
   /// Foes = Lane::getInternalFoes(internal_lane) (every geometric conflict, with or without
   /// priority) minus links from the same incoming lane. Per foe: vehicles on the foe internal
   /// lane(s) (distance 0, in the junction) and on its incoming lane (distance = lane length −
-  /// front-bumper lane position, i.e. to the stop line). Only the one incoming lane is searched.
-  /// Sorted by distance (m); every vehicle, the ego included if it is there.
+  /// front-bumper lane position, i.e. to the stop line). Only the one incoming lane is searched,
+  /// and of its vehicles only those that come through the foe link: the next edge of their
+  /// route is the link's, and at a red ('r') they are too close to stop at their comfortable
+  /// decel (getDecel). Sorted by distance (m); the ego included if it is there.
   virtual std::vector<std::pair<std::string, double>> foes_approaching(
       const std::string& internal_lane, double range_m) const = 0;
   /// The outline of junction `junction_id` (Junction::getShape): the paved area where its
