@@ -37,7 +37,7 @@ bool ApiBridge<Api>::takes_foe_link(const std::string& vehicle, const FoeLink& l
   if (link.state != 'r') {
     return true;
   }
-  // Red for the foe: it stops at the line unless it is too close to at its comfortable decel.
+  // Red for the foe: it stops at the line unless it is too close to stop at its comfortable decel.
   const double v = Vehicle::getSpeed(vehicle);
   const double decel = std::max(Vehicle::getDecel(vehicle), 0.1);
   return v * v / (2.0 * decel) > distance_m;
