@@ -240,6 +240,20 @@ def edge_lengths(net):
     return lengths
 
 
+def signal_cycles(net, edges):
+    """The cycle times (s) of the signals the route passes: for each pair of consecutive route
+    edges, the tlLogic that controls their connection (its phases' durations summed), once per
+    signal program and junction crossing."""
+    root = ET.parse(net).getroot()
+    cycle = {t.get("id"): sum(float(p.get("duration")) for p in t.iter("phase"))
+             for t in root.iter("tlLogic")}
+    controls = {}
+    for c in root.iter("connection"):
+        if c.get("tl") is not None and not c.get("from").startswith(":"):
+            controls.setdefault((c.get("from"), c.get("to")), c.get("tl"))
+    return [cycle[controls[(a, b)]] for a, b in zip(edges, edges[1:]) if (a, b) in controls]
+
+
 def max_speed(net):
     return max(float(l.get("speed")) for e in ET.parse(net).getroot().iter("edge")
                if e.get("function") in (None, "normal") for l in e.iter("lane"))
@@ -366,15 +380,18 @@ def make_one(out_dir, entry):
         # a lane-drop network's ego drives through the drop (the edge after node "drop")
         edges = ego_route(net, seed, fringe_edges(net), tmp, "m_drop_" if kind == "lanedrop" else None)
         length = sum(edge_lengths(net)[e] for e in edges)
-        # Room for a slow drive: departure + twice the route at the speed limit + 60 s, in 10 s.
-        duration = EGO_DEPART + 10.0 * math.ceil((2.0 * length / vmax + 60.0) / 10.0)
+        # Room for a slow drive: departure + twice the route at the speed limit + 60 s + one full
+        # cycle of every signal on the route (SUMO's own driver waits up to one at each), in 10 s.
+        cycles = signal_cycles(net, edges)
+        duration = EGO_DEPART + 10.0 * math.ceil((2.0 * length / vmax + 60.0 + sum(cycles)) / 10.0)
         write_ego(os.path.join(out_dir, name + ".rou.xml"), edges, vmax)
         for d in DENSITIES:
             write_traffic(net, os.path.join(out_dir, "traffic", f"{name}.{d}.rou.xml"), seed, d,
                           duration, kind, tmp)
         write_configs(out_dir, name, edges[-1], vmax, duration)
     return {"name": name, "kind": kind, "seed": seed, "lanes": lanes, "junctions": variant,
-            "route_edges": len(edges), "route_length_m": round(length, 1), "duration_s": duration,
+            "route_edges": len(edges), "route_length_m": round(length, 1), "signals": len(cycles),
+            "duration_s": duration,
             "desired_speed_mps": round(vmax, 2), "densities": list(DENSITIES),
             "depart_edge": edges[0], "goal_edge": edges[-1]}
 
@@ -386,7 +403,7 @@ def _make_one_args(args):
 def print_made(m):
     print(f"make_corpus: {m['name']}: {m['kind']}, {m['lanes']} lane(s), {m['junctions']}, "
           f"seed {m['seed']}, ego route {m['route_length_m']:.0f} m ({m['route_edges']} edges), "
-          f"duration {m['duration_s']:g} s", flush=True)
+          f"{m['signals']} signal(s), duration {m['duration_s']:g} s", flush=True)
 
 
 def main():
