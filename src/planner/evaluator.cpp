@@ -253,7 +253,7 @@ Evaluation TrajectoryEvaluator::evaluate(std::span<const Control> controls, Work
   const CostShape& shp = opt.shape;
   const double clearance_range = sc.interaction_range_m;
   const bool has_area = !sc.area.empty();
-  const bool has_ref = sc.reference.points.size() >= 2;
+  const bool has_ref = sc.reference.valid();
   int hint = sc.reference_hint;
 
   double area_cost = 0.0;
@@ -386,11 +386,11 @@ Evaluation TrajectoryEvaluator::evaluate(std::span<const Control> controls, Work
     double v_target = sc.desired_speed_mps;
     if (has_ref) {
       const ReferencePath::Projection pr =
-          sc.reference.project(Vec2(pose.x + c * centre_m, pose.y + s * centre_m), hint);
+          sc.reference.project_near(Vec2(pose.x + c * centre_m, pose.y + s * centre_m), hint);
       hint = pr.segment;
       // 1 − cos(θ − θ_ref) from the unit vectors, without cancellation: with d = h·u and
       // x = h × u, 1 − cos = x²/(1 + d) for d > 0 (relative error a few 1e-16).
-      const Vec2& u = sc.reference.direction[static_cast<std::size_t>(pr.segment)];
+      const Vec2& u = sc.reference.direction(pr.segment);
       const double dot = c * u.x() + s * u.y();
       const double crs = c * u.y() - s * u.x();
       orientation_cost += dot > 0.0 ? crs * crs / (1.0 + dot) : 1.0 - dot;

@@ -10,17 +10,17 @@ using geometry::Pose2;
 using trajectory::Control;
 
 geometry::Vec2 point_at(const ReferencePath& ref, double s_m) {
-  const std::size_t n = ref.points.size();
+  const std::size_t n = ref.points().size();
   if (n == 1) {
-    return ref.points.front();
+    return ref.points().front();
   }
   // Segment containing s; the first and last segments are extended beyond the ends.
-  const auto it = std::upper_bound(ref.s.begin(), ref.s.end(), s_m);
-  std::size_t i = it == ref.s.begin() ? 0 : static_cast<std::size_t>(it - ref.s.begin()) - 1;
+  const auto it = std::upper_bound(ref.s().begin(), ref.s().end(), s_m);
+  std::size_t i = it == ref.s().begin() ? 0 : static_cast<std::size_t>(it - ref.s().begin()) - 1;
   i = std::min(i, n - 2);
-  const double len = ref.s[i + 1] - ref.s[i];
-  const double t = len > 0.0 ? (s_m - ref.s[i]) / len : 0.0;
-  return ref.points[i] + t * (ref.points[i + 1] - ref.points[i]);
+  const double len = ref.s()[i + 1] - ref.s()[i];
+  const double t = len > 0.0 ? (s_m - ref.s()[i]) / len : 0.0;
+  return ref.points()[i] + t * (ref.points()[i + 1] - ref.points()[i]);
 }
 
 Control control_from_arc(double arc_m, double curvature_1pm) {
@@ -61,7 +61,7 @@ Sampler::Sampler(const Scene& scene) : scene_(scene) {
   }
 
   // Lateral room: offsets where the ego's circles fit into the area a little ahead.
-  if (!scene.area.empty() && scene.reference.points.size() >= 2) {
+  if (!scene.area.empty() && scene.reference.valid()) {
     const double s0 = scene.reference.project(scene.start.position()).s_m;
     double lo = 1e9;
     double hi = -1e9;
@@ -128,7 +128,7 @@ void Sampler::generate(const SampleSpec& spec, Rng& rng, std::span<Control> out)
   double v = speed0_;
   double a = accel0_;
   double steer = steer0_;
-  const bool has_ref = sc.reference.points.size() >= 2;
+  const bool has_ref = sc.reference.valid();
   const double front_m = sc.shape.length_m - sc.shape.rear_overhang_m;
   int hint = -1;
   for (std::size_t i = nf; i < out.size(); ++i) {
@@ -136,7 +136,7 @@ void Sampler::generate(const SampleSpec& spec, Rng& rng, std::span<Control> out)
     double v_goal = std::min(spec.target_speed_mps, sc.speed_limit_mps);
     ReferencePath::Projection pr;
     if (has_ref) {
-      pr = sc.reference.project(pose.position(), hint);
+      pr = sc.reference.project_near(pose.position(), hint);
       hint = pr.segment;
     }
     double a_des =

@@ -154,26 +154,6 @@ void build_grid(StepObstacles& step, const Vec2& origin, double reach, double cu
 
 }  // namespace
 
-ReferencePath make_reference_path(const std::vector<Vec2>& points) {
-  ReferencePath ref;
-  for (const Vec2& p : points) {
-    // Drop repeated points: zero-length segments have no direction.
-    if (ref.points.empty() || (p - ref.points.back()).norm() > 1e-6) {
-      ref.points.push_back(p);
-    }
-  }
-  ref.s.assign(ref.points.size(), 0.0);
-  for (std::size_t i = 1; i < ref.points.size(); ++i) {
-    const Vec2 d = ref.points[i] - ref.points[i - 1];
-    ref.s[i] = ref.s[i - 1] + d.norm();
-    ref.yaw.push_back(std::atan2(d.y(), d.x()));
-    ref.direction.push_back(d / d.norm());
-    const double len2 = d.squaredNorm();
-    ref.segments.push_back({ref.points[i - 1], d, len2, std::sqrt(len2)});
-  }
-  return ref;
-}
-
 Scene build_scene(const world::Snapshot& snapshot, const Options& options,
                   const geometry::Pose2& start, const trajectory::Prefix& prefix,
                   std::span<const trajectory::Control> frozen, double time_offset_s) {
@@ -193,9 +173,9 @@ Scene build_scene(const world::Snapshot& snapshot, const Options& options,
   scene.desired_speed_mps = std::min(snapshot.mode.desired_speed_mps, scene.speed_limit_mps);
   scene.start_speed_mps = std::abs(snapshot.ego.speed_mps);
   scene.lateral_bias_m = snapshot.mode.lateral_bias_m;
-  scene.reference = make_reference_path(snapshot.area.reference.points);
+  scene.reference = geometry::Polyline(snapshot.area.reference.points);
   scene.speed_envelope_mps = speed_envelope(scene);
-  if (scene.reference.points.size() >= 2) {
+  if (scene.reference.valid()) {
     scene.reference_hint =
         scene.reference.project(geometry::to_world(start, Vec2(scene.shape.centre_offset_m(), 0.0)))
             .segment;

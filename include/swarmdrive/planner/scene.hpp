@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "swarmdrive/geometry/distance_grid.hpp"
+#include "swarmdrive/geometry/polyline.hpp"
 #include "swarmdrive/planner/options.hpp"
 #include "swarmdrive/world/snapshot.hpp"
 
@@ -56,35 +57,8 @@ struct StepObstacles {
   }
 };
 
-/// Reference line with arc lengths, for projections (s along, d lateral, lane yaw).
-struct ReferencePath {
-  std::vector<Vec2> points;
-  std::vector<double> s;        ///< cumulative arc length at each point
-  std::vector<double> yaw;      ///< direction of segment i (size points − 1)
-  std::vector<Vec2> direction;  ///< unit vector (cos yaw[i], sin yaw[i]) of segment i
-  /// Segment i's operands of a projection, computed once by make_reference_path with the very
-  /// expressions project() used to evaluate per call (so results are unchanged bit for bit).
-  struct Segment {
-    Vec2 a;          ///< start point points[i] (m)
-    Vec2 delta;      ///< points[i + 1] − points[i] (m)
-    double length2;  ///< |delta|² (m²)
-    double length;   ///< |delta| (m)
-  };
-  std::vector<Segment> segments;  ///< size points − 1
-  struct Projection {
-    double s_m = 0.0;      ///< arc length of the foot point
-    double d_m = 0.0;      ///< signed lateral offset, + = left of the line
-    double yaw_rad = 0.0;  ///< lane direction at the foot point
-    int segment = 0;
-  };
-  /// Projects p; `hint` is a segment index to search around (a windowed search of ±window
-  /// segments, or all segments when hint < 0).
-  Projection project(const Vec2& p, int hint = -1, int window = 4) const;
-  double length() const { return s.empty() ? 0.0 : s.back(); }
-};
-
-/// A reference path through `points` (repeated points dropped), with arc lengths and directions.
-ReferencePath make_reference_path(const std::vector<Vec2>& points);
+/// The reference line (the driving area's reference): arc lengths, lane yaw and projections.
+using ReferencePath = geometry::Polyline;
 
 struct Scene {
   int controls = 24;  ///< controls per trajectory

@@ -1,66 +1,19 @@
 #pragma once
-/// SUMO-free polyline geometry for the world builder: arc lengths, projection, clipping,
-/// densifying, moving along a polyline at constant speed, and offsetting a lane centre line by
+/// SUMO-free lane geometry for the world builder (on geometry::Polyline): densifying, moving
+/// along a polyline at constant speed, and offsetting a lane centre line by
 /// ±width/2 into a strip polygon with clean joints. Units: m, rad.
 #include <limits>
 #include <vector>
 
 #include "swarmdrive/geometry/polygon.hpp"
+#include "swarmdrive/geometry/polyline.hpp"
 
 namespace swarmdrive::sumo {
 
 using geometry::Polygon;
+using geometry::Polyline;
 using geometry::Pose2;
 using geometry::Vec2;
-
-/// A polyline with cumulative arc lengths. Consecutive points closer than kMinSpacing_m are
-/// merged on construction, so every segment has a positive length.
-class Polyline {
- public:
-  static constexpr double kMinSpacing_m = 1e-4;
-
-  Polyline() = default;
-  explicit Polyline(const std::vector<Vec2>& points);
-
-  /// Appends points (a joint point equal to the current last point is skipped).
-  void append(const std::vector<Vec2>& points);
-  void append(const Vec2& point);
-
-  const std::vector<Vec2>& points() const { return points_; }
-  /// Cumulative arc length at each point (m), s[0] = 0.
-  const std::vector<double>& s() const { return s_; }
-  double length() const { return s_.empty() ? 0.0 : s_.back(); }
-  int segments() const { return points_.size() < 2 ? 0 : static_cast<int>(points_.size()) - 1; }
-  bool valid() const { return points_.size() >= 2; }
-
-  /// Index of the segment holding arc length s_m (clamped to the first / last segment).
-  int segment_at(double s_m) const;
-  /// Direction (rad) of segment i.
-  double segment_yaw(int i) const;
-  /// Point at arc length s_m, offset lateral_m to the left, with the tangent direction as yaw.
-  /// Beyond the ends it is extrapolated along the first / last segment. Precondition: valid().
-  Pose2 pose_at(double s_m, double lateral_m = 0.0) const;
-  Vec2 point_at(double s_m) const { return pose_at(s_m).position(); }
-
-  struct Projection {
-    double s_m = 0.0;  ///< arc length of the foot point (may be < 0 or > length at the ends)
-    double d_m = 0.0;  ///< signed lateral offset, + = left
-    double distance_m = std::numeric_limits<double>::infinity();  ///< |p − foot|
-    int segment = 0;
-  };
-  /// Nearest foot point over the segments that overlap [s_min, s_max]; the first and last
-  /// segments of the whole line extend beyond its ends. Precondition: valid().
-  Projection project(const Vec2& p, double s_min = -std::numeric_limits<double>::infinity(),
-                     double s_max = std::numeric_limits<double>::infinity()) const;
-
-  /// The part between arc lengths s0 and s1, clamped to [0, length] (empty if shorter than
-  /// kMinSpacing_m). Interior points are kept exactly.
-  std::vector<Vec2> clip(double s0, double s1) const;
-
- private:
-  std::vector<Vec2> points_;
-  std::vector<double> s_;
-};
 
 /// Inserts evenly spaced points so that no segment is longer than max_spacing_m (> 0).
 std::vector<Vec2> densify(const std::vector<Vec2>& line, double max_spacing_m);

@@ -1,5 +1,6 @@
-// ReferencePath projections: the windowed local search from a hint agrees with the full search
-// for points that move along the path, as the planner's poses do.
+// Polyline projections (the planner's reference path and the world builder's lanes): the walk from a
+// hint agrees with the full search for points that move along the path, as the planner's poses
+// do, and equals the former planner algorithm bit for bit.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -7,40 +8,40 @@
 #include <random>
 #include <utility>
 
-#include "swarmdrive/planner/scene.hpp"
+#include "swarmdrive/geometry/polyline.hpp"
 
-namespace swarmdrive::planner {
+namespace swarmdrive::geometry {
 namespace {
 
-ReferencePath make_path(std::mt19937& rng) {
+Polyline make_path(std::mt19937& rng) {
   std::uniform_real_distribution<double> curvature(
       -0.012, 0.012);  // no loops: the nearest segment is unique
   std::vector<Vec2> points;
-  geometry::Pose2 p{0.0, 0.0, 0.3};
+  Pose2 p{0.0, 0.0, 0.3};
   double k = curvature(rng);
   for (int i = 0; i < 120; ++i) {
     points.emplace_back(p.x, p.y);
     if (i % 15 == 0) k = curvature(rng);
-    p = geometry::compose(p, {2.0 * std::cos(k), 2.0 * std::sin(k), 2.0 * k});
+    p = compose(p, {2.0 * std::cos(k), 2.0 * std::sin(k), 2.0 * k});
   }
-  return make_reference_path(points);
+  return Polyline(points);
 }
 
-TEST(ReferencePath, HintedSearchMatchesFullSearchAlongThePath) {
+TEST(Polyline, HintedSearchMatchesFullSearchAlongThePath) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> lateral(-4.0, 4.0);
   std::uniform_real_distribution<double> advance(0.0, 5.0);
   for (int trial = 0; trial < 20; ++trial) {
-    const ReferencePath ref = make_path(rng);
+    const Polyline ref = make_path(rng);
     int hint = -1;
     double s = 1.0;
     while (s < ref.length() - 5.0) {
       // A point beside the path at arc length s.
-      const auto full_at = ref.project(ref.points[static_cast<std::size_t>(s / 2.0)]);
+      const auto full_at = ref.project(ref.points()[static_cast<std::size_t>(s / 2.0)]);
       const Vec2 normal(-std::sin(full_at.yaw_rad), std::cos(full_at.yaw_rad));
-      const Vec2 p = ref.points[static_cast<std::size_t>(s / 2.0)] + lateral(rng) * normal;
+      const Vec2 p = ref.points()[static_cast<std::size_t>(s / 2.0)] + lateral(rng) * normal;
       const auto full = ref.project(p);
-      const auto hinted = ref.project(p, hint);
+      const auto hinted = ref.project_near(p, hint);
       ASSERT_NEAR(hinted.s_m, full.s_m, 1e-9) << "trial " << trial << " s " << s;
       ASSERT_NEAR(hinted.d_m, full.d_m, 1e-9);
       hint = hinted.segment;
@@ -51,12 +52,12 @@ TEST(ReferencePath, HintedSearchMatchesFullSearchAlongThePath) {
 
 /// The projection as it was before the per-segment operands were precomputed and the redundant
 /// backward walk dropped: Eigen expressions on the points, walk forward then backward.
-ReferencePath::Projection project_reference(const ReferencePath& ref, const Vec2& p, int hint,
+Polyline::Projection project_reference(const Polyline& ref, const Vec2& p, int hint,
                                             int window = 4) {
-  const int segments = static_cast<int>(ref.points.size()) - 1;
+  const int segments = static_cast<int>(ref.points().size()) - 1;
   auto foot = [&](int i) {
-    const Vec2& a = ref.points[static_cast<std::size_t>(i)];
-    const Vec2 ab = ref.points[static_cast<std::size_t>(i) + 1] - a;
+    const Vec2& a = ref.points()[static_cast<std::size_t>(i)];
+    const Vec2 ab = ref.points()[static_cast<std::size_t>(i) + 1] - a;
     const double len2 = ab.squaredNorm();
     double t = len2 > 0.0 ? (p - a).dot(ab) / len2 : 0.0;
     if (i > 0) t = std::max(t, 0.0);
@@ -88,18 +89,18 @@ ReferencePath::Projection project_reference(const ReferencePath& ref, const Vec2
     }
   }
   const auto k = static_cast<std::size_t>(best_i);
-  const Vec2& a = ref.points[k];
-  const Vec2 ab = ref.points[k + 1] - a;
-  ReferencePath::Projection out;
+  const Vec2& a = ref.points()[k];
+  const Vec2 ab = ref.points()[k + 1] - a;
+  Polyline::Projection out;
   out.segment = best_i;
-  out.s_m = ref.s[k] + best.first * std::sqrt(ab.squaredNorm());
-  out.yaw_rad = ref.yaw[k];
+  out.s_m = ref.s()[k] + best.first * std::sqrt(ab.squaredNorm());
+  out.yaw_rad = ref.segment_yaw(static_cast<int>(k));
   const double d = std::sqrt(best.second);
-  out.d_m = geometry::cross(ab, p - a) >= 0.0 ? d : -d;
+  out.d_m = cross(ab, p - a) >= 0.0 ? d : -d;
   return out;
 }
 
-TEST(ReferencePath, ProjectionEqualsTheReferenceAlgorithmBitForBit) {
+TEST(Polyline, ProjectionEqualsTheReferenceAlgorithmBitForBit) {
   // Random points near the path (with hints that are right, behind, ahead or far off, so the
   // walk moves forward, backward or not at all) and far from it (global search).
   std::mt19937 rng(11);
@@ -108,19 +109,19 @@ TEST(ReferencePath, ProjectionEqualsTheReferenceAlgorithmBitForBit) {
   int moved_back = 0;
   int moved_ahead = 0;
   for (int trial = 0; trial < 10; ++trial) {
-    const ReferencePath ref = make_path(rng);
-    ASSERT_EQ(ref.segments.size(), ref.points.size() - 1);
-    const int segments = static_cast<int>(ref.segments.size());
+    const Polyline ref = make_path(rng);
+    ASSERT_EQ(static_cast<std::size_t>(ref.segments()), ref.points().size() - 1);
+    const int segments = ref.segments();
     std::uniform_int_distribution<int> segment(0, segments - 1);
     for (int k = 0; k < 400; ++k) {
       const int at = segment(rng);
-      const Vec2 a = ref.points[static_cast<std::size_t>(at)];
+      const Vec2 a = ref.points()[static_cast<std::size_t>(at)];
       const Vec2 p = a +
-                     lateral(rng) * Vec2(-ref.direction[static_cast<std::size_t>(at)].y(),
-                                         ref.direction[static_cast<std::size_t>(at)].x()) +
+                     lateral(rng) * Vec2(-ref.direction(at).y(),
+                                         ref.direction(at).x()) +
                      Vec2(lateral(rng), lateral(rng));
       const int hint = k % 7 == 0 ? -1 : std::clamp(at + hint_shift(rng), 0, segments - 1);
-      const auto got = ref.project(p, hint);
+      const auto got = ref.project_near(p, hint);
       const auto want = project_reference(ref, p, hint);
       ASSERT_EQ(got.segment, want.segment) << "trial " << trial << " k " << k;
       ASSERT_EQ(got.s_m, want.s_m);
@@ -136,10 +137,10 @@ TEST(ReferencePath, ProjectionEqualsTheReferenceAlgorithmBitForBit) {
   EXPECT_GT(moved_ahead, 100) << "the forward walk is exercised";
 }
 
-TEST(ReferencePath, SignedOffsetAndExtensionBeyondTheEnds) {
-  const ReferencePath ref =
-      make_reference_path({{0.0, 0.0}, {10.0, 0.0}, {10.0, 0.0}, {20.0, 0.0}});
-  ASSERT_EQ(ref.points.size(), 3U) << "the repeated point is dropped";
+TEST(Polyline, SignedOffsetAndExtensionBeyondTheEnds) {
+  const Polyline ref =
+      Polyline({{0.0, 0.0}, {10.0, 0.0}, {10.0, 0.0}, {20.0, 0.0}});
+  ASSERT_EQ(ref.points().size(), 3U) << "the repeated point is dropped";
   EXPECT_NEAR(ref.length(), 20.0, 1e-12);
   const auto left = ref.project({5.0, 2.0});
   EXPECT_NEAR(left.s_m, 5.0, 1e-12);
@@ -149,5 +150,25 @@ TEST(ReferencePath, SignedOffsetAndExtensionBeyondTheEnds) {
   EXPECT_NEAR(ref.project({27.0, 0.0}).s_m, 27.0, 1e-12) << "extended beyond the end";
 }
 
+TEST(Polyline, RangeProjectionSearchesOnlyTheSegmentsOfTheRange) {
+  // A U-turn: the point (5, 1) is nearest the outbound leg, but restricted to the return leg
+  // (s ≥ 31) its foot lies there, on the far side.
+  const Polyline u({{0.0, 0.0}, {20.0, 0.0}, {20.0, 10.0}, {0.0, 10.0}});
+  const Vec2 p(5.0, 1.0);
+  const auto near = u.project(p);
+  EXPECT_EQ(near.segment, 0);
+  EXPECT_NEAR(near.d_m, 1.0, 1e-12);
+  EXPECT_NEAR(near.distance_m, 1.0, 1e-12);
+  const auto back = u.project(p, 31.0);
+  EXPECT_EQ(back.segment, 2);
+  EXPECT_NEAR(back.s_m, 45.0, 1e-12);
+  EXPECT_NEAR(back.d_m, 9.0, 1e-12) << "left of the return leg (heading −x)";
+  EXPECT_NEAR(back.yaw_rad, std::acos(-1.0), 1e-12);
+  // The walk with no hint is the full search.
+  const auto full = u.project_near(p, -1);
+  EXPECT_EQ(full.segment, near.segment);
+  EXPECT_EQ(full.s_m, near.s_m);
+}
+
 }  // namespace
-}  // namespace swarmdrive::planner
+}  // namespace swarmdrive::geometry
