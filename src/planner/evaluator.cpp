@@ -419,12 +419,13 @@ Evaluation TrajectoryEvaluator::evaluate(std::span<const Control> controls, Work
   double accel_cost = 0.0;
   double jerk_cost = 0.0;
   double yaw_cost = 0.0;
+  // Comfort scales (CostShape), not the hard limits: the optimum need not sit on a constraint.
   for (int i = 0; i < n; ++i) {
     const StepKinematics& k = kin[static_cast<std::size_t>(i)];
-    const double a_lim = k.accel_mps2 >= 0.0 ? lim.max_accel_mps2 : lim.max_decel_mps2;
-    accel_cost += squared(k.accel_mps2 / a_lim);
-    jerk_cost += squared(k.jerk_mps3 / lim.max_jerk_mps3);
-    yaw_cost += squared(k.yaw_rate_radps / lim.max_yaw_rate_radps);
+    const double a_scale = k.accel_mps2 >= 0.0 ? shp.accel_scale_mps2 : shp.decel_scale_mps2;
+    accel_cost += squared(k.accel_mps2 / a_scale);
+    jerk_cost += squared(k.jerk_mps3 / shp.jerk_scale_mps3);
+    yaw_cost += squared(k.yaw_rate_radps / shp.yaw_rate_scale_radps);
   }
   const double inv_n = 1.0 / std::max(1, n);
   ev.costs[static_cast<std::size_t>(CostTerm::kVelocity)] = velocity_cost * inv_n;

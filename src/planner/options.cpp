@@ -100,6 +100,10 @@ void Options::validate() const {
   require_positive("shape.lateral_scale", shape.lateral_scale_m);
   require_positive("shape.halting_decel", shape.halting_decel_mps2);
   require_positive("shape.halting_speed_scale", shape.halting_speed_scale_mps);
+  require_positive("shape.accel_scale", shape.accel_scale_mps2);
+  require_positive("shape.decel_scale", shape.decel_scale_mps2);
+  require_positive("shape.jerk_scale", shape.jerk_scale_mps3);
+  require_positive("shape.yaw_rate_scale", shape.yaw_rate_scale_radps);
   require_positive("fallback_decel", fallback_decel_mps2);
 }
 

@@ -55,6 +55,9 @@ void for_each_field(planner::Options& o, F&& f) {
     "draw the PSO factors u1, u2 once per particle instead of per dimension (true/false)");
   f("initial_velocity_fraction", o.pso.initial_velocity_fraction,
     "initial PSO velocities within +-this fraction of the bound range (-)");
+  f("scale_velocity", o.pso.scale_velocity,
+    "with per_particle_draws: scale a particle's whole velocity to its limit (no per-dimension "
+    "clamp, no absorbing wall) (true/false)");
   f("target_fitness", o.pso.target_fitness, "stop once the best fitness <= this (-; -inf: off)");
   f("time_budget_ms", o.pso.time_budget_ms,
     "wall-clock budget of the PSO (ms; 0: none; > 0 makes results machine dependent)");
@@ -73,6 +76,9 @@ void for_each_field(planner::Options& o, F&& f) {
     "resample until at least this many initial particles are valid");
   f("max_sampling_rounds", o.max_sampling_rounds,
     "resampling rounds before giving up (then the fallback trajectory)");
+  f("remember_personal_bests", o.remember_personal_bests,
+    "the next cycle starts from each particle's valid personal best, not its final position "
+    "(true/false)");
   f("ego_circles", o.ego_circles, "circles covering the ego footprint (1..8)");
   f("ignore_followers", o.ignore_followers,
     "road users behind the ego in its own path do not constrain it (true/false)");
@@ -102,6 +108,14 @@ void for_each_field(planner::Options& o, F&& f) {
     "comfortable deceleration of the halting profile (m/s^2)");
   f("shape.halting_speed_scale", o.shape.halting_speed_scale_mps,
     "halting term: (max(0, v - v_stop(s)) / this)^2 (m/s)");
+  f("shape.accel_scale", o.shape.accel_scale_mps2,
+    "acceleration term: (a / this)^2 for a >= 0; a comfort scale, not the hard limit (m/s^2)");
+  f("shape.decel_scale", o.shape.decel_scale_mps2,
+    "acceleration term: (a / this)^2 for a < 0; a comfort scale, not the hard limit (m/s^2)");
+  f("shape.jerk_scale", o.shape.jerk_scale_mps3,
+    "jolt term: (j / this)^2; a comfort scale, not the hard limit (m/s^3)");
+  f("shape.yaw_rate_scale", o.shape.yaw_rate_scale_radps,
+    "yaw-rate term: (omega / this)^2; a comfort scale, not the hard limit (rad/s)");
   f("fallback_decel", o.fallback_decel_mps2,
     "braking of the fallback trajectory (m/s^2, <= the ego's max deceleration)");
 }

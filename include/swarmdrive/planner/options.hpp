@@ -21,6 +21,15 @@ struct CostShape {
   double lateral_scale_m = 1.0;          ///< lateral-bias term: ((d − bias) / this)²
   double halting_decel_mps2 = 2.0;       ///< comfortable deceleration of the halting profile
   double halting_speed_scale_mps = 2.0;  ///< halting term: (max(0, v − v_stop(s)) / this)²
+  /// Comfort scales of the kinematic terms, separate from the hard limits (the ego's
+  /// world::VehicleLimits, checked as constraints): acceleration (a / accel_scale)² for a >= 0,
+  /// (a / decel_scale)² for a < 0, jolt (j / jerk_scale)², yaw rate (ω / yaw_rate_scale)². The
+  /// defaults equal VehicleLimits' defaults, i.e. the cost of a snapshot with default limits is
+  /// what it was when the limits were the scales.
+  double accel_scale_mps2 = 2.0;        ///< m/s²
+  double decel_scale_mps2 = 4.0;        ///< m/s² (positive)
+  double jerk_scale_mps3 = 4.0;         ///< m/s³
+  double yaw_rate_scale_radps = 0.8;    ///< rad/s
 };
 
 struct Options {
