@@ -65,6 +65,10 @@ void Options::validate() const {
     }
     throw InputError("planner." + err);
   }
+  require_non_negative("warm_initial_velocity_fraction", warm_initial_velocity_fraction);
+  if (warm_initial_velocity_fraction > 1.0) {
+    fail("warm_initial_velocity_fraction", "must be in [0, 1]", warm_initial_velocity_fraction);
+  }
   if (threads < 1 || threads > 256) {
     fail("threads", "must be in [1, 256]", threads);
   }

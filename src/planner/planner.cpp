@@ -344,6 +344,9 @@ Plan Planner::Impl::plan(const world::Snapshot& snapshot, bool keep_swarms) {
   // --- Optimise (the same time budget, counted from the start of plan()).
   PsoOptions pso = opt.pso;
   pso.seed = cycle_seed;
+  if (warm) {
+    pso.initial_velocity_fraction = opt.warm_initial_velocity_fraction;
+  }
   SwarmEngine engine(problem, pso, pool);
   engine.initialise(positions);
   pso_stop.restart_clock(t0);

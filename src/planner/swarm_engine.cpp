@@ -77,7 +77,8 @@ Termination make_termination(const PsoOptions& o, Termination::Clock::time_point
     t = t || Termination::time_budget(o.time_budget_ms, start);
   }
   if (o.stagnation_iterations > 0) {
-    t = t || Termination::stagnation(o.stagnation_iterations, o.stagnation_tolerance);
+    t = t || Termination::stagnation(o.stagnation_iterations, o.stagnation_tolerance,
+                                     o.stagnation_after_recovery);
   }
   if (o.min_diversity > 0.0) {
     t = t || Termination::lost_diversity(o.min_diversity);

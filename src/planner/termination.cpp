@@ -68,7 +68,7 @@ Termination Termination::time_budget(double budget_ms, Clock::time_point start) 
   return single({Kind::kTimeBudget, 0, budget_ms, start, {}});
 }
 
-Termination Termination::stagnation(int k, double relative_tolerance) {
+Termination Termination::stagnation(int k, double relative_tolerance, bool after_recovery) {
   if (k < 1 || k > 1000000) bad("stagnation: k must be in [1, 1000000]", k);
   if (!(relative_tolerance >= 0.0) || !std::isfinite(relative_tolerance)) {
     bad("stagnation: the tolerance must be finite and >= 0", relative_tolerance);
@@ -77,7 +77,9 @@ Termination Termination::stagnation(int k, double relative_tolerance) {
                  k,
                  relative_tolerance,
                  {},
-                 std::vector<double>(static_cast<std::size_t>(k) + 1, kInf)});
+                 std::vector<double>(static_cast<std::size_t>(k) + 1, kInf),
+                 after_recovery,
+                 0});
 }
 
 Termination Termination::lost_diversity(double min_diversity) {
@@ -122,6 +124,9 @@ bool Termination::holds(Condition& c, const Progress& p) {
       if (!std::isfinite(before)) {
         return false;  // nothing valid k steps ago: keep searching
       }
+      if (c.after_recovery && p.valid < c.start_valid) {
+        return false;  // still re-forming: fewer valid members than at step 0
+      }
       const double scale = std::max(std::abs(before), std::numeric_limits<double>::min());
       return (before - now) / scale < c.value;
     }
@@ -136,6 +141,9 @@ StopReason Termination::check(const Progress& p) {
     Condition& c = conditions_[i];
     if (c.kind == Kind::kStagnation && p.iteration >= 0) {
       c.history[static_cast<std::size_t>(p.iteration) % c.history.size()] = p.best_cost;
+      if (p.iteration == 0) {
+        c.start_valid = p.valid;
+      }
     }
   }
   for (std::size_t i = 0; i < count_; ++i) {

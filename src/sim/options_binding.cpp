@@ -26,11 +26,11 @@ namespace {
 /// What each cost term measures (for the weight descriptions); order of planner::CostTerm.
 constexpr std::array<const char*, planner::kNumCostTerms> kCostTermMeaning = {
     "deviation from the desired speed",
-    "acceleration relative to its limit",
-    "jerk relative to its limit",
+    "acceleration relative to its comfort scale",
+    "jerk relative to its comfort scale",
     "closeness to the driving-area boundary",
     "heading against the lane direction",
-    "yaw rate relative to its limit",
+    "yaw rate relative to its comfort scale",
     "speed above the stopping profile before a stop line",
     "closeness to obstacles (safe distance grows with speed)",
     "lateral offset from the reference line + bias",
@@ -55,6 +55,9 @@ void for_each_field(planner::Options& o, F&& f) {
     "draw the PSO factors u1, u2 once per particle instead of per dimension (true/false)");
   f("initial_velocity_fraction", o.pso.initial_velocity_fraction,
     "initial PSO velocities within +-this fraction of the bound range (-)");
+  f("warm_initial_velocity_fraction", o.warm_initial_velocity_fraction,
+    "initial PSO velocity noise of a warm-started swarm, +-this fraction of the bound range "
+    "(-; initial_velocity_fraction is the cold start's)");
   f("scale_velocity", o.pso.scale_velocity,
     "with per_particle_draws: scale a particle's whole velocity to its limit (no per-dimension "
     "clamp, no absorbing wall) (true/false)");
@@ -66,6 +69,9 @@ void for_each_field(planner::Options& o, F&& f) {
     "iterations (0: off)");
   f("stagnation_tolerance", o.pso.stagnation_tolerance,
     "relative improvement that still counts as progress (-)");
+  f("stagnation_after_recovery", o.pso.stagnation_after_recovery,
+    "the stagnation rule holds only once as many particles are valid as after initialisation "
+    "(true/false)");
   f("min_diversity", o.pso.min_diversity,
     "stop when the swarm's mean distance to its centroid / bound-range norm < this (-; 0: off)");
   f("seed", o.pso.seed, "seed of the per-particle random streams");

@@ -24,7 +24,9 @@ namespace swarmdrive::bench {
 /// per-coordinate velocity clamp with absorbing walls, final positions remembered.
 inline planner::Options pre_issue13(planner::Options o = {}) {
   o.pso.initial_velocity_fraction = 0.05;
+  o.warm_initial_velocity_fraction = 0.05;
   o.pso.scale_velocity = false;
+  o.pso.stagnation_after_recovery = false;
   o.pso.time_budget_ms = 0.0;
   o.pso.stagnation_iterations = 0;
   o.pso.min_diversity = 0.0;

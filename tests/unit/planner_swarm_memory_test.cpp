@@ -1,6 +1,7 @@
 // Issue 13: the swarm after optimisation keeps more valid particles than it started with (a
 // property over seeds on the bench snapshots, not one hand-picked case), and the next cycle is
-// seeded from personal bests. Both with planner::issue13_dynamics() (opt-in for now).
+// seeded from personal bests. Both with the planner's defaults (velocity scaling, personal-bests
+// memory, the stagnation rule after recovery).
 #include <gtest/gtest.h>
 
 #include <string>
@@ -20,7 +21,7 @@ std::pair<double, double> mean_valid(const std::string& name) {
   const world::Snapshot snap = bench(name);
   double initial = 0.0, final_ = 0.0;
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
-    planner::Options o = planner::issue13_dynamics();
+    planner::Options o;
     o.pso.seed = seed;
     const planner::Plan p = planner::Planner(o).plan(snap);
     EXPECT_EQ(p.status, planner::PlanStatus::kOptimised) << name << " seed " << seed;
@@ -38,8 +39,8 @@ TEST_P(ValidCountDoesNotFall, OnAverageOverSeeds) {
   EXPECT_GE(final_, initial) << GetParam();
 }
 
-// bench_parked_cars is the open case of issue 13 (mean 58 -> 49 over seeds 1..6): kept visible,
-// not dropped.
+// bench_parked_cars is the open case of issue 13 (seeds 1..4: 57.8 -> 54.8, 27.2 before issue
+// 13; nearly every sampled particle is valid there): kept visible, not dropped.
 INSTANTIATE_TEST_SUITE_P(BenchSnapshots, ValidCountDoesNotFall,
                          ::testing::Values("dense_multilane", "dense_traffic", "free_road",
                                            "junction"));
@@ -52,7 +53,7 @@ TEST(SwarmMemoryTest, DISABLED_ParkedCarsValidCountDoesNotFall) {
 TEST(SwarmMemoryTest, PersonalBestsMemoryChangesTheNextCycleOnly) {
   // Cold plans do not depend on the memory source; the second cycle does.
   const world::Snapshot snap = bench("junction");
-  planner::Options a = planner::issue13_dynamics(), b = planner::issue13_dynamics();
+  planner::Options a, b;
   b.remember_personal_bests = false;
   planner::Planner pa(a), pb(b);
   const planner::Plan a1 = pa.plan(snap), b1 = pb.plan(snap);

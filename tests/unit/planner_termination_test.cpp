@@ -110,6 +110,29 @@ TEST(TerminationTest, StagnationWaitsForAValidBestKStepsAgo) {
   EXPECT_EQ(first_stop(t, {kInf, kInf, 3, 3, 3}).first, 4);  // 3 first seen at step 2
 }
 
+TEST(TerminationTest, StagnationAfterRecoveryWaitsForTheStartingValidCount) {
+  // Valid counts 40 at step 0, then 10, 20, 39, 40, 45 with a flat best: the plain rule stops at
+  // step 2 (k = 2), the after-recovery rule only at step 4, where 40 >= 40 are valid again.
+  const std::vector<int> valid = {40, 10, 20, 39, 40, 45};
+  auto stop_at = [&](Termination t) {
+    t.reset();
+    for (int i = 0; i < static_cast<int>(valid.size()); ++i) {
+      if (t.check(at(i, 1.0, valid[static_cast<std::size_t>(i)])) != StopReason::kNone) return i;
+    }
+    return -1;
+  };
+  EXPECT_EQ(stop_at(Termination::stagnation(2, 0.01)), 2);
+  EXPECT_EQ(stop_at(Termination::stagnation(2, 0.01, true)), 4);
+  // The starting count is that of each search's own step 0.
+  Termination t = Termination::stagnation(1, 0.01, true);
+  EXPECT_EQ(t.check(at(0, 1.0, 5)), StopReason::kNone);
+  EXPECT_EQ(t.check(at(1, 1.0, 5)), StopReason::kStagnation);
+  t.reset();
+  EXPECT_EQ(t.check(at(0, 1.0, 50)), StopReason::kNone);
+  EXPECT_EQ(t.check(at(1, 1.0, 5)), StopReason::kNone);
+  EXPECT_EQ(t.check(at(2, 1.0, 50)), StopReason::kStagnation);
+}
+
 TEST(TerminationTest, StagnationToleranceZeroNeverStops) {
   // "Improved by less than 0" never holds (the best never gets worse): a rule that is checked
   // but cannot trigger.

@@ -44,21 +44,37 @@ struct Options {
   int particles = 60;
   /// Weights, termination, seed (pso.max_iterations = 50). The planner draws u₁, u₂ once per
   /// particle (measured on tests/data: 2–10× more valid particles after optimisation and equal or
-  /// lower cost than per-dimension draws, which break the smoothness of control sequences).
+  /// lower cost than per-dimension draws, which break the smoothness of control sequences), scales
+  /// a particle's whole velocity to its limit instead of clamping each coordinate (no absorbing
+  /// wall: a smooth control sequence stays smooth), and stops a converged swarm: best cost
+  /// improved by less than 1e-4 (relative) over 10 iterations, once at least as many particles
+  /// are valid as after initialisation (issue 13; docs/benchmarks.md "Issue 13: the dynamics as
+  /// the defaults"). pso.initial_velocity_fraction (±5 % noise) applies to a cold start only,
+  /// see warm_initial_velocity_fraction.
   PsoOptions pso = [] {
     PsoOptions p;
     p.per_particle_draws = true;
+    p.scale_velocity = true;
+    p.stagnation_iterations = 10;
+    p.stagnation_tolerance = 1e-4;
+    p.stagnation_after_recovery = true;
     return p;
   }();
+  /// Initial velocity noise (± this fraction of the bound range, per coordinate) of a warm-started
+  /// swarm; a cold start uses pso.initial_velocity_fraction. 0 = a warm swarm starts at rest: its
+  /// particles are the previous cycle's (mostly valid) personal bests, and noise would make
+  /// nearly all of them infeasible at iteration 1, while a cold swarm of heuristic samples needs
+  /// the exploration (bench_junction loses up to 19 % without it).
+  double warm_initial_velocity_fraction = 0.0;
   int threads = 1;  ///< evaluation threads; results do not depend on it
 
   // --- Warm start and sampling (paper §Adaptations) ---
   double drop_fraction = 0.3;   ///< share of still-valid previous particles dropped at random
   int min_valid_initial = 6;    ///< resample until at least this many initial particles are valid
   int max_sampling_rounds = 8;  ///< resampling rounds before giving up (→ fallback if none valid)
-  /// The next cycle starts from each particle's valid personal best (true) or its final position
-  /// (false, the default until issue 13's speed work lands: see issue13_dynamics()).
-  bool remember_personal_bests = false;
+  /// The next cycle starts from each particle's valid personal best (true: the swarm's knowledge,
+  /// paper §Adaptations) or its final position (false, the behaviour before issue 13).
+  bool remember_personal_bests = true;
 
   // --- Collision model (paper §Constraints) ---
   int ego_circles = 3;            ///< circles covering the ego footprint
@@ -85,23 +101,5 @@ struct Options {
   /// Number of leading controls fixed by the frozen horizon.
   int frozen_controls() const;
 };
-
-/// Issue 13's swarm dynamics (opt-in until its speed work lands; docs/benchmarks.md "Issue 13"):
-/// the swarm starts at rest, its velocity is scaled per particle (no per-dimension clamp, no
-/// absorbing wall) and the next cycle starts from the personal bests. More particles stay valid
-/// (e.g. bench_free_road 48 → 60 instead of 48 → 24), costs are equal or lower on every bench
-/// snapshot with seed 1, but plans take up to 2.5× longer (valid particles are evaluated in full).
-/// With a stagnation rule (pso.stagnation_iterations = 10, pso.stagnation_tolerance = 1e-4, the
-/// best of those measured) the cost stays within 0.1 % of all 50 iterations and 20–40 % of the
-/// iterations are saved on the bench snapshots (34–69 % in the co-simulation), but neither is the
-/// default: bench_junction seed 3 is 19 % worse than with the old dynamics, and 3 of the 4 shipped
-/// scenarios end their cycles with fewer valid particles than they start with
-/// (docs/benchmarks.md, "one termination condition").
-inline Options issue13_dynamics(Options o = {}) {
-  o.pso.scale_velocity = true;
-  o.pso.initial_velocity_fraction = 0.0;
-  o.remember_personal_bests = true;
-  return o;
-}
 
 }  // namespace swarmdrive::planner

@@ -65,6 +65,10 @@ struct PsoOptions {
   /// a valid particle exists at t−k.
   int stagnation_iterations = 0;
   double stagnation_tolerance = 1e-6;
+  /// The stagnation rule holds only once the valid count is back to at least its value after
+  /// initialisation (Termination::stagnation's after_recovery): the swarm is not stopped while it
+  /// is still re-forming.
+  bool stagnation_after_recovery = false;
   /// Loss of diversity: stop when the swarm's mean distance to its centroid, divided by the norm
   /// of the bound range, is below this; 0 = off.
   double min_diversity = 0.0;

@@ -63,8 +63,10 @@ class Termination {
   /// Holds at step t >= k when a valid best existed at step t − k and the best cost improved by
   /// less than `relative_tolerance` since: (f_{t−k} − f_t) / max(|f_{t−k}|, DBL_MIN) < tol.
   /// k in [1, 1000000], tol >= 0 finite. Keeps the best costs of the last k + 1 steps (allocated
-  /// here, reused by every search).
-  static Termination stagnation(int k, double relative_tolerance);
+  /// here, reused by every search). With `after_recovery`, it holds only while the valid count is
+  /// at least what it was at step 0: a swarm that is still re-forming (fewer valid members than it
+  /// started with) is not stopped, however flat its best cost.
+  static Termination stagnation(int k, double relative_tolerance, bool after_recovery = false);
   /// Holds after at least one step while Progress::diversity < min_diversity (> 0, finite).
   static Termination lost_diversity(double min_diversity);
 
@@ -93,6 +95,8 @@ class Termination {
     double value = 0.0;  ///< target, budget ms, tolerance, min diversity
     Clock::time_point start{};
     std::vector<double> history;  ///< stagnation: best cost of the last k + 1 steps (a ring)
+    bool after_recovery = false;  ///< stagnation: only while valid >= start_valid
+    int start_valid = 0;          ///< stagnation: the valid count at step 0
   };
   static Termination single(Condition c);
   static bool holds(Condition& c, const Progress& p);
