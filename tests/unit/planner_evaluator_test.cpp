@@ -6,6 +6,7 @@
 #include <string>
 
 #include "planner_test_scenes.hpp"
+#include "swarmdrive/common/error.hpp"
 #include "swarmdrive/planner/evaluator.hpp"
 #include "swarmdrive/planner/sampler.hpp"
 
@@ -54,6 +55,52 @@ TEST(Evaluator, StraightAtDesiredSpeedIsValidAndCheap) {
   EXPECT_NEAR(cost(e, CostTerm::kHalting), 0.0, 1e-12);
   EXPECT_NEAR(cost(e, CostTerm::kObstacle), 0.0, 1e-12);
   EXPECT_GT(cost(e, CostTerm::kDrivingArea), 0.0) << "a 3.5 m lane is within the comfort band";
+}
+
+TEST(Evaluator, KinematicCostsUseComfortScalesNotHardLimits) {
+  // Accelerating at 0.5 m/s² from 10 m/s (jerk 1.7 m/s³ on the first step), curving gently.
+  std::vector<Control> c;
+  for (int i = 0; i < 24; ++i) {
+    c.push_back(planner::control_from_arc((10.0 + 0.5 * 0.3 * (i + 1)) * 0.3, 0.001));
+  }
+  Fixture f(straight_road(-20, 400, -10, 10, 20, 20));
+  const auto base = f.eval(c, false);
+  ASSERT_EQ(base.violation, Violation::kNone);
+  ASSERT_GT(cost(base, CostTerm::kAcceleration), 0.0);
+  ASSERT_GT(cost(base, CostTerm::kJolt), 0.0);
+  ASSERT_GT(cost(base, CostTerm::kYawRate), 0.0);
+  // Halving a comfort scale quadruples its (quadratic) term; the constraints do not change.
+  f.options.shape.accel_scale_mps2 /= 2.0;
+  f.options.shape.jerk_scale_mps3 /= 2.0;
+  f.options.shape.yaw_rate_scale_radps /= 2.0;
+  const auto scaled = f.eval(c, false);
+  ASSERT_EQ(scaled.violation, Violation::kNone);
+  EXPECT_NEAR(cost(scaled, CostTerm::kAcceleration), 4.0 * cost(base, CostTerm::kAcceleration),
+              1e-12);
+  EXPECT_NEAR(cost(scaled, CostTerm::kJolt), 4.0 * cost(base, CostTerm::kJolt), 1e-12);
+  EXPECT_NEAR(cost(scaled, CostTerm::kYawRate), 4.0 * cost(base, CostTerm::kYawRate), 1e-12);
+  // Wider hard limits leave the costs alone (they are no longer the scales).
+  Fixture wide(straight_road(-20, 400, -10, 10, 20, 20));
+  wide.snapshot.ego.limits.max_accel_mps2 = 3.0;
+  wide.snapshot.ego.limits.max_jerk_mps3 = 8.0;
+  wide.snapshot.ego.limits.max_yaw_rate_radps = 1.2;
+  wide.scene = planner::build_scene(wide.snapshot, wide.options, wide.snapshot.ego.pose,
+                                    trajectory::prefix_from_state(10.0, 0.0, 0.0, 0.3), {});
+  const auto w = wide.eval(c, false);
+  ASSERT_EQ(w.violation, Violation::kNone);
+  EXPECT_EQ(w.total, base.total);
+  // A bad scale is rejected with its key.
+  Options o;
+  o.shape.jerk_scale_mps3 = 0.0;
+  try {
+    o.validate();
+    FAIL() << "jerk_scale = 0 accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("planner.shape.jerk_scale"), std::string::npos);
+  }
+  o = Options{};
+  o.warm_initial_velocity_fraction = 1.5;
+  EXPECT_THROW(o.validate(), InputError);
 }
 
 TEST(Evaluator, EachInternalLimitIsDetected) {

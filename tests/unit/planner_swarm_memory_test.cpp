@@ -68,5 +68,23 @@ TEST(SwarmMemoryTest, PersonalBestsMemoryChangesTheNextCycleOnly) {
   EXPECT_GE(a2.valid_initial, b2.valid_initial);
 }
 
+TEST(SwarmMemoryTest, WarmVelocityNoiseAppliesToWarmStartsOnly) {
+  // warm_initial_velocity_fraction (0 by default) changes nothing on a cold start and is what a
+  // warm start uses instead of pso.initial_velocity_fraction.
+  const world::Snapshot snap = bench("junction");  // slow: still on the plan 0.1 s later
+  planner::Options a, b;
+  b.warm_initial_velocity_fraction = 0.05;
+  planner::Planner pa(a), pb(b);
+  const planner::Plan a1 = pa.plan(snap), b1 = pb.plan(snap);
+  EXPECT_EQ(a1.total_cost, b1.total_cost);
+  EXPECT_EQ(a1.valid_final, b1.valid_final);
+  world::Snapshot next = snap;
+  next.time_s += 0.1;
+  const planner::Plan a2 = pa.plan(next), b2 = pb.plan(next);
+  ASSERT_TRUE(a2.warm_started && b2.warm_started);
+  EXPECT_EQ(a2.valid_initial, b2.valid_initial);  // the same initial positions
+  EXPECT_TRUE(a2.total_cost != b2.total_cost || a2.valid_final != b2.valid_final);
+}
+
 }  // namespace
 }  // namespace swarmdrive::test
