@@ -42,7 +42,6 @@ TEST(PlannerBudget, TinyBudgetStopsEarlyWithAValidAnytimePlan) {
 TEST(PlannerBudget, NoBudgetRunsEveryIterationUnflagged) {
   planner::Options options;  // time_budget_ms = 0: off
   ASSERT_EQ(options.pso.time_budget_ms, 0.0);
-  options.pso.stagnation_iterations = 0;  // the default stagnation rule would stop it earlier
   planner::Planner planner(options);
   const planner::Plan plan = planner.plan(parked_cars());
   EXPECT_FALSE(plan.budget_exceeded);

@@ -1,7 +1,7 @@
 // Issue 13: the swarm after optimisation keeps more valid particles than it started with (a
 // property over seeds on the bench snapshots, not one hand-picked case), and the next cycle is
-// seeded from personal bests. Both with the planner's defaults (velocity scaling, personal-bests
-// memory, the stagnation rule after recovery).
+// seeded from personal bests. Both with planner::issue13_dynamics() (opt-in: velocity scaling,
+// personal-bests memory, a warm swarm at rest, the stagnation rule after recovery).
 #include <gtest/gtest.h>
 
 #include <string>
@@ -21,7 +21,7 @@ std::pair<double, double> mean_valid(const std::string& name) {
   const world::Snapshot snap = bench(name);
   double initial = 0.0, final_ = 0.0;
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
-    planner::Options o;
+    planner::Options o = planner::issue13_dynamics();
     o.pso.seed = seed;
     const planner::Plan p = planner::Planner(o).plan(snap);
     EXPECT_EQ(p.status, planner::PlanStatus::kOptimised) << name << " seed " << seed;
@@ -53,7 +53,7 @@ TEST(SwarmMemoryTest, DISABLED_ParkedCarsValidCountDoesNotFall) {
 TEST(SwarmMemoryTest, PersonalBestsMemoryChangesTheNextCycleOnly) {
   // Cold plans do not depend on the memory source; the second cycle does.
   const world::Snapshot snap = bench("junction");
-  planner::Options a, b;
+  planner::Options a = planner::issue13_dynamics(), b = planner::issue13_dynamics();
   b.remember_personal_bests = false;
   planner::Planner pa(a), pb(b);
   const planner::Plan a1 = pa.plan(snap), b1 = pb.plan(snap);
@@ -69,10 +69,10 @@ TEST(SwarmMemoryTest, PersonalBestsMemoryChangesTheNextCycleOnly) {
 }
 
 TEST(SwarmMemoryTest, WarmVelocityNoiseAppliesToWarmStartsOnly) {
-  // warm_initial_velocity_fraction (0 by default) changes nothing on a cold start and is what a
-  // warm start uses instead of pso.initial_velocity_fraction.
+  // warm_initial_velocity_fraction (0 in issue13_dynamics()) changes nothing on a cold start and
+  // is what a warm start uses instead of pso.initial_velocity_fraction.
   const world::Snapshot snap = bench("junction");  // slow: still on the plan 0.1 s later
-  planner::Options a, b;
+  planner::Options a = planner::issue13_dynamics(), b = planner::issue13_dynamics();
   b.warm_initial_velocity_fraction = 0.05;
   planner::Planner pa(a), pb(b);
   const planner::Plan a1 = pa.plan(snap), b1 = pb.plan(snap);

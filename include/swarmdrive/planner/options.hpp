@@ -44,28 +44,20 @@ struct Options {
   int particles = 60;
   /// Weights, termination, seed (pso.max_iterations = 50). The planner draws u₁, u₂ once per
   /// particle (measured on tests/data: 2–10× more valid particles after optimisation and equal or
-  /// lower cost than per-dimension draws, which break the smoothness of control sequences), scales
-  /// a particle's whole velocity to its limit instead of clamping each coordinate (no absorbing
-  /// wall: a smooth control sequence stays smooth), and stops a converged swarm: best cost
-  /// improved by less than 1e-4 (relative) over 10 iterations, once at least as many particles
-  /// are valid as after initialisation (issue 13; docs/benchmarks.md "Issue 13: the dynamics as
-  /// the defaults"). pso.initial_velocity_fraction (±5 % noise) applies to a cold start only,
-  /// see warm_initial_velocity_fraction.
+  /// lower cost than per-dimension draws, which break the smoothness of control sequences).
+  /// Issue 13's dynamics (velocity scaling, personal-bests memory, a warm swarm at rest, the
+  /// stagnation rule after recovery) are opt-in: issue13_dynamics() below.
   PsoOptions pso = [] {
     PsoOptions p;
     p.per_particle_draws = true;
-    p.scale_velocity = true;
-    p.stagnation_iterations = 10;
-    p.stagnation_tolerance = 1e-4;
-    p.stagnation_after_recovery = true;
     return p;
   }();
   /// Initial velocity noise (± this fraction of the bound range, per coordinate) of a warm-started
   /// swarm; a cold start uses pso.initial_velocity_fraction. 0 = a warm swarm starts at rest: its
-  /// particles are the previous cycle's (mostly valid) personal bests, and noise would make
-  /// nearly all of them infeasible at iteration 1, while a cold swarm of heuristic samples needs
-  /// the exploration (bench_junction loses up to 19 % without it).
-  double warm_initial_velocity_fraction = 0.0;
+  /// particles are the previous cycle's (mostly valid) particles, and noise makes nearly all of
+  /// them infeasible at iteration 1, while a cold swarm of heuristic samples needs the
+  /// exploration (bench_junction loses up to 19 % without it). Default: as the cold start.
+  double warm_initial_velocity_fraction = 0.05;
   int threads = 1;  ///< evaluation threads; results do not depend on it
 
   // --- Warm start and sampling (paper §Adaptations) ---
@@ -73,8 +65,8 @@ struct Options {
   int min_valid_initial = 6;    ///< resample until at least this many initial particles are valid
   int max_sampling_rounds = 8;  ///< resampling rounds before giving up (→ fallback if none valid)
   /// The next cycle starts from each particle's valid personal best (true: the swarm's knowledge,
-  /// paper §Adaptations) or its final position (false, the behaviour before issue 13).
-  bool remember_personal_bests = true;
+  /// paper §Adaptations) or its final position (false, the default: see issue13_dynamics()).
+  bool remember_personal_bests = false;
 
   // --- Collision model (paper §Constraints) ---
   int ego_circles = 3;            ///< circles covering the ego footprint
@@ -101,5 +93,22 @@ struct Options {
   /// Number of leading controls fixed by the frozen horizon.
   int frozen_controls() const;
 };
+
+/// Issue 13's swarm dynamics (opt-in; docs/benchmarks.md "Issue 13: the dynamics measured as
+/// defaults"): velocity scaled per particle (no per-dimension clamp, no absorbing wall), the next
+/// cycle from the personal bests, a warm swarm at rest (a cold one keeps its ±5 % noise), and the
+/// stagnation rule 10 × 1e-4 once the swarm has recovered. Bench costs within 0.1 % of the
+/// defaults or better and more valid particles everywhere, but not the default: with a small swarm
+/// (20 × 10) the ego enters an 8 m/s zone at 9.4 m/s instead of 8.6
+/// (CliRunSpeedRestriction), and the swarm drawing of SimGuiRun changes.
+inline Options issue13_dynamics(Options o = {}) {
+  o.pso.scale_velocity = true;
+  o.warm_initial_velocity_fraction = 0.0;
+  o.remember_personal_bests = true;
+  o.pso.stagnation_iterations = 10;
+  o.pso.stagnation_tolerance = 1e-4;
+  o.pso.stagnation_after_recovery = true;
+  return o;
+}
 
 }  // namespace swarmdrive::planner
