@@ -1,6 +1,7 @@
 // Issue 13: the swarm after optimisation keeps more valid particles than it started with (a
 // property over seeds on the bench snapshots, not one hand-picked case), and the next cycle is
-// seeded from personal bests. Both with planner::issue13_dynamics() (opt-in for now).
+// seeded from personal bests. Both with planner::issue13_dynamics() (opt-in: velocity scaling,
+// personal-bests memory, a warm swarm at rest, the stagnation rule after recovery).
 #include <gtest/gtest.h>
 
 #include <string>
@@ -38,8 +39,8 @@ TEST_P(ValidCountDoesNotFall, OnAverageOverSeeds) {
   EXPECT_GE(final_, initial) << GetParam();
 }
 
-// bench_parked_cars is the open case of issue 13 (mean 58 -> 49 over seeds 1..6): kept visible,
-// not dropped.
+// bench_parked_cars is the open case of issue 13 (seeds 1..4: 57.8 -> 54.8, 27.2 before issue
+// 13; nearly every sampled particle is valid there): kept visible, not dropped.
 INSTANTIATE_TEST_SUITE_P(BenchSnapshots, ValidCountDoesNotFall,
                          ::testing::Values("dense_multilane", "dense_traffic", "free_road",
                                            "junction"));
@@ -65,6 +66,24 @@ TEST(SwarmMemoryTest, PersonalBestsMemoryChangesTheNextCycleOnly) {
   EXPECT_TRUE(b2.warm_started);
   // Personal bests are all valid where they exist: at least as many survive the warm start.
   EXPECT_GE(a2.valid_initial, b2.valid_initial);
+}
+
+TEST(SwarmMemoryTest, WarmVelocityNoiseAppliesToWarmStartsOnly) {
+  // warm_initial_velocity_fraction (0 in issue13_dynamics()) changes nothing on a cold start and
+  // is what a warm start uses instead of pso.initial_velocity_fraction.
+  const world::Snapshot snap = bench("junction");  // slow: still on the plan 0.1 s later
+  planner::Options a = planner::issue13_dynamics(), b = planner::issue13_dynamics();
+  b.warm_initial_velocity_fraction = 0.05;
+  planner::Planner pa(a), pb(b);
+  const planner::Plan a1 = pa.plan(snap), b1 = pb.plan(snap);
+  EXPECT_EQ(a1.total_cost, b1.total_cost);
+  EXPECT_EQ(a1.valid_final, b1.valid_final);
+  world::Snapshot next = snap;
+  next.time_s += 0.1;
+  const planner::Plan a2 = pa.plan(next), b2 = pb.plan(next);
+  ASSERT_TRUE(a2.warm_started && b2.warm_started);
+  EXPECT_EQ(a2.valid_initial, b2.valid_initial);  // the same initial positions
+  EXPECT_TRUE(a2.total_cost != b2.total_cost || a2.valid_final != b2.valid_final);
 }
 
 }  // namespace

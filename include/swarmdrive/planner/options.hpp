@@ -21,6 +21,15 @@ struct CostShape {
   double lateral_scale_m = 1.0;          ///< lateral-bias term: ((d − bias) / this)²
   double halting_decel_mps2 = 2.0;       ///< comfortable deceleration of the halting profile
   double halting_speed_scale_mps = 2.0;  ///< halting term: (max(0, v − v_stop(s)) / this)²
+  /// Comfort scales of the kinematic terms, separate from the hard limits (the ego's
+  /// world::VehicleLimits, checked as constraints): acceleration (a / accel_scale)² for a >= 0,
+  /// (a / decel_scale)² for a < 0, jolt (j / jerk_scale)², yaw rate (ω / yaw_rate_scale)². The
+  /// defaults equal VehicleLimits' defaults, i.e. the cost of a snapshot with default limits is
+  /// what it was when the limits were the scales.
+  double accel_scale_mps2 = 2.0;        ///< m/s²
+  double decel_scale_mps2 = 4.0;        ///< m/s² (positive)
+  double jerk_scale_mps3 = 4.0;         ///< m/s³
+  double yaw_rate_scale_radps = 0.8;    ///< rad/s
 };
 
 struct Options {
@@ -36,19 +45,27 @@ struct Options {
   /// Weights, termination, seed (pso.max_iterations = 50). The planner draws u₁, u₂ once per
   /// particle (measured on tests/data: 2–10× more valid particles after optimisation and equal or
   /// lower cost than per-dimension draws, which break the smoothness of control sequences).
+  /// Issue 13's dynamics (velocity scaling, personal-bests memory, a warm swarm at rest, the
+  /// stagnation rule after recovery) are opt-in: issue13_dynamics() below.
   PsoOptions pso = [] {
     PsoOptions p;
     p.per_particle_draws = true;
     return p;
   }();
+  /// Initial velocity noise (± this fraction of the bound range, per coordinate) of a warm-started
+  /// swarm; a cold start uses pso.initial_velocity_fraction. 0 = a warm swarm starts at rest: its
+  /// particles are the previous cycle's (mostly valid) particles, and noise makes nearly all of
+  /// them infeasible at iteration 1, while a cold swarm of heuristic samples needs the
+  /// exploration (bench_junction loses up to 19 % without it). Default: as the cold start.
+  double warm_initial_velocity_fraction = 0.05;
   int threads = 1;  ///< evaluation threads; results do not depend on it
 
   // --- Warm start and sampling (paper §Adaptations) ---
   double drop_fraction = 0.3;   ///< share of still-valid previous particles dropped at random
   int min_valid_initial = 6;    ///< resample until at least this many initial particles are valid
   int max_sampling_rounds = 8;  ///< resampling rounds before giving up (→ fallback if none valid)
-  /// The next cycle starts from each particle's valid personal best (true) or its final position
-  /// (false, the default until issue 13's speed work lands: see issue13_dynamics()).
+  /// The next cycle starts from each particle's valid personal best (true: the swarm's knowledge,
+  /// paper §Adaptations) or its final position (false, the default: see issue13_dynamics()).
   bool remember_personal_bests = false;
 
   // --- Collision model (paper §Constraints) ---
@@ -78,21 +95,20 @@ struct Options {
   int frozen_controls() const;
 };
 
-/// Issue 13's swarm dynamics (opt-in until its speed work lands; docs/benchmarks.md "Issue 13"):
-/// the swarm starts at rest, its velocity is scaled per particle (no per-dimension clamp, no
-/// absorbing wall) and the next cycle starts from the personal bests. More particles stay valid
-/// (e.g. bench_free_road 48 → 60 instead of 48 → 24), costs are equal or lower on every bench
-/// snapshot with seed 1, but plans take up to 2.5× longer (valid particles are evaluated in full).
-/// With a stagnation rule (pso.stagnation_iterations = 10, pso.stagnation_tolerance = 1e-4, the
-/// best of those measured) the cost stays within 0.1 % of all 50 iterations and 20–40 % of the
-/// iterations are saved on the bench snapshots (34–69 % in the co-simulation), but neither is the
-/// default: bench_junction seed 3 is 19 % worse than with the old dynamics, and 3 of the 4 shipped
-/// scenarios end their cycles with fewer valid particles than they start with
-/// (docs/benchmarks.md, "one termination condition").
+/// Issue 13's swarm dynamics (opt-in; docs/benchmarks.md "Issue 13: the dynamics measured as
+/// defaults"): velocity scaled per particle (no per-dimension clamp, no absorbing wall), the next
+/// cycle from the personal bests, a warm swarm at rest (a cold one keeps its ±5 % noise), and the
+/// stagnation rule 10 × 1e-4 once the swarm has recovered. Bench costs within 0.1 % of the
+/// defaults or better and more valid particles everywhere, but not the default: with a small swarm
+/// (20 × 10) the ego enters an 8 m/s zone at 9.4 m/s instead of 8.6
+/// (CliRunSpeedRestriction), and the swarm drawing of SimGuiRun changes.
 inline Options issue13_dynamics(Options o = {}) {
   o.pso.scale_velocity = true;
-  o.pso.initial_velocity_fraction = 0.0;
+  o.warm_initial_velocity_fraction = 0.0;
   o.remember_personal_bests = true;
+  o.pso.stagnation_iterations = 10;
+  o.pso.stagnation_tolerance = 1e-4;
+  o.pso.stagnation_after_recovery = true;
   return o;
 }
 
