@@ -15,11 +15,13 @@
 #include <array>
 #include <cstdlib>
 #include <memory>
+#include <optional>
 #include <string>
 #include <unordered_map>
 #include <utility>
 #include <vector>
 
+#include "bridge_junction_requests.hpp"
 #include "bridge_results.hpp"
 #include "bridge_support.hpp"
 #include "swarmdrive/common/error.hpp"
@@ -499,6 +501,18 @@ class ApiBridge final : public Bridge {
   std::unordered_map<std::string, std::array<int, 4>> drawn_shapes_;
   /// Predecessor lane of every junction-internal lane (built on the first foes_approaching).
   mutable std::unordered_map<std::string, std::string> internal_predecessor_;
+  /// The net's junction requests by internal lane (read on the first foes_approaching).
+  mutable std::optional<JunctionRequests> requests_;
+  /// The request row of the link that junction-internal lane `l` belongs to (nullptr: unknown).
+  const LinkRequest* request_of(std::string l) const {
+    for (int hops = 0; hops < 8 && !l.empty() && l.front() == ':'; ++hops) {
+      const auto r = requests_->find(l);
+      if (r != requests_->end()) return &r->second;
+      const auto it = internal_predecessor_.find(l);
+      l = it == internal_predecessor_.end() ? std::string() : it->second;
+    }
+    return nullptr;
+  }
 };
 
 }  // namespace swarmdrive::sumo::detail

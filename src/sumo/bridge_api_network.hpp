@@ -64,7 +64,16 @@ std::vector<std::pair<std::string, double>> ApiBridge<Api>::foes_approaching(
       }
     });
   }
+  if (!requests_) {
+    std::string net;
+    try {
+      net = option("net-file");
+    } catch (const Error&) {
+    }
+    requests_ = net.empty() ? JunctionRequests{} : read_junction_requests(net);
+  }
   const std::string own_incoming = incoming_of(internal_lane);
+  const LinkRequest* own = request_of(internal_lane);
   const auto foes = guarded("Lane::getInternalFoes", internal_lane,
                             [&] { return Lane::getInternalFoes(internal_lane); });
   std::unordered_map<std::string, double> best;
@@ -79,6 +88,15 @@ std::vector<std::pair<std::string, double>> ApiBridge<Api>::foes_approaching(
       // Links from the same incoming lane diverge (SUMO still lists them as internal foes): the
       // ego's own lane and the vehicles queued on it are not foes.
       if (incoming_of(foe) == own_incoming) {
+        continue;
+      }
+      // The junction's request decides where the net has a row for both links: a link whose
+      // `foes` bit is 0 does not conflict with the ego's, although getInternalFoes lists it when
+      // the ego's link is split at an internal junction (that lists every lane near the waiting
+      // point, e.g. the oncoming right turn into the next lane of the same edge).
+      const LinkRequest* theirs = request_of(foe);
+      if (own != nullptr && theirs != nullptr && theirs->junction == own->junction &&
+          !request_bit(own->foes, theirs->index)) {
         continue;
       }
       // Walk back from the foe internal lane to its incoming (normal) lane: vehicles on the

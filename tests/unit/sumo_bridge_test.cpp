@@ -331,6 +331,36 @@ TEST_F(SumoBridge, FoesApproachingIgnoresFoesThatStopAtTheirRed) {
   EXPECT_EQ(names().count("cross"), 1u);
 }
 
+TEST_F(SumoBridge, FoesApproachingFollowsTheJunctionRequest) {
+  // urban_grid J11, phase 3 (35-66 s): the westbound left turn J12_J11_0 -> J11_J21 (:J11_2_0,
+  // 'g', split at the internal junction :J11_14_0) yields to the eastbound through link
+  // J10_J11 -> J11_J12 (:J11_8_0, 'G'). The eastbound right turn J10_J11 -> J11_J21 (:J11_7_0,
+  // 'G') enters the other lane of J11_J21: getInternalFoes(":J11_2_0") lists it (the internal
+  // junction's lanes), but J11's request does not (foes bit 7 of link 2 is 0), so a car taking
+  // it is no foe. Both cars wait at the red first and drive off together at 35 s.
+  const std::string r = routes(kCarType +
+                               "<route id=\"east_r\" edges=\"J10_J11 J11_J21\"/>\n"
+                               "<route id=\"east_s\" edges=\"J10_J11 J11_J12\"/>\n" +
+                               vehicle_xml("east_right", "car", "east_r", 0, 60.0, 0.0) +
+                               vehicle_xml("east_straight", "car", "east_s", 0, 40.0, 0.0));
+  const std::unique_ptr<Bridge> b_owner = open_bridge(options("urban_grid", r));
+  Bridge& b = *b_owner;
+  b.step();
+  const auto state = [&](const std::string& from, const std::string& to) {
+    for (const LinkInfo& l : b.links(from))
+      if (l.to_lane.rfind(to, 0) == 0) return l.state;
+    return '?';
+  };
+  while (b.time_s() < 37.0) b.step();
+  ASSERT_EQ(state("J12_J11_0", "J11_J21"), 'g');
+  ASSERT_EQ(state("J10_J11_0", "J11_J21"), 'G');
+  ASSERT_GT(b.vehicle("east_right").speed_mps, 0.5);  // both drive off
+  ASSERT_GT(b.vehicle("east_straight").speed_mps, 0.5);
+  std::set<std::string> names;
+  for (const auto& [id, d] : b.foes_approaching(":J11_2_0", 200.0)) names.insert(id);
+  EXPECT_EQ(names, (std::set<std::string>{"east_straight"}));
+}
+
 // ---------------------------------------------------------------- vehicles and persons
 
 TEST_F(SumoBridge, NeighboursWithinRadiusParkedAndPersons) {
