@@ -129,7 +129,10 @@ double ObstaclePredictor::signal_stop(const std::vector<PathLink>& links, double
       if (f.to_lane == l.to_lane && f.via_lane == l.via_lane) state = f.state;
     }
     if (!red(state) && !yellow(state)) continue;
-    if (stop_decel(std::max(v.speed_mps, 0.0), room, 0.0) <= options_.signal_stop_decel_mps2) {
+    // SUMO's vehicles stop at a yellow if they can at their decel, at a red even harder.
+    const double can_mps2 =
+        red(state) ? options_.signal_red_stop_decel_mps2 : options_.signal_stop_decel_mps2;
+    if (stop_decel(std::max(v.speed_mps, 0.0), room, 0.0) <= can_mps2) {
       return l.end_s_m - options_.signal_stop_offset_m - 0.5 * v.length_m;
     }
     // Too close to stop: SUMO's vehicle drives on through it.

@@ -93,6 +93,7 @@ std::string WorldOptions::validate() const {
   c.non_negative("sees_ahead_m", sees_ahead_m);
   c.non_negative("signal_stop_offset_m", signal_stop_offset_m);
   c.positive("signal_stop_decel_mps2", signal_stop_decel_mps2);
+  c.positive("signal_red_stop_decel_mps2", signal_red_stop_decel_mps2);
   c.non_negative("queue_gap_m", queue_gap_m);
   c.positive("foe_speed_max_mps", foe_speed_max_mps);
   c.fraction("comfort_decel_fraction", comfort_decel_fraction);

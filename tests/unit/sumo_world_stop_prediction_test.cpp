@@ -144,14 +144,14 @@ TEST(SumoStopPrediction, ControlWithoutStopPredictionTheCarRunsTheRedLight) {
   EXPECT_LE(a.sumo_front_x, kLaneEndX);              // while SUMO's car stops before it
 }
 
-/// The lead car (10 m/s from 40 m) when J01 turns yellow after `green_s` s of green, and where
+/// The lead car (10 m/s from 40 m) when J01 turns `state` after `green_s` s of green, and where
 /// SUMO has it 2 s later.
 struct YellowCase {
   world::Obstacle lead;
   double sumo_front_x = 0.0;
 };
-YellowCase yellow_after(double green_s) {
-  const std::string tls = signal_program('y', green_s);
+YellowCase signal_after(char state, double green_s) {
+  const std::string tls = signal_program(state, green_s);
   SumoRun run("urban_grid",
               kRoute + vehicle("ego", "ego_type", 5.0, 0.0) + vehicle("lead", "car", 40.0, 10.0),
               {"-a", tls});
@@ -163,6 +163,7 @@ YellowCase yellow_after(double green_s) {
   hold_ego(run.bridge(), 40);
   return {o != nullptr ? *o : world::Obstacle{}, run.bridge().vehicle("lead").front.x};
 }
+YellowCase yellow_after(double green_s) { return signal_after('y', green_s); }
 
 TEST(SumoStopPrediction, YellowTooCloseToStopIsDrivenThrough) {
   // Yellow with the front ~6 m before the line at 10 m/s: stopping needs ~8 m/s², more than SUMO's
@@ -184,6 +185,34 @@ TEST(SumoStopPrediction, YellowWithRoomToStopIsPredictedToStop) {
     EXPECT_LE(front_x(y.lead, k), kLaneEndX) << "step " << k;
   }
   EXPECT_LE(y.sumo_front_x, kLaneEndX);
+}
+
+TEST(SumoStopPrediction, RedTooCloseForComfortIsStillPredictedToStop) {
+  // Red with the front ~9 m before the line at 10 m/s: stopping needs ~6 m/s², more than the 4.5
+  // of a yellow, but at a red SUMO's car brakes up to its emergency decel (9) and stops (corpus
+  // grid_2l_tls_turn_s22 d120, D3 at 137 s: a car predicted to run its red, the ego crossing on
+  // green slowed to 2 m/s for it). The prediction stops it too.
+  const YellowCase r = signal_after('r', 4.3);
+  ASSERT_EQ(r.lead.predicted.size(), 26U);
+  ASSERT_LT(front_x(r.lead, 0), kLaneEndX - 6.0);
+  ASSERT_GT(front_x(r.lead, 0), kLaneEndX - 12.0);
+  EXPECT_LE(r.sumo_front_x, kLaneEndX);  // SUMO's car stops before the line
+  for (std::size_t k = 0; k < r.lead.predicted.size(); ++k) {
+    EXPECT_LE(front_x(r.lead, k), kLaneEndX) << "step " << k;
+  }
+}
+
+TEST(SumoStopPrediction, ControlRedTooCloseEvenForAnEmergencyStopIsDrivenThrough) {
+  // Red with the front ~4 m before the line at 10 m/s (> 12 m/s² to stop): beyond
+  // signal_red_stop_decel_mps2 (9), so the prediction drives it through. SUMO 1.15's car stops
+  // even then (it brakes beyond its emergencyDecel at a red); the prediction stays on the safe
+  // side there, as it was before for every red stop that needed more than 4.5 m/s².
+  const YellowCase r = signal_after('r', 4.8);
+  ASSERT_EQ(r.lead.predicted.size(), 26U);
+  ASSERT_LT(front_x(r.lead, 0), kLaneEndX);
+  ASSERT_GT(front_x(r.lead, 0), kLaneEndX - 5.0);
+  EXPECT_LE(r.sumo_front_x, kLaneEndX);
+  EXPECT_GT(front_x(r.lead, 25), kLaneEndX + 20.0);
 }
 
 struct Queue {

@@ -58,8 +58,9 @@ class ObstaclePredictor {
                       std::vector<PathLink>* links_out = nullptr);
 
   /// Arc length on the vehicle's path (centre at s_c) at which it stands before the first link
-  /// of `links` ahead of its front whose signal is red or red-yellow this step, or yellow, if it
-  /// can stop for it (signal_stop_decel_mps2; links it cannot stop for it passes): the link's
+  /// of `links` ahead of its front whose signal is red or red-yellow this step
+  /// (signal_red_stop_decel_mps2) or yellow (signal_stop_decel_mps2), if it can stop for it at
+  /// that deceleration (links it cannot stop for it passes): the link's
   /// lane end − signal_stop_offset_m − half its length; +inf if none.
   double signal_stop(const std::vector<PathLink>& links, double s_c, const VehicleInfo& v);
 

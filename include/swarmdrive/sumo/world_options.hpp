@@ -121,9 +121,13 @@ struct WorldOptions {
   /// SUMO's vehicles stand with their front this far before the end of a lane whose signal is
   /// red (m; seen: 1.0-1.6 m in SUMO 1.15).
   double signal_stop_offset_m = 1.0;
-  /// A vehicle stops for a red or yellow light if it can with at most this deceleration, else it
+  /// A vehicle stops for a yellow light if it can with at most this deceleration, else it
   /// passes (m/s²; SUMO's default passenger decel).
   double signal_stop_decel_mps2 = 4.5;
+  /// A vehicle stops for a red (or red-yellow) light if it can with at most this deceleration,
+  /// else it passes (m/s²; SUMO's default passenger emergencyDecel: at a red SUMO's vehicles
+  /// brake beyond their decel, up to it, to stop; corpus grid_2l_tls_turn_s22 d120, D3).
+  double signal_red_stop_decel_mps2 = 9.0;
   /// Vehicles queueing behind a vehicle that comes to rest stand this far behind it (m; SUMO's
   /// default minGap).
   double queue_gap_m = 2.5;
