@@ -3,7 +3,7 @@
 // the world builder predicted it along that lane's direction (driving west, away from the ego),
 // the ego pulled out beside it and the two touched at 24.45 s and again when the car cut back in
 // at 25.4 s (1.09 m² overlap). Now it is predicted eastwards and the ego tucks in behind the
-// parked car until it has passed. 40 s of simulated time (~8 s wall).
+// parked car until it has passed. At most 40 s of simulated time (~8 s wall).
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -29,14 +29,15 @@ TEST(OvertakerRegression, SideStreetDensity300Seed3EndsWithoutCollision) {
   std::ifstream js(out / "summary.json");
   ASSERT_TRUE(js) << "no summary.json in " << out;
   const nlohmann::json summary = nlohmann::json::parse(js);
-  // 40 s is before the ego reaches its goal: goal_not_reached, exit 5 (docs/cli.md). (30 s until
-  // the stop lines moved stop_line_margin_m before the lane's end: the ego now waits longer at
-  // the stop sign for a gap and passes the parked car later.)
-  EXPECT_EQ(WEXITSTATUS(status), 5) << summary.dump(2);
+  // Since foes_approaching counts only the vehicles that come through a foe link (branch
+  // misses) the ego leaves the stop sign earlier and reaches its goal within the 40 s (32.2 s;
+  // before: goal_not_reached at 40 s, exit 5): completed, exit 0 (docs/cli.md).
+  EXPECT_EQ(WEXITSTATUS(status), 0) << summary.dump(2);
   EXPECT_EQ(summary.at("collisions").get<int>(), 0) << summary.at("events").dump(2);
-  EXPECT_EQ(summary.at("outcome"), "goal_not_reached");
-  EXPECT_DOUBLE_EQ(summary.at("sim_time_s").get<double>(), 40.0);
-  // It passed the parked car (x ≈ 35–39.5) within the 40 s and kept its distance doing so.
+  EXPECT_EQ(summary.at("outcome"), "completed");
+  EXPECT_TRUE(summary.at("goal_reached").get<bool>());
+  EXPECT_LT(summary.at("travel_time_s").get<double>(), 40.0);
+  // It passed the parked car (x ≈ 35–39.5) and kept its distance doing so.
   EXPECT_GT(summary.at("distance_m").get<double>(), 120.0);
   EXPECT_GT(summary.at("min_clearance_m").get<double>(), 0.1);
   // One fallback cycle, at rest at the stop sign (t = 17.9 s: no sampled trajectory valid while
