@@ -108,26 +108,33 @@ swarmdrive_module(planner DEPS swarmdrive_world)
 add_library(swarmdrive_core INTERFACE)
 target_link_libraries(swarmdrive_core INTERFACE swarmdrive_planner)
 
-# Everything SUMO-specific: the bridge (the only code that includes libsumo) and the world builder.
-# CGAL (lane polygon union) is confined to src/sumo/lane_union.cpp, compiled in its own library so
-# its flags and compile time stay out of the other translation units.
-add_library(swarmdrive_lane_union STATIC ${PROJECT_SOURCE_DIR}/src/sumo/lane_union.cpp)
+# The SUMO-free road layer (lane geometry and strips, lane union, turn fillets, maneuver, lane
+# choice, stop profiles): what the world builder computes from the network once SUMO's data are
+# read. Its tests need no SUMO. CGAL (lane polygon union) is confined to src/road/lane_union.cpp,
+# compiled in its own library so its flags and compile time stay out of the other translation units.
+add_library(swarmdrive_lane_union STATIC ${PROJECT_SOURCE_DIR}/src/road/lane_union.cpp)
 target_include_directories(swarmdrive_lane_union PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(swarmdrive_lane_union PUBLIC swarmdrive_geometry PRIVATE CGAL::CGAL swarmdrive_warnings)
 # UBSan's vptr check trips inside CGAL's own arrangement iterators (not our code). A source
 # property, so that it comes after the -fsanitize=undefined of swarmdrive_warnings.
 if(SWARMDRIVE_SANITIZE)
-  set_source_files_properties(${PROJECT_SOURCE_DIR}/src/sumo/lane_union.cpp PROPERTIES
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/src/road/lane_union.cpp PROPERTIES
                               COMPILE_OPTIONS -fno-sanitize=vptr)
 endif()
+file(GLOB _road_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/road/*.cpp)
+list(REMOVE_ITEM _road_srcs ${PROJECT_SOURCE_DIR}/src/road/lane_union.cpp)
+add_library(swarmdrive_road STATIC ${_road_srcs})
+target_include_directories(swarmdrive_road PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(swarmdrive_road PUBLIC swarmdrive_world swarmdrive_lane_union PRIVATE swarmdrive_warnings)
+
+# Everything SUMO-specific: the bridge (the only code that includes libsumo) and the world builder.
 file(GLOB _sumo_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/sumo/*.cpp)
-list(REMOVE_ITEM _sumo_srcs ${PROJECT_SOURCE_DIR}/src/sumo/lane_union.cpp)
 add_library(swarmdrive_sumo STATIC ${_sumo_srcs})
 target_include_directories(swarmdrive_sumo PUBLIC ${PROJECT_SOURCE_DIR}/include)
 # Both SUMO client libraries: libsumo (in process, headless runs) and libtraci (a sumo-gui
 # process for --gui; libsumo's own GUI aborts on close in 1.15). They live in distinct namespaces.
 # Boost.Process (with Boost.Filesystem) starts the SUMO child of the libtraci Bridge.
-target_link_libraries(swarmdrive_sumo PUBLIC swarmdrive_core swarmdrive_lane_union SUMO::libsumocpp
+target_link_libraries(swarmdrive_sumo PUBLIC swarmdrive_core swarmdrive_road SUMO::libsumocpp
                       SUMO::libtracicpp PRIVATE swarmdrive_warnings Boost::filesystem)
 # pugixml: the .net.xml's per-vClass speed restrictions (speed_restrictions.cpp).
 target_link_libraries(swarmdrive_sumo PRIVATE pugixml::pugixml)

@@ -6,8 +6,9 @@
 #include <optional>
 #include <utility>
 
-#include "swarmdrive/sumo/lane_union.hpp"
-#include "swarmdrive/sumo/maneuver.hpp"
+#include "swarmdrive/road/lane_union.hpp"
+#include "swarmdrive/road/maneuver.hpp"
+#include "swarmdrive/sumo/lane_ids.hpp"
 
 namespace swarmdrive::sumo {
 namespace {
@@ -23,11 +24,11 @@ Polygon world_footprint(const world::Obstacle& o) {
 void add_strip(std::vector<Polygon>& strips, const std::vector<Vec2>& centre, double width_m,
                double extend_start_m, double extend_end_m) {
   if (centre.size() < 2) return;
-  Polygon strip = lane_strip(centre, width_m, extend_start_m, extend_end_m);
+  Polygon strip = road::lane_strip(centre, width_m, extend_start_m, extend_end_m);
   if (strip.vertices.size() >= 3 && geometry::is_simple(strip)) {
     strips.push_back(std::move(strip));
   } else {
-    for (Polygon& piece : lane_strip_pieces(centre, width_m, extend_start_m, extend_end_m))
+    for (Polygon& piece : road::lane_strip_pieces(centre, width_m, extend_start_m, extend_end_m))
       strips.push_back(std::move(piece));
   }
 }
@@ -55,7 +56,7 @@ const std::vector<Polygon>& DrivingAreaBuilder::build(const AreaRequest& r) {
   if (!footprint_inside(rings_, r.rear_axle, r.shape)) {
     std::vector<Polygon> strips = area_strips(key_);
     strips.push_back(ego_patch(r.rear_axle, r.shape));
-    rings_ = lane_union(strips);
+    rings_ = road::lane_union(strips);
     patched_ = true;
     cached_ = false;
   }
@@ -311,7 +312,7 @@ void DrivingAreaBuilder::keep_overlapped_passing(std::vector<AreaPiece>& area,
 }
 
 std::vector<Polygon> DrivingAreaBuilder::area_polygons(const std::vector<AreaPiece>& pieces) {
-  return lane_union(area_strips(pieces));
+  return road::lane_union(area_strips(pieces));
 }
 
 std::vector<Polygon> DrivingAreaBuilder::area_strips(const std::vector<AreaPiece>& pieces) {

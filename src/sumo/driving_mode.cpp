@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "swarmdrive/common/error.hpp"
+#include "swarmdrive/sumo/lane_ids.hpp"
 
 namespace swarmdrive::sumo {
 
@@ -36,21 +37,21 @@ std::optional<double> DrivingModeBuilder::arrival_limit(const ModeRequest& r,
     const double window_s = p.s0 + arrival_position_on_lane(options_.arrival_pos_m, p.length) -
                             options_.arrival_window_m - options_.arrival_lead_m;
     const double v = std::max(*options_.arrival_speed_mps, options_.arrival_creep_mps);
-    return speed_limit_ahead(std::numeric_limits<double>::infinity(),
-                             {LimitAhead{window_s - r.s_front, v}}, comfort_decel_mps2);
+    return road::speed_limit_ahead(std::numeric_limits<double>::infinity(),
+                             {road::LimitAhead{window_s - r.s_front, v}}, comfort_decel_mps2);
   }
   return std::nullopt;
 }
 
-std::vector<LinkAhead> DrivingModeBuilder::links_ahead(const ModeRequest& r) {
-  std::vector<LinkAhead> out;
+std::vector<road::LinkAhead> DrivingModeBuilder::links_ahead(const ModeRequest& r) {
+  std::vector<road::LinkAhead> out;
   const Chain& chain = r.chain;
   for (int k = chain.current; k < static_cast<int>(chain.pieces.size()); ++k) {
     const ChainPiece& p = chain.pieces[static_cast<std::size_t>(k)];
     if (p.s0 > r.ref_hi) break;
     const double end_s = p.s0 + p.length;
     if (!p.out || end_s > r.ref_hi) continue;
-    LinkAhead l;
+    road::LinkAhead l;
     l.key = p.lane;
     l.via_lane = p.out->via_lane;
     l.junction = junction_of_internal_lane(!p.out->via_lane.empty() ? p.out->via_lane : p.lane);
@@ -71,7 +72,7 @@ world::DrivingMode DrivingModeBuilder::build(const ModeRequest& r) {
   const double current_limit_mps = net_.speed_limit(r.lane, r.vclass);
   mode.desired_speed_mps = desired_speed(wish, profile_, current_limit_mps);
 
-  std::vector<LimitAhead> limits;
+  std::vector<road::LimitAhead> limits;
   for (int k = r.chain.current + 1; k < static_cast<int>(r.chain.pieces.size()); ++k) {
     const ChainPiece& p = r.chain.pieces[static_cast<std::size_t>(k)];
     if (p.s0 > r.ref_hi) break;
@@ -80,7 +81,7 @@ world::DrivingMode DrivingModeBuilder::build(const ModeRequest& r) {
   }
   const double comfort_decel = options_.comfort_decel_fraction * r.max_decel_mps2;
   mode.speed_limit_mps =
-      speed_limit_ahead(vehicle_limit(wish, profile_, current_limit_mps), limits, comfort_decel);
+      road::speed_limit_ahead(vehicle_limit(wish, profile_, current_limit_mps), limits, comfort_decel);
   if (const std::optional<double> arrival =
           arrival_limit(r, options_.arrival_decel_fraction * r.max_decel_mps2)) {
     mode.speed_limit_mps = std::min(mode.speed_limit_mps, *arrival);
@@ -88,8 +89,8 @@ world::DrivingMode DrivingModeBuilder::build(const ModeRequest& r) {
   }
 
   Bridge& bridge = net_.bridge();
-  const ManeuverEgo me{r.time_s, r.s_front - r.ref_lo, r.speed_mps, r.max_decel_mps2};
-  const FoeCheck foe = [&](const LinkAhead& link) {
+  const road::ManeuverEgo me{r.time_s, r.s_front - r.ref_lo, r.speed_mps, r.max_decel_mps2};
+  const road::FoeCheck foe = [&](const road::LinkAhead& link) {
     if (link.via_lane.empty()) return false;
     for (const auto& [id, dist] :
          bridge.foes_approaching(link.via_lane, options_.stop_gap_s * options_.foe_speed_max_mps)) {

@@ -10,19 +10,19 @@ LaneTarget::Result LaneTarget::target(const Bridge& bridge, const VehicleInfo& e
                                       const std::string& vclass,
                                       const std::vector<VehicleInfo>& neighbours,
                                       double desired_speed_mps) {
-  Result stay{ego.lane_id, LaneReason::kStay};
+  Result stay{ego.lane_id, road::LaneReason::kStay};
   if (ego.lane_id.empty() || !chooser_.options().enabled) return stay;
   const LaneInfo& own = bridge.lane(ego.lane_id);
   if (own.internal) return stay;
   const std::vector<std::string> lanes = bridge.edge_lanes(own.edge_id);
   const std::vector<BestLane> best = bridge.best_lanes(ego.id);
 
-  LaneChoiceInput in;
+  road::LaneChoiceInput in;
   in.lanes.resize(lanes.size());
   in.current = -1;
   int covered = 0;
   for (std::size_t i = 0; i < lanes.size(); ++i) {
-    LaneOption& o = in.lanes[i];
+    road::LaneOption& o = in.lanes[i];
     o.allowed = allows(bridge.lane(lanes[i]), vclass);
     o.route_m = 0.0;  // not among SUMO's best lanes: no way on along the route
     for (const BestLane& b : best) {
@@ -37,7 +37,7 @@ LaneTarget::Result LaneTarget::target(const Bridge& bridge, const VehicleInfo& e
   in.speed_mps = ego.speed_mps;
   in.desired_speed_mps = std::min(desired_speed_mps, own.max_speed_mps);
 
-  std::vector<LaneVehicle> traffic;
+  std::vector<road::LaneVehicle> traffic;
   for (const VehicleInfo& v : neighbours) {
     if (v.is_person || v.lane_id.empty()) continue;
     const auto it = std::find(lanes.begin(), lanes.end(), v.lane_id);
@@ -45,9 +45,9 @@ LaneTarget::Result LaneTarget::target(const Bridge& bridge, const VehicleInfo& e
     traffic.push_back(
         {static_cast<int>(it - lanes.begin()), v.lane_pos_m, v.length_m, v.speed_mps});
   }
-  fill_traffic(in.lanes, ego.lane_pos_m, ego.length_m, traffic);
+  road::fill_traffic(in.lanes, ego.lane_pos_m, ego.length_m, traffic);
 
-  const LaneDecision d = chooser_.decide(own.edge_id, in, bridge.time_s());
+  const road::LaneDecision d = chooser_.decide(own.edge_id, in, bridge.time_s());
   return {lanes[static_cast<std::size_t>(d.target)], d.reason};
 }
 

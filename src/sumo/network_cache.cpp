@@ -7,7 +7,7 @@
 #include <utility>
 
 #include "swarmdrive/common/error.hpp"
-#include "swarmdrive/sumo/turn_fillet.hpp"
+#include "swarmdrive/road/turn_fillet.hpp"
 
 namespace swarmdrive::sumo {
 namespace {
@@ -75,7 +75,7 @@ const Polyline& NetworkCache::polyline(const std::string& id) {
   const LaneInfo& lane = bridge_.lane(id);
   std::vector<Vec2> fillet;
   if (lane.internal && options_.turn_min_radius_m > 0.0)
-    fillet = widest_fillet(lane.shape, options_.turn_min_radius_m);
+    fillet = road::widest_fillet(lane.shape, options_.turn_min_radius_m);
   if (fillet.empty()) return polylines_.emplace(id, Polyline(lane.shape)).first->second;
   sumo_shapes_.emplace(id, Polyline(lane.shape));  // SUMO's own, for sumo_polyline()
   return polylines_.emplace(id, Polyline(fillet)).first->second;
@@ -215,7 +215,7 @@ double NetworkCache::speed_limit(const std::string& lane_id, const std::string& 
 const Polygon& NetworkCache::junction_shape(const std::string& id) {
   auto it = junction_shapes_.find(id);
   if (it != junction_shapes_.end()) return it->second;
-  Polygon ring = clean_ring(Polygon{bridge_.junction_shape(id)});
+  Polygon ring = road::clean_ring(Polygon{bridge_.junction_shape(id)});
   if (ring.vertices.size() < 3 || !geometry::is_simple(ring)) ring.vertices.clear();
   return junction_shapes_.emplace(id, std::move(ring)).first->second;
 }

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "swarmdrive/sumo/stop_profile.hpp"
+#include "swarmdrive/road/stop_profile.hpp"
 
 namespace swarmdrive::sumo {
 namespace {
@@ -132,7 +132,7 @@ double ObstaclePredictor::signal_stop(const std::vector<PathLink>& links, double
     // SUMO's vehicles stop at a yellow if they can at their decel, at a red even harder.
     const double can_mps2 =
         red(state) ? options_.signal_red_stop_decel_mps2 : options_.signal_stop_decel_mps2;
-    if (stop_decel(std::max(v.speed_mps, 0.0), room, 0.0) <= can_mps2) {
+    if (road::stop_decel(std::max(v.speed_mps, 0.0), room, 0.0) <= can_mps2) {
       return l.end_s_m - options_.signal_stop_offset_m - 0.5 * v.length_m;
     }
     // Too close to stop: SUMO's vehicle drives on through it.
@@ -223,12 +223,12 @@ void ObstaclePredictor::predict_poses(Motion& m) const {
   const int steps = options_.prediction_steps;
   const double dt = options_.prediction_dt_s;
   const double stop = std::min(m.signal_stop, m.queue_stop);
-  const double decel = std::isinf(stop) ? 0.0 : stop_decel(v, stop - m.s0, m.v->accel_mps2);
+  const double decel = std::isinf(stop) ? 0.0 : road::stop_decel(v, stop - m.s0, m.v->accel_mps2);
   o.predicted.reserve(static_cast<std::size_t>(steps) + 1);
   double s = m.s0;
   for (int k = 0; k <= steps; ++k) {
     s = std::min(m.s0 + v * k * dt, m.follow_cap);
-    if (decel > 0.0) s = std::min(s, braking_s(m.s0, v, decel, k * dt));
+    if (decel > 0.0) s = std::min(s, road::braking_s(m.s0, v, decel, k * dt));
     o.predicted.push_back(m.path.pose_at(s, m.d));
   }
   o.predicted.front() = m.centre;
@@ -306,9 +306,9 @@ const std::vector<world::Obstacle>& ObstaclePredictor::shape_obstacles() {
   if (!static_shapes_) {
     static_shapes_.emplace();
     for (const ShapeInfo& s : net_.bridge().shapes(options_.static_shape_types)) {
-      Polygon outline = clean_ring(Polygon{s.outline}, 1e-6);
+      Polygon outline = road::clean_ring(Polygon{s.outline}, 1e-6);
       if (outline.vertices.size() < 3 || !geometry::is_simple(outline)) {
-        outline = convex_hull(s.outline);
+        outline = road::convex_hull(s.outline);
       }
       if (outline.vertices.size() < 3) continue;
       world::Obstacle o;

@@ -8,7 +8,7 @@
 
 #include "swarmdrive/sumo/driving_area.hpp"
 #include "swarmdrive/sumo/driving_mode.hpp"
-#include "swarmdrive/sumo/lane_geometry.hpp"
+#include "swarmdrive/road/lane_geometry.hpp"
 #include "swarmdrive/sumo/network_cache.hpp"
 #include "swarmdrive/sumo/obstacle_prediction.hpp"
 #include "swarmdrive/sumo/route_tracker.hpp"
@@ -113,10 +113,10 @@ struct WorldBuilder::Impl {
   world::ReferenceLine reference(const Placement& p, const Pose2& rear_axle) const {
     const double ref_lo = std::max(0.0, p.s_rear - p.behind_m);
     const double ref_hi = std::min(p.chain.line.length(), p.q_hi);
-    std::vector<Vec2> ref = densify(p.chain.line.clip(ref_lo, ref_hi), options.reference_spacing_m);
+    std::vector<Vec2> ref = road::densify(p.chain.line.clip(ref_lo, ref_hi), options.reference_spacing_m);
     if (ref.size() < 2) {
       const Vec2 h = rear_axle.heading();
-      ref = densify({p.rear - p.behind_m * h, p.rear + p.ahead_m * h}, options.reference_spacing_m);
+      ref = road::densify({p.rear - p.behind_m * h, p.rear + p.ahead_m * h}, options.reference_spacing_m);
     }
     world::ReferenceLine line;
     line.points = std::move(ref);
@@ -160,7 +160,7 @@ struct WorldBuilder::Impl {
         info.lane_id.empty() ? 0.0 : bridge.lane(info.lane_id).max_speed_mps;
     const double desired_mps =
         desired_speed(options.desired_speed_mps, mode.speed_profile(), lane_limit_mps);
-    stats.lane_reason = lane_reason_name(tracker.choose_lane(info, neighbours, desired_mps));
+    stats.lane_reason = road::lane_reason_name(tracker.choose_lane(info, neighbours, desired_mps));
     stats.ego_lane = tracker.lane();
 
     const Placement p = place(track, front);

@@ -12,7 +12,7 @@
 #include "swarmdrive/sim/ego_motion.hpp"
 #include "swarmdrive/sim/ego_placement.hpp"
 #include "swarmdrive/sim/safety_monitor.hpp"
-#include "swarmdrive/sumo/lane_geometry.hpp"
+#include "swarmdrive/road/lane_geometry.hpp"
 
 namespace swarmdrive::sim {
 namespace {

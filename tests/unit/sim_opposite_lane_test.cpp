@@ -7,7 +7,7 @@
 
 #include "sumo_test_run.hpp"
 #include "swarmdrive/sim/ego_placement.hpp"
-#include "swarmdrive/sumo/lane_geometry.hpp"
+#include "swarmdrive/road/lane_geometry.hpp"
 
 namespace swarmdrive::sim {
 namespace {

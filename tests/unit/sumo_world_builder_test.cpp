@@ -17,7 +17,7 @@
 
 #include "sumo_test_run.hpp"
 #include "swarmdrive/sumo/bridge.hpp"
-#include "swarmdrive/sumo/lane_geometry.hpp"
+#include "swarmdrive/road/lane_geometry.hpp"
 #include "swarmdrive/sumo/world_builder.hpp"
 
 namespace swarmdrive::sumo {

@@ -9,7 +9,7 @@
 #include <string>
 #include <unordered_map>
 
-#include "swarmdrive/sumo/maneuver.hpp"
+#include "swarmdrive/road/maneuver.hpp"
 #include "swarmdrive/sumo/network_cache.hpp"
 #include "swarmdrive/sumo/route_tracker.hpp"
 #include "swarmdrive/sumo/world_options.hpp"
@@ -57,7 +57,7 @@ class DrivingModeBuilder {
   DrivingModeBuilder(NetworkCache& net, const WorldOptions& options)
       : net_(net),
         options_(options),
-        maneuver_(ManeuverOptions{.stop_gap_s = options.stop_gap_s}) {}
+        maneuver_(road::ManeuverOptions{.stop_gap_s = options.stop_gap_s}) {}
 
   world::DrivingMode build(const ModeRequest& request);
 
@@ -68,7 +68,7 @@ class DrivingModeBuilder {
 
   /// The links ahead on the chain up to ref_hi, their stop lines on the reference line and
   /// their signal states of this step.
-  std::vector<LinkAhead> links_ahead(const ModeRequest& request);
+  std::vector<road::LinkAhead> links_ahead(const ModeRequest& request);
 
  private:
   /// The speed (m/s) to keep now so that the ego enters the arrival window at
@@ -78,7 +78,7 @@ class DrivingModeBuilder {
 
   NetworkCache& net_;
   const WorldOptions& options_;
-  ManeuverLayer maneuver_;  ///< per-run memory of stop signs and yield links
+  road::ManeuverLayer maneuver_;  ///< per-run memory of stop signs and yield links
   std::optional<SpeedProfile> profile_;
 };
 

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "swarmdrive/sumo/bridge.hpp"
-#include "swarmdrive/sumo/lane_geometry.hpp"
+#include "swarmdrive/road/lane_geometry.hpp"
 #include "swarmdrive/sumo/speed_restrictions.hpp"
 #include "swarmdrive/sumo/world_options.hpp"
 

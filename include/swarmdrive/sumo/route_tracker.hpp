@@ -54,7 +54,7 @@ class RouteTracker {
   /// After localise(): while SUMO has the ego on a lane of its route edge, the target lane becomes
   /// the lane choice's pick among that edge's lanes (SUMO's best lanes, permissions, the
   /// `neighbours` next to the ego; lane_target.hpp); returns why. Otherwise the target stays.
-  LaneReason choose_lane(const VehicleInfo& info, const std::vector<VehicleInfo>& neighbours,
+  road::LaneReason choose_lane(const VehicleInfo& info, const std::vector<VehicleInfo>& neighbours,
                          double desired_speed_mps);
 
   /// The chain from behind_need_m before the current lane's start to ahead_need_m past it (m),

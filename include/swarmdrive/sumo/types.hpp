@@ -4,10 +4,14 @@
 #include <string>
 #include <vector>
 
+#include "swarmdrive/geometry/polygon.hpp"
+#include "swarmdrive/geometry/polyline.hpp"
 #include "swarmdrive/geometry/pose.hpp"
 
 namespace swarmdrive::sumo {
 
+using geometry::Polygon;
+using geometry::Polyline;
 using geometry::Pose2;
 using geometry::Vec2;
 

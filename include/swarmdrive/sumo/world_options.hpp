@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "swarmdrive/sumo/lane_choice.hpp"
+#include "swarmdrive/road/lane_choice.hpp"
 
 namespace swarmdrive::sumo {
 
@@ -160,7 +160,7 @@ struct WorldOptions {
   // --- lane choice
   /// The target lane among the lanes of the ego's edge: route-required lane changes from SUMO's
   /// best lanes, keep right, overtaking (lane_choice.hpp); enabled = false keeps the ego's lane.
-  LaneChoiceOptions lane_choice;
+  road::LaneChoiceOptions lane_choice;
   /// The area holds every lane of the ego's edge that its 3-circle cover, widened by this,
   /// reaches into (the lane it leaves while it changes lanes) (m).
   double ego_lane_margin_m = 0.3;

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-namespace swarmdrive::sumo {
+namespace swarmdrive::road {
 
 /// Tunables of the lane choice. Distances in m, times in s, speeds in m/s.
 struct LaneChoiceOptions {
@@ -142,4 +142,4 @@ class LaneChooser {
   double last_change_s_ = -std::numeric_limits<double>::infinity();
 };
 
-}  // namespace swarmdrive::sumo
+}  // namespace swarmdrive::road

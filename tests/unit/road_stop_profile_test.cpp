@@ -1,4 +1,4 @@
-// sumo::stop_decel / braking_s (SUMO-free): a vehicle braking to a stop point stands there or
+// road::stop_decel / braking_s (SUMO-free): a vehicle braking to a stop point stands there or
 // before it, never moves backwards, is never ahead of its constant-speed motion, and brakes at its
 // own (harder) deceleration when it already brakes harder. Property checks on random inputs.
 #include <gtest/gtest.h>
@@ -7,12 +7,12 @@
 #include <limits>
 #include <random>
 
-#include "swarmdrive/sumo/stop_profile.hpp"
+#include "swarmdrive/road/stop_profile.hpp"
 
-namespace swarmdrive::sumo {
+namespace swarmdrive::road {
 namespace {
 
-TEST(SumoStopProfile, BrakingToTheStopPointStandsThereAndNeverOvershoots) {
+TEST(RoadStopProfile, BrakingToTheStopPointStandsThereAndNeverOvershoots) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> speed(0.0, 30.0);
   std::uniform_real_distribution<double> room(0.01, 150.0);
@@ -41,7 +41,7 @@ TEST(SumoStopProfile, BrakingToTheStopPointStandsThereAndNeverOvershoots) {
   }
 }
 
-TEST(SumoStopProfile, EdgeCases) {
+TEST(RoadStopProfile, EdgeCases) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   EXPECT_EQ(stop_decel(0.0, 5.0, -2.0), 0.0);  // standing: no braking needed
   EXPECT_EQ(stop_decel(5.0, 0.0, 0.0), kInf);  // moving, no room: stands at once
@@ -56,4 +56,4 @@ TEST(SumoStopProfile, EdgeCases) {
 }
 
 }  // namespace
-}  // namespace swarmdrive::sumo
+}  // namespace swarmdrive::road

@@ -1,6 +1,6 @@
 // The only translation unit that includes CGAL (exact predicates and constructions: the union of
 // nearly coincident lane borders needs exact intersection points).
-#include "swarmdrive/sumo/lane_union.hpp"
+#include "swarmdrive/road/lane_union.hpp"
 
 #include <CGAL/Boolean_set_operations_2.h>
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
@@ -14,9 +14,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "swarmdrive/sumo/lane_geometry.hpp"
+#include "swarmdrive/road/lane_geometry.hpp"
 
-namespace swarmdrive::sumo {
+namespace swarmdrive::road {
 namespace {
 
 using Kernel = CGAL::Exact_predicates_exact_constructions_kernel;
@@ -113,4 +113,4 @@ std::vector<geometry::Polygon> lane_union(const std::vector<geometry::Polygon>& 
   return rings;
 }
 
-}  // namespace swarmdrive::sumo
+}  // namespace swarmdrive::road

@@ -1,11 +1,11 @@
-#include "swarmdrive/sumo/lane_geometry.hpp"
+#include "swarmdrive/road/lane_geometry.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <numbers>
 
-namespace swarmdrive::sumo {
+namespace swarmdrive::road {
 namespace {
 
 using geometry::cross;
@@ -242,4 +242,4 @@ Polygon clean_ring(const Polygon& ring, double tol_m) {
   return Polygon{std::move(v)};
 }
 
-}  // namespace swarmdrive::sumo
+}  // namespace swarmdrive::road

@@ -4,9 +4,9 @@
 #include <cmath>
 #include <vector>
 
-#include "swarmdrive/sumo/maneuver.hpp"
+#include "swarmdrive/road/maneuver.hpp"
 
-namespace swarmdrive::sumo {
+namespace swarmdrive::road {
 namespace {
 
 LinkAhead link(char state, double stop_s, const std::string& junction = "J") {
@@ -22,7 +22,7 @@ LinkAhead link(char state, double stop_s, const std::string& junction = "J") {
 const FoeCheck kNoFoe = [](const LinkAhead&) { return false; };
 const FoeCheck kFoe = [](const LinkAhead&) { return true; };
 
-TEST(SumoWorldManeuver, TrafficLightStates) {
+TEST(RoadManeuver, TrafficLightStates) {
   ManeuverLayer m;
   const ManeuverEgo ego{0.0, 10.0, 8.0, 4.0};
   for (char s : {'r', 'u'}) {
@@ -39,7 +39,7 @@ TEST(SumoWorldManeuver, TrafficLightStates) {
   EXPECT_FALSE(m.stop_line({link('r', 9.0)}, ego, kNoFoe));
 }
 
-TEST(SumoWorldManeuver, FirstStoppingLinkWins) {
+TEST(RoadManeuver, FirstStoppingLinkWins) {
   ManeuverLayer m;
   const ManeuverEgo ego{0.0, 0.0, 10.0, 4.0};
   const auto stop =
@@ -49,7 +49,7 @@ TEST(SumoWorldManeuver, FirstStoppingLinkWins) {
   EXPECT_EQ(stop->reason, "yellow");
 }
 
-TEST(SumoWorldManeuver, YieldOnlyWithFoeAndCommitsWithinBrakingDistance) {
+TEST(RoadManeuver, YieldOnlyWithFoeAndCommitsWithinBrakingDistance) {
   ManeuverLayer m;
   // Far from the link: a foe makes it a stop line, no foe not.
   const ManeuverEgo far{0.0, 0.0, 10.0, 4.0};
@@ -63,7 +63,7 @@ TEST(SumoWorldManeuver, YieldOnlyWithFoeAndCommitsWithinBrakingDistance) {
   EXPECT_FALSE(m.stop_line({link('m', 50.0)}, {1.05, 40.5, 10.0, 4.0}, kFoe));
 }
 
-TEST(SumoWorldManeuver, StopSignNeedsRestThenAGap) {
+TEST(RoadManeuver, StopSignNeedsRestThenAGap) {
   ManeuverLayer m;
   const std::vector<LinkAhead> links{link('s', 30.0)};
   double t = 0.0;
@@ -86,7 +86,7 @@ TEST(SumoWorldManeuver, StopSignNeedsRestThenAGap) {
   EXPECT_FALSE(m.stop_line(links, {t + 0.05, 29.1, 0.5, 4.0}, kFoe));
 }
 
-TEST(SumoWorldManeuver, StopSignRestMustBeAtTheLine) {
+TEST(RoadManeuver, StopSignRestMustBeAtTheLine) {
   ManeuverLayer m;
   const std::vector<LinkAhead> links{link('s', 30.0)};
   // Standing 10 m before the line (e.g. queued behind a car) does not count.
@@ -101,7 +101,7 @@ TEST(SumoWorldManeuver, StopSignRestMustBeAtTheLine) {
   EXPECT_FALSE(m.stop_sign_completed("J"));
 }
 
-TEST(SumoWorldManeuver, MemoryIsPerJunctionAndForgotten) {
+TEST(RoadManeuver, MemoryIsPerJunctionAndForgotten) {
   ManeuverLayer m;
   const std::vector<LinkAhead> a{link('s', 30.0, "A")};
   double t = 0.0;
@@ -114,7 +114,7 @@ TEST(SumoWorldManeuver, MemoryIsPerJunctionAndForgotten) {
   EXPECT_FALSE(m.stop_sign_completed("A"));
 }
 
-TEST(SumoWorldManeuver, SpeedLimitBrakingProfile) {
+TEST(RoadManeuver, SpeedLimitBrakingProfile) {
   // 13.9 m/s now, 6.8 m/s starting 40 m ahead, 2 m/s² comfortable deceleration.
   const double far = speed_limit_ahead(13.9, {{100.0, 6.8}}, 2.0);
   EXPECT_DOUBLE_EQ(far, 13.9);  // sqrt(6.8² + 400) > 13.9: not yet within braking distance
@@ -124,11 +124,6 @@ TEST(SumoWorldManeuver, SpeedLimitBrakingProfile) {
   EXPECT_DOUBLE_EQ(speed_limit_ahead(13.9, {{5.0, 20.0}}, 2.0), 13.9);  // higher limits ignored
 }
 
-TEST(SumoWorldManeuver, JunctionOfInternalLane) {
-  EXPECT_EQ(junction_of_internal_lane(":J1_6_0"), "J1");
-  EXPECT_EQ(junction_of_internal_lane(":cluster_1_2_13_0"), "cluster_1_2");
-  EXPECT_EQ(junction_of_internal_lane("eb1_0"), "");
-}
 
 }  // namespace
-}  // namespace swarmdrive::sumo
+}  // namespace swarmdrive::road

@@ -5,7 +5,7 @@
 
 #include "swarmdrive/geometry/polygon.hpp"
 
-namespace swarmdrive::sumo {
+namespace swarmdrive::road {
 
 struct LaneUnionOptions {
   double tolerance_m = 1e-6;       ///< vertices closer / more collinear than this are merged
@@ -20,4 +20,4 @@ struct LaneUnionOptions {
 std::vector<geometry::Polygon> lane_union(const std::vector<geometry::Polygon>& strips,
                                           const LaneUnionOptions& options = {});
 
-}  // namespace swarmdrive::sumo
+}  // namespace swarmdrive::road

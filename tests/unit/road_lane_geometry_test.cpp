@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "swarmdrive/sumo/lane_geometry.hpp"
+#include "swarmdrive/road/lane_geometry.hpp"
 
-namespace swarmdrive::sumo {
+namespace swarmdrive::road {
 namespace {
 
 using geometry::Pose2;
@@ -72,7 +72,7 @@ std::vector<Vec2> centre_samples(const std::vector<Vec2>& centre, double step, d
   return out;
 }
 
-TEST(SumoLanePolyline, ArcLengthClipAndProject) {
+TEST(RoadLanePolyline, ArcLengthClipAndProject) {
   const Polyline line(std::vector<Vec2>{{0, 0}, {10, 0}, {10, 0}, {10, 5}});
   ASSERT_EQ(line.points().size(), 3u);  // the duplicate is merged
   EXPECT_DOUBLE_EQ(line.length(), 15.0);
@@ -96,7 +96,7 @@ TEST(SumoLanePolyline, ArcLengthClipAndProject) {
   EXPECT_EQ(line.project({9.0, 1.0}, 11.0, 15.0).segment, 1);
 }
 
-TEST(SumoLanePolyline, DensifyBoundsSpacing) {
+TEST(RoadLanePolyline, DensifyBoundsSpacing) {
   const std::vector<Vec2> line{{0, 0}, {10, 0}, {10, 0.5}, {13, 4.5}};
   const auto dense = densify(line, 2.0);
   for (std::size_t i = 1; i < dense.size(); ++i)
@@ -104,7 +104,7 @@ TEST(SumoLanePolyline, DensifyBoundsSpacing) {
   EXPECT_NEAR(Polyline(dense).length(), Polyline(line).length(), 1e-9);
 }
 
-TEST(SumoLaneStrip, StraightStripIsLengthTimesWidth) {
+TEST(RoadLaneStrip, StraightStripIsLengthTimesWidth) {
   const std::vector<Vec2> centre{{0, -1.75}, {400, -1.75}};
   const Polygon strip = lane_strip(centre, 3.5);
   ASSERT_TRUE(geometry::is_simple(strip));
@@ -115,7 +115,7 @@ TEST(SumoLaneStrip, StraightStripIsLengthTimesWidth) {
   EXPECT_NEAR(geometry::signed_area(longer), 403.0 * 3.5, 1e-9);
 }
 
-TEST(SumoLaneStrip, CurvedStripAreaAndContainment) {
+TEST(RoadLaneStrip, CurvedStripAreaAndContainment) {
   // The 90° arc of curve_test (radius 30 m), plus its straight parts, from the real net.
   const auto centre = net_lane_shape("sumo_nets/curve_test/curve_test.net.xml", "curve_0");
   ASSERT_GE(centre.size(), 30u);
@@ -136,7 +136,7 @@ TEST(SumoLaneStrip, CurvedStripAreaAndContainment) {
   }
 }
 
-TEST(SumoLaneStrip, TightTurnDropsFoldingVerticesAndStaysSimple) {
+TEST(RoadLaneStrip, TightTurnDropsFoldingVerticesAndStaysSimple) {
   // A right-turn-like junction lane: radius 1.2 m < half width 1.75 m, 10 points over 90°.
   std::vector<Vec2> centre{{-10, 0}};
   for (const Vec2& p : arc({0, -1.2}, 1.2, 0.5 * kPi, 0.0, 9)) centre.push_back(p);
@@ -147,7 +147,7 @@ TEST(SumoLaneStrip, TightTurnDropsFoldingVerticesAndStaysSimple) {
     EXPECT_TRUE(geometry::contains(strip, p));
 }
 
-TEST(SumoLaneStrip, SharpJointIsBevelled) {
+TEST(RoadLaneStrip, SharpJointIsBevelled) {
   // 120° turn: a miter would reach 2 · half width out; the bevel keeps it within half width.
   const std::vector<Vec2> centre{{0, 0}, {20, 0}, {10, 17.32}};
   const Polygon strip = lane_strip(centre, 3.0);
@@ -160,7 +160,7 @@ TEST(SumoLaneStrip, SharpJointIsBevelled) {
   for (const Vec2& p : centre_samples(centre, 0.5, 1e-3)) EXPECT_TRUE(geometry::contains(strip, p));
 }
 
-TEST(SumoLaneStrip, RandomSmoothLinesGiveSimpleStrips) {
+TEST(RoadLaneStrip, RandomSmoothLinesGiveSimpleStrips) {
   std::mt19937 rng(42);
   std::uniform_real_distribution<double> width(2.0, 4.0);
   for (int trial = 0; trial < 300; ++trial) {
@@ -178,7 +178,7 @@ TEST(SumoLaneStrip, RandomSmoothLinesGiveSimpleStrips) {
   }
 }
 
-TEST(SumoLaneStrip, PiecesAreSimpleAndCoverTheCentre) {
+TEST(RoadLaneStrip, PiecesAreSimpleAndCoverTheCentre) {
   std::mt19937 rng(7);
   for (int trial = 0; trial < 50; ++trial) {
     const auto centre = random_centre(rng);
@@ -193,7 +193,7 @@ TEST(SumoLaneStrip, PiecesAreSimpleAndCoverTheCentre) {
   }
 }
 
-TEST(SumoLaneMove, ConstantSpeedAlongTheCurveOfCurveTest) {
+TEST(RoadLaneMove, ConstantSpeedAlongTheCurveOfCurveTest) {
   // curve_test: straight to (100, 0), arc around (100, 30) with radius 30 m, then north.
   const auto shape = net_lane_shape("sumo_nets/curve_test/curve_test.net.xml", "curve_0");
   const Polyline lane(shape);
@@ -218,7 +218,7 @@ TEST(SumoLaneMove, ConstantSpeedAlongTheCurveOfCurveTest) {
   for (const Pose2& p : offset) EXPECT_NEAR(lane.project(p.position()).d_m, 0.5, 1e-9);
 }
 
-TEST(SumoLaneHull, ConvexHullAndCleanRing) {
+TEST(RoadLaneHull, ConvexHullAndCleanRing) {
   const Polygon hull = convex_hull({{0, 0}, {2, 0}, {1, 1}, {2, 2}, {0, 2}, {1, 0}});
   EXPECT_EQ(hull.vertices.size(), 4u);
   EXPECT_NEAR(geometry::signed_area(hull), 4.0, 1e-12);
@@ -229,4 +229,4 @@ TEST(SumoLaneHull, ConvexHullAndCleanRing) {
 }
 
 }  // namespace
-}  // namespace swarmdrive::sumo
+}  // namespace swarmdrive::road

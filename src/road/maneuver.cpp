@@ -1,9 +1,9 @@
-#include "swarmdrive/sumo/maneuver.hpp"
+#include "swarmdrive/road/maneuver.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-namespace swarmdrive::sumo {
+namespace swarmdrive::road {
 namespace {
 
 bool is_red(char s) {
@@ -99,13 +99,4 @@ double speed_limit_ahead(double current_limit_mps, const std::vector<LimitAhead>
   return limit;
 }
 
-std::string junction_of_internal_lane(const std::string& lane_id) {
-  if (lane_id.size() < 2 || lane_id.front() != ':') return {};
-  const auto lane_sep = lane_id.rfind('_');
-  if (lane_sep == std::string::npos || lane_sep == 0) return lane_id.substr(1);
-  const auto link_sep = lane_id.rfind('_', lane_sep - 1);
-  if (link_sep == std::string::npos || link_sep == 0) return lane_id.substr(1, lane_sep - 1);
-  return lane_id.substr(1, link_sep - 1);
-}
-
-}  // namespace swarmdrive::sumo
+}  // namespace swarmdrive::road

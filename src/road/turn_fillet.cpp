@@ -1,9 +1,9 @@
-#include "swarmdrive/sumo/turn_fillet.hpp"
+#include "swarmdrive/road/turn_fillet.hpp"
 
 #include <cmath>
 #include <limits>
 
-namespace swarmdrive::sumo {
+namespace swarmdrive::road {
 namespace {
 
 constexpr double kMinTurn_rad = 1e-3;   ///< vertices turning less are straight
@@ -74,4 +74,4 @@ std::vector<Vec2> widest_fillet(const std::vector<Vec2>& line, double min_radius
   return out;
 }
 
-}  // namespace swarmdrive::sumo
+}  // namespace swarmdrive::road

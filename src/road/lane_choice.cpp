@@ -1,4 +1,4 @@
-#include "swarmdrive/sumo/lane_choice.hpp"
+#include "swarmdrive/road/lane_choice.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
-namespace swarmdrive::sumo {
+namespace swarmdrive::road {
 namespace {
 
 /// The first violated range check as "lane_choice.<field> = <value>: expected >= <min>".
@@ -204,7 +204,7 @@ void fill_traffic(std::vector<LaneOption>& lanes, double ego_front_s_m, double e
 
 LaneChooser::LaneChooser(const LaneChoiceOptions& options) : options_(options) {
   const std::string e = options_.validate();
-  if (!e.empty()) throw std::invalid_argument("sumo::LaneChoiceOptions: " + e);
+  if (!e.empty()) throw std::invalid_argument("road::LaneChoiceOptions: " + e);
 }
 
 LaneDecision LaneChooser::decide(const std::string& edge, const LaneChoiceInput& in,
@@ -232,4 +232,4 @@ LaneDecision LaneChooser::decide(const std::string& edge, const LaneChoiceInput&
   return d;
 }
 
-}  // namespace swarmdrive::sumo
+}  // namespace swarmdrive::road

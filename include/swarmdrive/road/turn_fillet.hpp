@@ -8,7 +8,7 @@
 
 #include "swarmdrive/geometry/pose.hpp"
 
-namespace swarmdrive::sumo {
+namespace swarmdrive::road {
 
 using geometry::Vec2;
 
@@ -27,4 +27,4 @@ double tightest_radius(const std::vector<Vec2>& line);
 std::vector<Vec2> widest_fillet(const std::vector<Vec2>& line, double min_radius_m,
                                 double spacing_m = 0.5);
 
-}  // namespace swarmdrive::sumo
+}  // namespace swarmdrive::road

@@ -7,10 +7,10 @@
 #include <stdexcept>
 #include <vector>
 
-#include "swarmdrive/sumo/lane_geometry.hpp"
-#include "swarmdrive/sumo/lane_union.hpp"
+#include "swarmdrive/road/lane_geometry.hpp"
+#include "swarmdrive/road/lane_union.hpp"
 
-namespace swarmdrive::sumo {
+namespace swarmdrive::road {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
@@ -41,7 +41,7 @@ std::vector<Vec2> samples(const std::vector<Vec2>& line, double step) {
   return out;
 }
 
-TEST(SumoLaneUnion, TwoOverlappingStripsGiveOneRing) {
+TEST(RoadLaneUnion, TwoOverlappingStripsGiveOneRing) {
   const std::vector<Vec2> a{{0, 0}, {10, 0}};
   const std::vector<Vec2> b{{5, 1}, {15, 1}};
   const auto rings = lane_union({lane_strip(a, 2.0), lane_strip(b, 2.0)});
@@ -53,7 +53,7 @@ TEST(SumoLaneUnion, TwoOverlappingStripsGiveOneRing) {
   }
 }
 
-TEST(SumoLaneUnion, AdjacentLanesMergeAcrossTheSharedBorder) {
+TEST(RoadLaneUnion, AdjacentLanesMergeAcrossTheSharedBorder) {
   // Two lanes of a curved edge, offset from one centre line: the shared border is not bit-equal.
   std::vector<Vec2> centre;
   for (int k = 0; k <= 30; ++k) {
@@ -76,7 +76,7 @@ TEST(SumoLaneUnion, AdjacentLanesMergeAcrossTheSharedBorder) {
   }
 }
 
-TEST(SumoLaneUnion, TJunctionSetIsOneRingContainingAllCentreLines) {
+TEST(RoadLaneUnion, TJunctionSetIsOneRingContainingAllCentreLines) {
   // Main street along x (one lane each way), a side street from the south, the right turn from
   // the side street (radius 8 m) and the left turn from the main street into the side street.
   const std::vector<Vec2> eb{{-60, -1.75}, {60, -1.75}};
@@ -106,7 +106,7 @@ TEST(SumoLaneUnion, TJunctionSetIsOneRingContainingAllCentreLines) {
   EXPECT_FALSE(inside_rings(rings, {0, 5}));
 }
 
-TEST(SumoLaneUnion, LoopOfStripsHasAHole) {
+TEST(RoadLaneUnion, LoopOfStripsHasAHole) {
   const std::vector<Vec2> square{{0, 0}, {50, 0}, {50, 50}, {0, 50}, {0, 0}};
   std::vector<Polygon> strips;
   for (std::size_t i = 0; i + 1 < square.size(); ++i) {
@@ -121,7 +121,7 @@ TEST(SumoLaneUnion, LoopOfStripsHasAHole) {
   EXPECT_TRUE(inside_rings(rings, {25, 0}));
 }
 
-TEST(SumoLaneUnion, RandomStripsMatchTheirUnionPointwise) {
+TEST(RoadLaneUnion, RandomStripsMatchTheirUnionPointwise) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> coord(0.0, 60.0);
   std::uniform_real_distribution<double> turn(-0.4, 0.4);
@@ -149,7 +149,7 @@ TEST(SumoLaneUnion, RandomStripsMatchTheirUnionPointwise) {
   }
 }
 
-TEST(SumoLaneUnion, StripPiecesUnionEqualsTheStrip) {
+TEST(RoadLaneUnion, StripPiecesUnionEqualsTheStrip) {
   std::vector<Vec2> centre;
   for (int k = 0; k <= 20; ++k) {
     const double a = 0.5 * kPi * k / 20.0;
@@ -163,13 +163,13 @@ TEST(SumoLaneUnion, StripPiecesUnionEqualsTheStrip) {
   EXPECT_LE(rings_area(rings), strip_area);
 }
 
-TEST(SumoLaneUnion, RejectsNonSimpleInput) {
+TEST(RoadLaneUnion, RejectsNonSimpleInput) {
   const Polygon bow_tie{{{0, 0}, {1, 1}, {1, 0}, {0, 1}}};
   EXPECT_THROW(lane_union({lane_strip({{0, 0}, {5, 0}}, 2.0), bow_tie}), std::invalid_argument);
   EXPECT_TRUE(lane_union({}).empty());
 }
 
-TEST(SumoLaneUnion, TouchingCornersGiveSimpleRings) {
+TEST(RoadLaneUnion, TouchingCornersGiveSimpleRings) {
   // Two squares sharing one corner, and a frame whose hole touches the outer boundary.
   const Polygon a{{{0, 0}, {1, 0}, {1, 1}, {0, 1}}};
   const Polygon b{{{1, 1}, {2, 1}, {2, 2}, {1, 2}}};
@@ -193,4 +193,4 @@ TEST(SumoLaneUnion, TouchingCornersGiveSimpleRings) {
 }
 
 }  // namespace
-}  // namespace swarmdrive::sumo
+}  // namespace swarmdrive::road

@@ -4,7 +4,7 @@
 /// behind a queue). Used by sumo::ObstaclePredictor for vehicles before a red light or behind a
 /// standing queue. Units: m, s, m/s, m/s².
 
-namespace swarmdrive::sumo {
+namespace swarmdrive::road {
 
 /// Deceleration (m/s², > 0) of a vehicle at speed_mps (≥ 0) that must stand within room_m (m)
 /// and now accelerates at accel_mps2: max(v² / (2 room), −accel); +inf if room_m ≤ 0 and it
@@ -15,4 +15,4 @@ double stop_decel(double speed_mps, double room_m, double accel_mps2);
 /// (> 0; +inf: it stands at once) until it stands: s0 + v t − decel t² / 2, then s0 + v² / 2a.
 double braking_s(double s0_m, double speed_mps, double decel_mps2, double t_s);
 
-}  // namespace swarmdrive::sumo
+}  // namespace swarmdrive::road

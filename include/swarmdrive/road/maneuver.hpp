@@ -11,7 +11,7 @@
 
 #include "swarmdrive/world/snapshot.hpp"
 
-namespace swarmdrive::sumo {
+namespace swarmdrive::road {
 
 /// A link (junction connection) ahead on the reference path.
 struct LinkAhead {
@@ -86,7 +86,4 @@ struct LimitAhead {
 double speed_limit_ahead(double current_limit_mps, const std::vector<LimitAhead>& ahead,
                          double decel_mps2);
 
-/// The junction id of a junction-internal lane id (":J1_6_0" → "J1"); "" for other ids.
-std::string junction_of_internal_lane(const std::string& lane_id);
-
-}  // namespace swarmdrive::sumo
+}  // namespace swarmdrive::road

@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "swarmdrive/sumo/lane_choice.hpp"
+#include "swarmdrive/road/lane_choice.hpp"
 
-namespace swarmdrive::sumo {
+namespace swarmdrive::road {
 namespace {
 
 constexpr double kFar = 5000.0;  // a lane that goes on along the route beyond every look-ahead
@@ -346,4 +346,4 @@ TEST(LaneChoice, OptionsAreValidated) {
 }
 
 }  // namespace
-}  // namespace swarmdrive::sumo
+}  // namespace swarmdrive::road

@@ -1,10 +1,10 @@
-#include "swarmdrive/sumo/stop_profile.hpp"
+#include "swarmdrive/road/stop_profile.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-namespace swarmdrive::sumo {
+namespace swarmdrive::road {
 
 double stop_decel(double speed_mps, double room_m, double accel_mps2) {
   if (speed_mps <= 0.0) return 0.0;
@@ -19,4 +19,4 @@ double braking_s(double s0_m, double speed_mps, double decel_mps2, double t_s) {
   return s0_m + speed_mps * t - 0.5 * decel_mps2 * t * t;
 }
 
-}  // namespace swarmdrive::sumo
+}  // namespace swarmdrive::road

@@ -8,7 +8,7 @@
 #include "swarmdrive/geometry/polygon.hpp"
 #include "swarmdrive/geometry/polyline.hpp"
 
-namespace swarmdrive::sumo {
+namespace swarmdrive::road {
 
 using geometry::Polygon;
 using geometry::Polyline;
@@ -43,4 +43,4 @@ Polygon convex_hull(std::vector<Vec2> points);
 /// and vertices within tol_m of the line through their neighbours. May return < 3 vertices.
 Polygon clean_ring(const Polygon& ring, double tol_m = 1e-6);
 
-}  // namespace swarmdrive::sumo
+}  // namespace swarmdrive::road

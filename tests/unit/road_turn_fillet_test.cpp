@@ -6,9 +6,9 @@
 #include <limits>
 #include <vector>
 
-#include "swarmdrive/sumo/turn_fillet.hpp"
+#include "swarmdrive/road/turn_fillet.hpp"
 
-namespace swarmdrive::sumo {
+namespace swarmdrive::road {
 namespace {
 
 /// rand_1l_s11 :4_2_0: a 110° right turn on 9.11 m (SUMO's speed 5.89 m/s).
@@ -72,4 +72,4 @@ TEST(TurnFillet, GentleOrImpossibleTurnsKeepTheirShape) {
 }
 
 }  // namespace
-}  // namespace swarmdrive::sumo
+}  // namespace swarmdrive::road
