@@ -1,5 +1,7 @@
 #include "swarmdrive/road/maneuver.hpp"
 
+#include "swarmdrive/road/stop_profile.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -44,10 +46,18 @@ std::optional<world::StopLine> ManeuverLayer::stop_line(const std::vector<LinkAh
     if (result) continue;  // only refresh the memory of the links beyond the active stop
 
     const char s = link->state;
-    if (is_red(s)) {
-      result = world::StopLine{link->stop_s_m, "red"};
-    } else if (s == 'y') {
-      result = world::StopLine{link->stop_s_m, "yellow"};
+    if (is_red(s) || s == 'y') {
+      // The dilemma zone: a yellow too close to stop for is driven through (and stays so at red
+      // while the ego still cannot stop); a stop line the ego cannot keep would only leave it
+      // braking into the junction.
+      const bool can_stop = gap_m >= stop_distance(v, ego.accel_mps2, ego.max_decel_mps2,
+                                                   ego.max_jerk_mps3, options_.reaction_s);
+      const bool committed = commit != committed_.end();
+      if (!can_stop && (committed || s == 'y')) {
+        committed_[link->key].last_seen_s = ego.time_s;
+        continue;
+      }
+      result = world::StopLine{link->stop_s_m, s == 'y' ? "yellow" : "red"};
     } else if (is_stop_sign(s) && !stop_sign_completed(link->junction)) {
       StopSign& sign = stop_signs_[link->junction];
       const bool at_rest = v < options_.rest_speed_mps && gap_m <= options_.near_line_m;

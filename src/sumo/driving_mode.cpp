@@ -89,7 +89,8 @@ world::DrivingMode DrivingModeBuilder::build(const ModeRequest& r) {
   }
 
   Bridge& bridge = net_.bridge();
-  const road::ManeuverEgo me{r.time_s, r.s_front - r.ref_lo, r.speed_mps, r.max_decel_mps2};
+  const road::ManeuverEgo me{r.time_s,         r.s_front - r.ref_lo, r.speed_mps,
+                             r.max_decel_mps2, r.accel_mps2,         r.max_jerk_mps3};
   const road::FoeCheck foe = [&](const road::LinkAhead& link) {
     if (link.via_lane.empty()) return false;
     for (const auto& [id, dist] :

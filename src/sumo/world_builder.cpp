@@ -184,7 +184,8 @@ struct WorldBuilder::Impl {
     snap.mode = mode.build(
         ModeRequest{p.chain, tracker.lane(), track.id, snap.time_s, track.speed_mps,
                     track.limits.max_decel_mps2, p.s_front, ref_lo, ref_hi, neighbour_speed,
-                    static_cast<int>(tracker.route().size()) - 1, tracker.vclass()});
+                    static_cast<int>(tracker.route().size()) - 1, tracker.vclass(),
+                    track.accel_mps2, track.limits.max_jerk_mps3});
     stats.total_ms = ms_since(t0);
     return snap;
   }

@@ -39,6 +39,31 @@ TEST(RoadManeuver, TrafficLightStates) {
   EXPECT_FALSE(m.stop_line({link('r', 9.0)}, ego, kNoFoe));
 }
 
+TEST(RoadManeuver, AYellowTooCloseToStopForIsDrivenThroughAlsoWhenItTurnsRed) {
+  // 12.9 m/s, 4.5 m/s² at 4 m/s³: v²/2d = 18.5 m, but with the jerk ramp and the 0.35 s the plan
+  // has committed to it takes 30.0 m to stand (spider_2l_tls_s34 at 177.5 s: the ego braked for
+  // such a yellow 18 m before the line and crept across it at red).
+  ManeuverLayer m;
+  const ManeuverEgo near{0.0, 0.0, 12.9, 4.5, 0.0, 4.0};
+  EXPECT_FALSE(m.stop_line({link('y', 20.0)}, near, kNoFoe)) << "the dilemma zone: go";
+  const ManeuverEgo nearer{1.0, 12.9, 12.9, 4.5, 0.0, 4.0};
+  EXPECT_FALSE(m.stop_line({link('r', 20.0)}, nearer, kNoFoe)) << "committed through the red";
+  // Committed, but slowed down enough to stop before the line after all: it stops.
+  const ManeuverEgo slowed{1.5, 12.9, 3.0, 4.5, -2.0, 4.0};
+  const auto stop = m.stop_line({link('r', 20.0)}, slowed, kNoFoe);
+  ASSERT_TRUE(stop);
+  EXPECT_EQ(stop->reason, "red");
+
+  // Control: the same yellow with room to stop is a stop line; a red never seen yellow is one
+  // however close (the old rule, which made the ego brake into the junction above).
+  ManeuverLayer fresh;
+  const auto yellow = fresh.stop_line({link('y', 31.0)}, near, kNoFoe);
+  ASSERT_TRUE(yellow);
+  EXPECT_EQ(yellow->reason, "yellow");
+  ManeuverLayer red_only;
+  ASSERT_TRUE(red_only.stop_line({link('r', 20.0)}, near, kNoFoe));
+}
+
 TEST(RoadManeuver, FirstStoppingLinkWins) {
   ManeuverLayer m;
   const ManeuverEgo ego{0.0, 0.0, 10.0, 4.0};

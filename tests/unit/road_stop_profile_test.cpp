@@ -3,6 +3,7 @@
 // own (harder) deceleration when it already brakes harder. Property checks on random inputs.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -53,6 +54,35 @@ TEST(RoadStopProfile, EdgeCases) {
   EXPECT_DOUBLE_EQ(braking_s(0.0, 10.0, 2.0, 9.0), 25.0);
   EXPECT_DOUBLE_EQ(stop_decel(10.0, 25.0, 0.0), 2.0);
   EXPECT_DOUBLE_EQ(stop_decel(10.0, 25.0, -3.0), 3.0);
+}
+
+/// stop_distance by integrating the motion it describes in 0.1 ms steps.
+double integrated_stop_distance(double v, double a, double d, double j, double reaction) {
+  const double dt = 1e-4;
+  double s = 0.0;
+  for (double t = 0.0; v > 0.0; t += dt) {
+    if (t >= reaction && a > -d) a = std::max(a - j * dt, -d);
+    const double v_next = v + a * dt;
+    s += v_next > 0.0 ? 0.5 * (v + v_next) * dt : v * v / (-2.0 * a);
+    v = v_next;
+  }
+  return s;
+}
+
+TEST(RoadStopProfile, StopDistanceMatchesTheIntegratedMotion) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> speed(0.0, 30.0), accel(-6.0, 2.5), decel(1.0, 9.0),
+      jerk(0.5, 10.0), reaction(0.0, 1.0);
+  for (int k = 0; k < 300; ++k) {
+    const double v = speed(rng), a = accel(rng), d = decel(rng), j = jerk(rng), r = reaction(rng);
+    EXPECT_NEAR(stop_distance(v, a, d, j, r), integrated_stop_distance(v, a, d, j, r),
+                0.01 + 1e-3 * v)
+        << "v " << v << " a " << a << " d " << d << " j " << j << " r " << r;
+  }
+  // Without a jerk limit and reaction: v² / 2d.
+  EXPECT_DOUBLE_EQ(stop_distance(12.0, 0.0, 4.0, std::numeric_limits<double>::infinity(), 0.0),
+                   18.0);
+  EXPECT_EQ(stop_distance(0.0, 0.0, 4.0, 4.0, 0.35), 0.0);
 }
 
 }  // namespace

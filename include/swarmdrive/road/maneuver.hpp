@@ -4,6 +4,7 @@
 /// limits ahead the cycle's speed limit. Keeps the per-run state (stop signs completed, yield
 /// links committed to).
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 #include <unordered_map>
@@ -30,6 +31,9 @@ struct ManeuverOptions {
   double passed_tolerance_m =
       0.5;                ///< links whose line the front bumper passed by more are ignored
   double memory_s = 5.0;  ///< forget a link not seen ahead for this long (s)
+  /// Yellow / red: time before the ego's braking can begin (s): the plan's frozen horizon
+  /// (0.3 s) and one planning period (0.05 s). See ManeuverLayer::stop_line.
+  double reaction_s = 0.35;
 };
 
 /// The ego as the maneuver layer sees it.
@@ -38,6 +42,8 @@ struct ManeuverEgo {
   double front_s_m = 0.0;  ///< front bumper's arc length on the reference line (m)
   double speed_mps = 0.0;
   double max_decel_mps2 = 4.0;
+  double accel_mps2 = 0.0;  ///< the ego's acceleration now (m/s²)
+  double max_jerk_mps3 = std::numeric_limits<double>::infinity();  ///< its jerk limit (m/s³)
 };
 
 /// True if a foe vehicle reaches the link within stop_gap_s.
@@ -52,6 +58,10 @@ class ManeuverLayer {
   /// ("stop_sign": stop, be at rest >= stop_rest_s near the line, then go when no foe approaches),
   /// a yield link with an approaching foe ("yield"; a completed stop sign counts as one). Once
   /// the ego goes through a yield link within its braking distance it stays committed.
+  /// A yellow the ego cannot stop for any more — its stopping distance (stop_distance() with its
+  /// acceleration, jerk and decel limits after reaction_s) is longer than the gap to the line —
+  /// is driven through, as SUMO's drivers do, and the ego stays committed to that link while the
+  /// light turns red, as long as it still cannot stop before the line.
   std::optional<world::StopLine> stop_line(const std::vector<LinkAhead>& links,
                                            const ManeuverEgo& ego, const FoeCheck& foe_approaching);
 

@@ -15,4 +15,11 @@ double stop_decel(double speed_mps, double room_m, double accel_mps2);
 /// (> 0; +inf: it stands at once) until it stands: s0 + v t − decel t² / 2, then s0 + v² / 2a.
 double braking_s(double s0_m, double speed_mps, double decel_mps2, double t_s);
 
+/// Distance (m) a vehicle at speed_mps (≥ 0) that accelerates now at accel_mps2 needs to stand
+/// when it keeps that acceleration for reaction_s (≥ 0: the plan already committed to), then
+/// lowers it at jerk_mps3 (> 0; +inf: at once) to −decel_mps2 (> 0) and brakes at that until it
+/// stands. Braking already harder than decel_mps2 goes on at its own rate.
+double stop_distance(double speed_mps, double accel_mps2, double decel_mps2, double jerk_mps3,
+                     double reaction_s);
+
 }  // namespace swarmdrive::road

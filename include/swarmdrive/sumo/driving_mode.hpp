@@ -35,6 +35,8 @@ struct ModeRequest {
   int last_route_edge = -1;
   /// The ego's vClass: lane limits are its class's (SUMO's per-vClass speed restrictions).
   std::string vclass;
+  double accel_mps2 = 0.0;     ///< the ego's acceleration now (m/s²)
+  double max_jerk_mps3 = 4.0;  ///< its jerk limit (m/s³): the yellow-light decision
 };
 
 /// SUMO's arrival position on a lane of `length_m` (m from its start): arrivalPos, counted from
