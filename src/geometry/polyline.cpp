@@ -16,8 +16,8 @@ struct Foot {
   double d2 = 0.0;
 };
 
-[[gnu::always_inline]] inline Foot foot_on(const Polyline::Segment& g, int i, int count,
-                                           double px, double py) {
+[[gnu::always_inline]] inline Foot foot_on(const Polyline::Segment& g, int i, int count, double px,
+                                           double py) {
   const double wx = px - g.a.x();
   const double wy = py - g.a.y();
   double t = g.length2 > 0.0 ? (wx * g.delta.x() + wy * g.delta.y()) / g.length2 : 0.0;
@@ -52,8 +52,8 @@ void Polyline::append(const Vec2& point) {
   const double step = d.norm();
   if (!(step >= kMinSpacing_m)) return;
   const double length2 = d.squaredNorm();
-  segments_.push_back({points_.back(), d, length2, std::sqrt(length2), std::atan2(d.y(), d.x()),
-                       d / step});
+  segments_.push_back(
+      {points_.back(), d, length2, std::sqrt(length2), std::atan2(d.y(), d.x()), d / step});
   points_.push_back(point);
   s_.push_back(s_.back() + step);
 }

@@ -1,9 +1,9 @@
 #include "swarmdrive/road/maneuver.hpp"
 
-#include "swarmdrive/road/stop_profile.hpp"
-
 #include <algorithm>
 #include <cmath>
+
+#include "swarmdrive/road/stop_profile.hpp"
 
 namespace swarmdrive::road {
 namespace {

@@ -63,8 +63,7 @@ OppositeLanePassing::Placement OppositeLanePassing::place(const sumo::Bridge& br
     const std::string opposite = world.opposite_lane(st.ego_lane);
     if (!opposite.empty()) {
       const sumo::LaneInfo& own = bridge.lane(st.ego_lane);
-      const planner::ReferencePath ref =
-          geometry::Polyline(snapshot.area.reference.points);
+      const planner::ReferencePath ref = geometry::Polyline(snapshot.area.reference.points);
       // Right-hand traffic: the opposite lane is to the left of the ego's own lane.
       // Mapped onto the opposite lane as soon as its footprint reaches 0.3 m into it: SUMO
       // without sublanes checks collisions per lane, so an ego still mapped onto its own lane

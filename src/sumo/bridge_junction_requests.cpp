@@ -46,7 +46,8 @@ JunctionRequests read_junction_requests(const std::string& net_path) {
       for (const pugi::xml_node c : cs->second) {
         const auto row = jr->second.find(index);
         if (row != jr->second.end() && !c.attribute("via").empty()) {
-          out[c.attribute("via").as_string()] = {id, index, row->second.attribute("foes").as_string(),
+          out[c.attribute("via").as_string()] = {id, index,
+                                                 row->second.attribute("foes").as_string(),
                                                  row->second.attribute("response").as_string()};
         }
         ++index;

@@ -38,7 +38,7 @@ std::optional<double> DrivingModeBuilder::arrival_limit(const ModeRequest& r,
                             options_.arrival_window_m - options_.arrival_lead_m;
     const double v = std::max(*options_.arrival_speed_mps, options_.arrival_creep_mps);
     return road::speed_limit_ahead(std::numeric_limits<double>::infinity(),
-                             {road::LimitAhead{window_s - r.s_front, v}}, comfort_decel_mps2);
+                                   {road::LimitAhead{window_s - r.s_front, v}}, comfort_decel_mps2);
   }
   return std::nullopt;
 }
@@ -80,8 +80,8 @@ world::DrivingMode DrivingModeBuilder::build(const ModeRequest& r) {
         {p.s0 - r.s_front, vehicle_limit(wish, profile_, net_.speed_limit(p.lane, r.vclass))});
   }
   const double comfort_decel = options_.comfort_decel_fraction * r.max_decel_mps2;
-  mode.speed_limit_mps =
-      road::speed_limit_ahead(vehicle_limit(wish, profile_, current_limit_mps), limits, comfort_decel);
+  mode.speed_limit_mps = road::speed_limit_ahead(vehicle_limit(wish, profile_, current_limit_mps),
+                                                 limits, comfort_decel);
   if (const std::optional<double> arrival =
           arrival_limit(r, options_.arrival_decel_fraction * r.max_decel_mps2)) {
     mode.speed_limit_mps = std::min(mode.speed_limit_mps, *arrival);

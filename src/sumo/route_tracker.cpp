@@ -165,9 +165,10 @@ bool RouteTracker::accept_sumo_lane(const VehicleInfo& info) {
 }
 
 road::LaneReason RouteTracker::choose_lane(const VehicleInfo& info,
-                                     const std::vector<VehicleInfo>& neighbours,
-                                     double desired_speed_mps) {
-  if (info.lane_id.empty() || info.lane_id != lane_) return road::LaneReason::kStay;  // off the route
+                                           const std::vector<VehicleInfo>& neighbours,
+                                           double desired_speed_mps) {
+  if (info.lane_id.empty() || info.lane_id != lane_)
+    return road::LaneReason::kStay;  // off the route
   const LaneTarget::Result r =
       lane_target_.target(net_.bridge(), info, vclass_, neighbours, desired_speed_mps);
   lane_ = r.lane;

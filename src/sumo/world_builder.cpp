@@ -6,9 +6,9 @@
 #include <unordered_map>
 #include <utility>
 
+#include "swarmdrive/road/lane_geometry.hpp"
 #include "swarmdrive/sumo/driving_area.hpp"
 #include "swarmdrive/sumo/driving_mode.hpp"
-#include "swarmdrive/road/lane_geometry.hpp"
 #include "swarmdrive/sumo/network_cache.hpp"
 #include "swarmdrive/sumo/obstacle_prediction.hpp"
 #include "swarmdrive/sumo/route_tracker.hpp"
@@ -113,10 +113,12 @@ struct WorldBuilder::Impl {
   world::ReferenceLine reference(const Placement& p, const Pose2& rear_axle) const {
     const double ref_lo = std::max(0.0, p.s_rear - p.behind_m);
     const double ref_hi = std::min(p.chain.line.length(), p.q_hi);
-    std::vector<Vec2> ref = road::densify(p.chain.line.clip(ref_lo, ref_hi), options.reference_spacing_m);
+    std::vector<Vec2> ref =
+        road::densify(p.chain.line.clip(ref_lo, ref_hi), options.reference_spacing_m);
     if (ref.size() < 2) {
       const Vec2 h = rear_axle.heading();
-      ref = road::densify({p.rear - p.behind_m * h, p.rear + p.ahead_m * h}, options.reference_spacing_m);
+      ref = road::densify({p.rear - p.behind_m * h, p.rear + p.ahead_m * h},
+                          options.reference_spacing_m);
     }
     world::ReferenceLine line;
     line.points = std::move(ref);
@@ -181,11 +183,11 @@ struct WorldBuilder::Impl {
 
     const double ref_lo = std::max(0.0, p.s_rear - p.behind_m);
     const double ref_hi = std::min(p.chain.line.length(), p.q_hi);
-    snap.mode = mode.build(
-        ModeRequest{p.chain, tracker.lane(), track.id, snap.time_s, track.speed_mps,
-                    track.limits.max_decel_mps2, p.s_front, ref_lo, ref_hi, neighbour_speed,
-                    static_cast<int>(tracker.route().size()) - 1, tracker.vclass(),
-                    track.accel_mps2, track.limits.max_jerk_mps3});
+    snap.mode =
+        mode.build(ModeRequest{p.chain, tracker.lane(), track.id, snap.time_s, track.speed_mps,
+                               track.limits.max_decel_mps2, p.s_front, ref_lo, ref_hi,
+                               neighbour_speed, static_cast<int>(tracker.route().size()) - 1,
+                               tracker.vclass(), track.accel_mps2, track.limits.max_jerk_mps3});
     stats.total_ms = ms_since(t0);
     return snap;
   }

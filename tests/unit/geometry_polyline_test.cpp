@@ -1,5 +1,5 @@
-// Polyline projections (the planner's reference path and the world builder's lanes): the walk from a
-// hint agrees with the full search for points that move along the path, as the planner's poses
+// Polyline projections (the planner's reference path and the world builder's lanes): the walk from
+// a hint agrees with the full search for points that move along the path, as the planner's poses
 // do, and equals the former planner algorithm bit for bit.
 #include <gtest/gtest.h>
 
@@ -53,7 +53,7 @@ TEST(Polyline, HintedSearchMatchesFullSearchAlongThePath) {
 /// The projection as it was before the per-segment operands were precomputed and the redundant
 /// backward walk dropped: Eigen expressions on the points, walk forward then backward.
 Polyline::Projection project_reference(const Polyline& ref, const Vec2& p, int hint,
-                                            int window = 4) {
+                                       int window = 4) {
   const int segments = static_cast<int>(ref.points().size()) - 1;
   auto foot = [&](int i) {
     const Vec2& a = ref.points()[static_cast<std::size_t>(i)];
@@ -116,9 +116,7 @@ TEST(Polyline, ProjectionEqualsTheReferenceAlgorithmBitForBit) {
     for (int k = 0; k < 400; ++k) {
       const int at = segment(rng);
       const Vec2 a = ref.points()[static_cast<std::size_t>(at)];
-      const Vec2 p = a +
-                     lateral(rng) * Vec2(-ref.direction(at).y(),
-                                         ref.direction(at).x()) +
+      const Vec2 p = a + lateral(rng) * Vec2(-ref.direction(at).y(), ref.direction(at).x()) +
                      Vec2(lateral(rng), lateral(rng));
       const int hint = k % 7 == 0 ? -1 : std::clamp(at + hint_shift(rng), 0, segments - 1);
       const auto got = ref.project_near(p, hint);
@@ -138,8 +136,7 @@ TEST(Polyline, ProjectionEqualsTheReferenceAlgorithmBitForBit) {
 }
 
 TEST(Polyline, SignedOffsetAndExtensionBeyondTheEnds) {
-  const Polyline ref =
-      Polyline({{0.0, 0.0}, {10.0, 0.0}, {10.0, 0.0}, {20.0, 0.0}});
+  const Polyline ref = Polyline({{0.0, 0.0}, {10.0, 0.0}, {10.0, 0.0}, {20.0, 0.0}});
   ASSERT_EQ(ref.points().size(), 3U) << "the repeated point is dropped";
   EXPECT_NEAR(ref.length(), 20.0, 1e-12);
   const auto left = ref.project({5.0, 2.0});

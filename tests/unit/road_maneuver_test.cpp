@@ -149,6 +149,5 @@ TEST(RoadManeuver, SpeedLimitBrakingProfile) {
   EXPECT_DOUBLE_EQ(speed_limit_ahead(13.9, {{5.0, 20.0}}, 2.0), 13.9);  // higher limits ignored
 }
 
-
 }  // namespace
 }  // namespace swarmdrive::road

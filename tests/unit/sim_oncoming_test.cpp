@@ -9,10 +9,10 @@
 #include <cmath>
 
 #include "sumo_test_run.hpp"
+#include "swarmdrive/road/lane_geometry.hpp"
 #include "swarmdrive/sim/ego_motion.hpp"
 #include "swarmdrive/sim/ego_placement.hpp"
 #include "swarmdrive/sim/safety_monitor.hpp"
-#include "swarmdrive/road/lane_geometry.hpp"
 
 namespace swarmdrive::sim {
 namespace {

@@ -6,8 +6,8 @@
 #include <cmath>
 
 #include "sumo_test_run.hpp"
-#include "swarmdrive/sim/ego_placement.hpp"
 #include "swarmdrive/road/lane_geometry.hpp"
+#include "swarmdrive/sim/ego_placement.hpp"
 
 namespace swarmdrive::sim {
 namespace {

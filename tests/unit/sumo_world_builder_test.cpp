@@ -16,8 +16,8 @@
 #include <vector>
 
 #include "sumo_test_run.hpp"
-#include "swarmdrive/sumo/bridge.hpp"
 #include "swarmdrive/road/lane_geometry.hpp"
+#include "swarmdrive/sumo/bridge.hpp"
 #include "swarmdrive/sumo/world_builder.hpp"
 
 namespace swarmdrive::sumo {

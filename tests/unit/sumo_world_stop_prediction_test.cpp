@@ -163,7 +163,9 @@ YellowCase signal_after(char state, double green_s) {
   hold_ego(run.bridge(), 40);
   return {o != nullptr ? *o : world::Obstacle{}, run.bridge().vehicle("lead").front.x};
 }
-YellowCase yellow_after(double green_s) { return signal_after('y', green_s); }
+YellowCase yellow_after(double green_s) {
+  return signal_after('y', green_s);
+}
 
 TEST(SumoStopPrediction, YellowTooCloseToStopIsDrivenThrough) {
   // Yellow with the front ~6 m before the line at 10 m/s: stopping needs ~8 m/s², more than SUMO's

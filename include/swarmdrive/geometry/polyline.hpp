@@ -18,17 +18,17 @@ class Polyline {
 
   /// Segment i's operands, computed once on construction (projections use them per call).
   struct Segment {
-    Vec2 a;             ///< start point (m)
-    Vec2 delta;         ///< end − start (m)
-    double length2;     ///< |delta|² (m²)
-    double length;      ///< |delta| (m)
-    double yaw;         ///< direction (rad)
-    Vec2 direction;     ///< unit vector delta / |delta|
+    Vec2 a;          ///< start point (m)
+    Vec2 delta;      ///< end − start (m)
+    double length2;  ///< |delta|² (m²)
+    double length;   ///< |delta| (m)
+    double yaw;      ///< direction (rad)
+    Vec2 direction;  ///< unit vector delta / |delta|
   };
 
   struct Projection {
-    double s_m = 0.0;      ///< arc length of the foot point (< 0 or > length beyond the ends)
-    double d_m = 0.0;      ///< signed lateral offset, + = left
+    double s_m = 0.0;  ///< arc length of the foot point (< 0 or > length beyond the ends)
+    double d_m = 0.0;  ///< signed lateral offset, + = left
     double distance_m = std::numeric_limits<double>::infinity();  ///< |p − foot|
     double yaw_rad = 0.0;  ///< direction of the foot point's segment
     int segment = 0;

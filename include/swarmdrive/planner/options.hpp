@@ -26,10 +26,10 @@ struct CostShape {
   /// (a / decel_scale)² for a < 0, jolt (j / jerk_scale)², yaw rate (ω / yaw_rate_scale)². The
   /// defaults equal VehicleLimits' defaults, i.e. the cost of a snapshot with default limits is
   /// what it was when the limits were the scales.
-  double accel_scale_mps2 = 2.0;        ///< m/s²
-  double decel_scale_mps2 = 4.0;        ///< m/s² (positive)
-  double jerk_scale_mps3 = 4.0;         ///< m/s³
-  double yaw_rate_scale_radps = 0.8;    ///< rad/s
+  double accel_scale_mps2 = 2.0;      ///< m/s²
+  double decel_scale_mps2 = 4.0;      ///< m/s² (positive)
+  double jerk_scale_mps3 = 4.0;       ///< m/s³
+  double yaw_rate_scale_radps = 0.8;  ///< rad/s
 };
 
 struct Options {

@@ -1,13 +1,13 @@
 #pragma once
 /// sumo::LaneTarget: the SUMO side of the lane choice. Once per cycle it reads the ego's best
 /// lanes (Bridge::best_lanes), its edge's lanes and their vClass permissions and the neighbours
-/// on them, hands the plain numbers to the road::LaneChooser (road/lane_choice.hpp) and returns the target
-/// lane's id, for the route tracker to build the reference chain from.
+/// on them, hands the plain numbers to the road::LaneChooser (road/lane_choice.hpp) and returns the
+/// target lane's id, for the route tracker to build the reference chain from.
 #include <string>
 #include <vector>
 
-#include "swarmdrive/sumo/bridge.hpp"
 #include "swarmdrive/road/lane_choice.hpp"
+#include "swarmdrive/sumo/bridge.hpp"
 
 namespace swarmdrive::sumo {
 

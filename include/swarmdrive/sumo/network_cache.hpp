@@ -8,8 +8,8 @@
 #include <unordered_map>
 #include <vector>
 
-#include "swarmdrive/sumo/bridge.hpp"
 #include "swarmdrive/road/lane_geometry.hpp"
+#include "swarmdrive/sumo/bridge.hpp"
 #include "swarmdrive/sumo/speed_restrictions.hpp"
 #include "swarmdrive/sumo/world_options.hpp"
 

@@ -55,7 +55,7 @@ class RouteTracker {
   /// the lane choice's pick among that edge's lanes (SUMO's best lanes, permissions, the
   /// `neighbours` next to the ego; lane_target.hpp); returns why. Otherwise the target stays.
   road::LaneReason choose_lane(const VehicleInfo& info, const std::vector<VehicleInfo>& neighbours,
-                         double desired_speed_mps);
+                               double desired_speed_mps);
 
   /// The chain from behind_need_m before the current lane's start to ahead_need_m past it (m),
   /// as far as the route and the links reach; where they end behind the ego, a straight lead-in
