@@ -9,6 +9,8 @@
 #include <unistd.h>
 
 #include <boost/program_options.hpp>
+#include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
@@ -31,6 +33,7 @@
 #include "swarmdrive/sweep/runner.hpp"
 #include "swarmdrive/sweep/slurm_executor.hpp"
 #include "swarmdrive/sweep/sweep_file.hpp"
+#include "sweep_slurm.hpp"
 
 namespace swarmdrive::cli {
 namespace {
@@ -139,23 +142,6 @@ sweep::ReportHeader report_header(const std::string& sweep_arg, const std::strin
           sumo};
 }
 
-/// `sweep --slurm-task TASKS.json [--task-index N]`: one array task (default index:
-/// $SLURM_ARRAY_TASK_ID).
-int slurm_task(const std::string& list_path, std::string index_text) {
-  if (index_text.empty()) {
-    const char* env = std::getenv("SLURM_ARRAY_TASK_ID");
-    if (env == nullptr || *env == '\0') {
-      throw InputError("--slurm-task: expected --task-index N or $SLURM_ARRAY_TASK_ID");
-    }
-    index_text = env;
-  }
-  const int index = sim::parse_option_value<int>("--task-index", index_text);
-  if (index < 0)
-    throw InputError("--task-index: expected an integer >= 0, got '" + index_text + "'");
-  const sweep::TaskList list = sweep::read_task_list(list_path);
-  return sweep::run_task(list, static_cast<std::size_t>(index), std::cerr);
-}
-
 /// Prints "N/M jobs ran ..." and the output paths; returns the counts of the statuses not ok.
 std::map<std::string, std::size_t> print_summary(const std::vector<sweep::JobResult>& results,
                                                  const std::string& csv_path,
@@ -178,112 +164,9 @@ std::map<std::string, std::size_t> print_summary(const std::vector<sweep::JobRes
   return bad;
 }
 
-/// The Slurm backend after the checks, holding the output folder's lock: --collect, or submit
-/// and (unless --no-wait) wait and collect. `write` writes jobs.csv and report.md.
-int slurm_sweep_run(const sweep::Grid& grid, const sweep::SlurmSweep& s, bool collect, bool no_wait,
-                    const std::function<void(const std::vector<sweep::JobResult>&)>& write) {
-  const std::string csv_path = (fs::path(s.out_dir) / "jobs.csv").string();
-  const std::string report_path = (fs::path(s.out_dir) / "report.md").string();
-  const auto finish = [&](const std::vector<sweep::JobResult>& results, bool interrupted) {
-    write(results);
-    const auto bad = print_summary(results, csv_path, report_path);
-    if (interrupted) return kExitInterrupted;
-    return bad.empty() ? kExitOk : kExitJobsFailed;
-  };
-  sweep::RunnerOptions resume;
-  resume.out_dir = s.out_dir;
-  const std::vector<sweep::JobResult> state = sweep::resume_state(grid, resume);
-  const sweep::Submission sub = sweep::prepare_submission(grid, state, s);
-  if (collect || sub.tasks.jobs.empty()) {
-    // From the records and the last submission's states (also when nothing is left to submit).
-    if (!collect) std::cerr << "sweep: nothing to submit: every job finished earlier\n";
-    std::optional<sweep::TaskList> tasks;
-    if (fs::exists(sweep::task_list_path(s.out_dir))) {
-      tasks = sweep::read_task_list(sweep::task_list_path(s.out_dir));
-    }
-    const std::string id = sweep::last_job_id(s.out_dir);
-    std::string source;
-    const sweep::TaskStates states =
-        id.empty() ? sweep::TaskStates{} : sweep::current_states(s.out_dir, id, &source);
-    if (collect) {
-      std::cerr << "sweep: collecting " << s.out_dir;
-      if (id.empty()) {
-        std::cerr << " (no Slurm submission)\n";
-      } else {
-        std::cerr << " (Slurm job " << id << ", task states "
-                  << (source.empty() ? std::string("unknown: neither sacct nor scontrol knows it")
-                                     : "from " + source)
-                  << ")\n";
-      }
-    }
-    return finish(sweep::collect_results(grid, s.out_dir, tasks ? &*tasks : nullptr, states),
-                  false);
-  }
-  write(state);
-  const std::string id = sweep::submit(sub, s);
-  const std::size_t n = sub.tasks.jobs.size();
-  std::cerr << "sweep: submitted Slurm job " << id << ": " << n << " of " << grid.jobs.size()
-            << " jobs as an array"
-            << (s.slurm.max_parallel > 0
-                    ? ", " + std::to_string(s.slurm.max_parallel) + " at a time"
-                    : std::string())
-            << ", into " << s.out_dir << '\n';
-  if (no_wait) {
-    std::cout << id << '\n';
-    std::cerr << "sweep: collect with: swarmdrive sweep ... --backend slurm --collect --out "
-              << s.out_dir << '\n';
-    return kExitOk;
-  }
-  const auto update = [&](const sweep::TaskStates& states) {
-    write(sweep::collect_results(grid, s.out_dir, &sub.tasks, states));
-  };
-  const sweep::WaitResult w = sweep::wait_for_array(id, n, s, std::cerr, update);
-  if (!w.states.empty()) sweep::save_states(s.out_dir, id, w.states);
-  const std::vector<sweep::JobResult> results =
-      sweep::collect_results(grid, s.out_dir, &sub.tasks, w.states);
-  return finish(results, w.interrupted);
-}
-
-}  // namespace
-
-const char* sweep_usage() {
-  return "       swarmdrive sweep SWEEP.ini [--jobs N] [--out DIR] [--timeout S] [--dry-run]\n"
-         "                        [--report-only] [--backend local|slurm] [--slurm.<option> V]\n"
-         "                        [--no-wait] [--collect]\n";
-}
-
-int sweep_command(const std::vector<std::string>& args) {
-  std::vector<std::string> positional;
-  std::string jobs_text;
-  std::string out;
-  std::string timeout_text;
-  bool dry_run = false;
-  bool report_only = false;
-  bool help = false;
-  std::string backend = "local";
-  bool no_wait = false;
-  bool collect = false;
-  std::map<std::string, std::string> slurm_values;  // --slurm.<name>: text
-  std::vector<std::string> slurm_setup;
-  std::string task_list;
-  std::string task_index;
-  po::options_description d("sweep options", 110, 60);
-  auto add = d.add_options();
-  add("help,h", po::bool_switch(&help), "show this help");
-  add("jobs,j", po::value(&jobs_text)->value_name("N"), "jobs at a time (default: the cores)");
-  add("out", po::value(&out)->value_name("DIR"), "output folder (default runs/sweeps/<sweep>)");
-  add("timeout", po::value(&timeout_text)->value_name("S"),
-      "per-job wall-clock limit in s (default: [sweep] timeout; 0: none)");
-  add("dry-run", po::bool_switch(&dry_run),
-      "check the sweep file and print the jobs (run or skip) without running any");
-  add("report-only", po::bool_switch(&report_only),
-      "rebuild report.md from the output folder's jobs.csv");
-  add("backend", po::value(&backend)->value_name("B"),
-      "local (default: child processes here) or slurm (one Slurm job array)");
-  po::options_description sd("Slurm backend (--backend slurm; also [slurm] keys of the sweep file)",
-                             110, 60);
-  auto add_slurm = sd.add_options();
-  const std::map<std::string, std::pair<const char*, const char*>> slurm_help = {
+/// `--slurm.<name>` options that take a value: name → (value name, help).
+const std::map<std::string, std::pair<const char*, const char*>>& slurm_value_help() {
+  static const std::map<std::string, std::pair<const char*, const char*>> help = {
       {"partition", {"P", "sbatch --partition (default: the cluster's)"}},
       {"time",
        {"T",
@@ -295,175 +178,211 @@ int sweep_command(const std::vector<std::string>& args) {
       {"wait-timeout",
        {"S", "stop waiting after S s, leaving the array running (default 0: none)"}},
   };
-  for (const auto& [name, h] : slurm_help) {
-    add_slurm(("slurm." + name).c_str(), po::value(&slurm_values[name])->value_name(h.first),
+  return help;
+}
+
+/// The command line of `sweep`, as given.
+struct SweepArgs {
+  std::vector<std::string> positional;
+  std::string jobs_text;
+  std::string out;
+  std::string timeout_text;
+  bool dry_run = false;
+  bool report_only = false;
+  bool help = false;
+  std::string backend = "local";
+  bool no_wait = false;
+  bool collect = false;
+  std::map<std::string, std::string> slurm_values;  ///< --slurm.<name>: text
+  std::vector<std::string> slurm_setup;
+  std::string task_list;   ///< --slurm-task (hidden: an array task, from the batch script)
+  std::string task_index;  ///< --task-index (hidden; default $SLURM_ARRAY_TASK_ID)
+  po::variables_map vm;
+  /// True if `option` was given (not only its default).
+  bool given(const std::string& option) const {
+    return vm.count(option) != 0 && !vm[option].defaulted();
+  }
+  bool slurm() const { return backend == "slurm"; }
+};
+
+/// The options `--help` shows, bound to `a`.
+po::options_description visible_options(SweepArgs& a) {
+  po::options_description d("sweep options", 110, 60);
+  auto add = d.add_options();
+  add("help,h", po::bool_switch(&a.help), "show this help");
+  add("jobs,j", po::value(&a.jobs_text)->value_name("N"), "jobs at a time (default: the cores)");
+  add("out", po::value(&a.out)->value_name("DIR"), "output folder (default runs/sweeps/<sweep>)");
+  add("timeout", po::value(&a.timeout_text)->value_name("S"),
+      "per-job wall-clock limit in s (default: [sweep] timeout; 0: none)");
+  add("dry-run", po::bool_switch(&a.dry_run),
+      "check the sweep file and print the jobs (run or skip) without running any");
+  add("report-only", po::bool_switch(&a.report_only),
+      "rebuild report.md from the output folder's jobs.csv");
+  add("backend", po::value(&a.backend)->value_name("B"),
+      "local (default: child processes here) or slurm (one Slurm job array)");
+  po::options_description sd("Slurm backend (--backend slurm; also [slurm] keys of the sweep file)",
+                             110, 60);
+  auto add_slurm = sd.add_options();
+  for (const auto& [name, h] : slurm_value_help()) {
+    add_slurm(("slurm." + name).c_str(), po::value(&a.slurm_values[name])->value_name(h.first),
               h.second);
   }
-  add_slurm("slurm.setup", po::value(&slurm_setup)->value_name("LINE")->composing(),
+  add_slurm("slurm.setup", po::value(&a.slurm_setup)->value_name("LINE")->composing(),
             "a shell line of the batch script before the task, e.g. \"module load sumo\" "
             "(repeatable)");
-  add_slurm("no-wait", po::bool_switch(&no_wait), "submit, print the job id and return");
-  add_slurm("collect", po::bool_switch(&collect),
+  add_slurm("no-wait", po::bool_switch(&a.no_wait), "submit, print the job id and return");
+  add_slurm("collect", po::bool_switch(&a.collect),
             "build jobs.csv and report.md from the output folder (records and Slurm states) "
             "without submitting");
   d.add(sd);
+  return d;
+}
+
+/// Parses `args` into `a` (whose options `visible` describes).
+void parse_args(const std::vector<std::string>& args, const po::options_description& visible,
+                SweepArgs& a) {
   po::options_description hidden;
-  hidden.add_options()("sweep", po::value<std::vector<std::string>>(&positional));
-  hidden.add_options()("slurm-task", po::value(&task_list));   // an array task (the batch script)
-  hidden.add_options()("task-index", po::value(&task_index));  // default $SLURM_ARRAY_TASK_ID
+  hidden.add_options()("sweep", po::value<std::vector<std::string>>(&a.positional));
+  hidden.add_options()("slurm-task", po::value(&a.task_list));
+  hidden.add_options()("task-index", po::value(&a.task_index));
   po::options_description all;
-  all.add(d).add(hidden);
+  all.add(visible).add(hidden);
   po::positional_options_description pos;
   pos.add("sweep", -1);
-  po::variables_map vm;
-  po::store(po::command_line_parser(args).options(all).positional(pos).style(kStyle).run(), vm);
-  po::notify(vm);
-  if (help) {
-    std::cout << "usage:\n"
-              << sweep_usage() << '\n'
-              << d
-              << "\nexit codes: 0 every job ran (whatever its driving outcome), 2 invalid sweep "
-                 "input,\n            3 some job failed, crashed, timed out or was interrupted, "
-                 "130 the sweep was\n            interrupted; with --backend slurm also 3 if "
-                 "sbatch is missing or "
-                 "fails\n            (docs/sweeps.md)\n";
-    return kExitOk;
+  po::store(po::command_line_parser(args).options(all).positional(pos).style(kStyle).run(), a.vm);
+  po::notify(a.vm);
+}
+
+/// Two options that exclude each other, and the error when both are given.
+struct Conflict {
+  const char* a;
+  const char* b;
+  const char* message;
+};
+/// Checked first, in this order.
+constexpr std::array<Conflict, 1> kConflicts = {{
+    {"dry-run", "report-only", "sweep: give either --dry-run or --report-only"},
+}};
+/// Options only `--backend slurm` takes, checked in this order ("--X: only with --backend
+/// slurm"); --jobs is the one the Slurm backend refuses.
+constexpr std::array<const char*, 9> kSlurmOnly = {
+    "slurm.extra", "slurm.max-parallel", "slurm.partition", "slurm.poll", "slurm.time",
+    "slurm.wait-timeout", "slurm.setup", "no-wait", "collect"};
+/// The modes: at most one of them.
+constexpr std::array<const char*, 4> kModes = {"dry-run", "report-only", "collect", "no-wait"};
+
+/// The option-exclusion rules (docs/sweeps.md); the first broken one throws InputError.
+void check_exclusions(const SweepArgs& a) {
+  if (a.positional.size() != 1) throw InputError("sweep: expected one SWEEP.ini file");
+  for (const Conflict& c : kConflicts) {
+    if (a.given(c.a) && a.given(c.b)) throw InputError(c.message);
   }
-  if (vm.count("slurm-task") != 0) return slurm_task(task_list, task_index);
-  if (positional.size() != 1) throw InputError("sweep: expected one SWEEP.ini file");
-  if (dry_run && report_only) throw InputError("sweep: give either --dry-run or --report-only");
-  if (backend != "local" && backend != "slurm") {
-    throw InputError("--backend: expected local or slurm, got '" + backend + "'");
+  if (!a.slurm() && a.backend != "local") {
+    throw InputError("--backend: expected local or slurm, got '" + a.backend + "'");
   }
-  const bool slurm = backend == "slurm";
-  if (slurm && vm.count("jobs") != 0) {
+  if (a.slurm() && a.given("jobs")) {
     throw InputError("--jobs: not with --backend slurm (use --slurm.max-parallel N)");
   }
-  if (!slurm) {
-    for (const auto& [name, text] : slurm_values) {
-      if (vm.count("slurm." + name) != 0) {
-        throw InputError("--slurm." + name + ": only with --backend slurm");
-      }
-    }
-    if (!slurm_setup.empty() || no_wait || collect) {
-      throw InputError(std::string(!slurm_setup.empty() ? "--slurm.setup"
-                                   : no_wait            ? "--no-wait"
-                                                        : "--collect") +
-                       ": only with --backend slurm");
+  for (const char* option : kSlurmOnly) {
+    if (!a.slurm() && a.given(option)) {
+      throw InputError(std::string("--") + option + ": only with --backend slurm");
     }
   }
-  if (static_cast<int>(dry_run) + static_cast<int>(report_only) + static_cast<int>(collect) +
-          static_cast<int>(no_wait) >
-      1) {
+  const auto modes = std::count_if(kModes.begin(), kModes.end(),
+                                   [&](const char* m) { return a.given(m); });
+  if (modes > 1) {
     throw InputError("sweep: give at most one of --dry-run, --report-only, --collect, --no-wait");
   }
-  const std::string& sweep_arg = positional.front();
+}
 
-  const sweep::SweepFile file = sweep::parse_sweep_file(sweep_arg, key_catalog());
-  sweep::SlurmOptions slurm_options = file.slurm;
-  for (const auto& [name, text] : slurm_values) {
-    if (vm.count("slurm." + name) != 0) {
-      sweep::set_slurm_option(slurm_options, name, text, "--slurm." + name);
-    }
+/// The sweep file's [slurm] options with the command line's on top.
+sweep::SlurmOptions slurm_options(const sweep::SweepFile& file, const SweepArgs& a) {
+  sweep::SlurmOptions o = file.slurm;
+  for (const auto& [name, text] : a.slurm_values) {
+    if (a.given("slurm." + name)) sweep::set_slurm_option(o, name, text, "--slurm." + name);
   }
-  if (!slurm_setup.empty()) slurm_options.setup.clear();
-  for (const std::string& line : slurm_setup) {
-    sweep::set_slurm_option(slurm_options, "setup", line, "--slurm.setup");
+  if (!a.slurm_setup.empty()) o.setup.clear();
+  for (const std::string& line : a.slurm_setup) {
+    sweep::set_slurm_option(o, "setup", line, "--slurm.setup");
   }
-  if (out.empty()) out = (fs::path("runs") / "sweeps" / file.name).string();
-  out = fs::absolute(out).lexically_normal().string();
+  return o;
+}
 
-  if (report_only) {
-    const std::string csv = (fs::path(out) / "jobs.csv").string();
-    const sweep::Table table = sweep::parse_table(sweep::read_file(csv));
-    if (table.column("status") < 0 || table.column("scenario") < 0) {
-      throw InputError(csv + ": not a sweep's jobs.csv (no status or scenario column)");
-    }
-    std::string sumo;
-    const int c_dir = table.column("dir");
-    for (const auto& row : table.rows) {
-      if (!sumo.empty() || c_dir < 0) break;
-      const auto s = sweep::read_summary((fs::path(out) / row[c_dir]).string());
-      if (s.is_object()) sumo = s.value("sumo_version", std::string());
-    }
-    sweep::write_file_atomic((fs::path(out) / "report.md").string(),
-                             sweep::report_markdown(table, report_header(sweep_arg, out, sumo)));
-    std::cerr << "sweep: " << (fs::path(out) / "report.md").string() << " rebuilt from "
-              << table.rows.size() << " jobs\n";
-    return kExitOk;
+/// `--report-only`: report.md rebuilt from <out>/jobs.csv.
+int report_only(const std::string& sweep_arg, const std::string& out) {
+  const std::string csv = (fs::path(out) / "jobs.csv").string();
+  const sweep::Table table = sweep::parse_table(sweep::read_file(csv));
+  if (table.column("status") < 0 || table.column("scenario") < 0) {
+    throw InputError(csv + ": not a sweep's jobs.csv (no status or scenario column)");
   }
+  std::string sumo;
+  const int c_dir = table.column("dir");
+  for (const auto& row : table.rows) {
+    if (!sumo.empty() || c_dir < 0) break;
+    const auto s = sweep::read_summary((fs::path(out) / row[c_dir]).string());
+    if (s.is_object()) sumo = s.value("sumo_version", std::string());
+  }
+  sweep::write_file_atomic((fs::path(out) / "report.md").string(),
+                           sweep::report_markdown(table, report_header(sweep_arg, out, sumo)));
+  std::cerr << "sweep: " << (fs::path(out) / "report.md").string() << " rebuilt from "
+            << table.rows.size() << " jobs\n";
+  return kExitOk;
+}
 
+/// The local runner's options from the sweep file and the command line.
+sweep::RunnerOptions runner_options(const sweep::SweepFile& file, const SweepArgs& a,
+                                    const std::string& out) {
   sweep::RunnerOptions options;
   options.out_dir = out;
   options.jobs = default_jobs();
-  if (vm.count("jobs") != 0) {
-    options.jobs = sim::parse_option_value<int>("--jobs", jobs_text);
+  if (a.given("jobs")) {
+    options.jobs = sim::parse_option_value<int>("--jobs", a.jobs_text);
     if (options.jobs < 1)
-      throw InputError("--jobs: expected an integer >= 1, got '" + jobs_text + "'");
+      throw InputError("--jobs: expected an integer >= 1, got '" + a.jobs_text + "'");
   }
   options.timeout_s = file.timeout_s;
-  if (vm.count("timeout") != 0) {
-    options.timeout_s = sim::parse_option_value<double>("--timeout", timeout_text);
+  if (a.given("timeout")) {
+    options.timeout_s = sim::parse_option_value<double>("--timeout", a.timeout_text);
     if (options.timeout_s < 0.0) {
-      throw InputError("--timeout: expected seconds >= 0 (0: none), got '" + timeout_text + "'");
+      throw InputError("--timeout: expected seconds >= 0 (0: none), got '" + a.timeout_text +
+                       "'");
     }
   }
   options.kill_grace_s = file.kill_grace_s;
   options.executable = this_executable();
   options.progress_bar = ::isatty(STDERR_FILENO) == 1;
+  return options;
+}
 
-  const sweep::Grid grid = sweep::expand_grid(file);
-  validate_jobs(file, grid);
+/// `--dry-run` (local backend): every job, to run or to skip.
+int local_dry_run(const sweep::Grid& grid, const sweep::RunnerOptions& options) {
+  const std::vector<sweep::JobResult> state = sweep::resume_state(grid, options);
+  std::size_t skip = 0;
+  for (std::size_t i = 0; i < grid.jobs.size(); ++i) {
+    const sweep::Job& job = grid.jobs[i];
+    const bool done = state[i].status == sweep::Status::ok;
+    skip += done ? 1 : 0;
+    std::cout << (done ? "skip " : "run  ") << job.name << "  :";
+    for (const std::string& a : job.run_args(sweep::job_dir(options.out_dir, job))) {
+      std::cout << ' ' << a;
+    }
+    std::cout << '\n';
+  }
+  std::cout << grid.jobs.size() << " jobs (" << grid.jobs.size() - skip << " to run, " << skip
+            << " finished earlier) into " << options.out_dir << '\n';
+  return kExitOk;
+}
 
-  sweep::SlurmSweep slurm_sweep;
-  if (slurm) {
-    slurm_sweep = {file.file,
-                   file.name,
-                   out,
-                   real_executable(),
-                   options.executable,
-                   options.timeout_s,
-                   options.kill_grace_s,
-                   slurm_options};
-  }
-  if (dry_run && slurm) {
-    const std::vector<sweep::JobResult> state = sweep::resume_state(grid, options);
-    const sweep::Submission sub = sweep::prepare_submission(grid, state, slurm_sweep);
-    const std::size_t n = sub.tasks.jobs.size();
-    if (n == 0) {
-      std::cout << "nothing to submit: all " << grid.jobs.size() << " jobs finished earlier in "
-                << out << '\n';
-      return kExitOk;
-    }
-    std::cout << "# " << sweep::script_path(out) << '\n' << sub.script << "\n# command:";
-    for (const std::string& a : sub.sbatch) std::cout << ' ' << sweep::shell_quote(a);
-    std::cout << "\n\n# tasks (" << sweep::task_list_path(out) << ")\n";
-    for (std::size_t i = 0; i < n; ++i) {
-      const sweep::Job& job = sub.tasks.jobs[i];
-      std::cout << "task " << i << "  " << job.name << "  :";
-      for (const std::string& a : job.run_args(sweep::job_dir(out, job))) std::cout << ' ' << a;
-      std::cout << '\n';
-    }
-    std::cout << grid.jobs.size() << " jobs (" << n << " to submit as one array, "
-              << grid.jobs.size() - n << " finished earlier) into " << out << '\n';
-    return kExitOk;
-  }
-  if (dry_run) {
-    const std::vector<sweep::JobResult> state = sweep::resume_state(grid, options);
-    std::size_t skip = 0;
-    for (std::size_t i = 0; i < grid.jobs.size(); ++i) {
-      const sweep::Job& job = grid.jobs[i];
-      const bool done = state[i].status == sweep::Status::ok;
-      skip += done ? 1 : 0;
-      std::cout << (done ? "skip " : "run  ") << job.name << "  :";
-      for (const std::string& a : job.run_args(sweep::job_dir(out, job))) std::cout << ' ' << a;
-      std::cout << '\n';
-    }
-    std::cout << grid.jobs.size() << " jobs (" << grid.jobs.size() - skip << " to run, " << skip
-              << " finished earlier) into " << out << '\n';
-    return kExitOk;
-  }
+/// The exit code of a sweep whose jobs all ended: 0, 3 if one did not run, 130 interrupted.
+int sweep_exit_code(const std::map<std::string, std::size_t>& bad, bool interrupted) {
+  if (interrupted) return kExitInterrupted;
+  return bad.empty() ? kExitOk : kExitJobsFailed;
+}
 
+/// Runs the sweep (either backend) holding the output folder's lock.
+int run_sweep(const sweep::Grid& grid, const std::string& sweep_arg, const SweepArgs& a,
+              sweep::RunnerOptions options, const sweep::SlurmSweep& slurm_sweep) {
+  const std::string& out = options.out_dir;
   std::error_code ec;
   fs::create_directories(out, ec);
   if (ec) throw InputError(out + ": cannot create the output folder (" + ec.message() + ")");
@@ -473,21 +392,71 @@ int sweep_command(const std::vector<std::string>& args) {
   std::vector<std::string> dirs;
   for (const sweep::Job& job : grid.jobs) dirs.push_back(job.name);
   options.on_update = [&](const std::vector<sweep::JobResult>& results) {
-    const std::string csv = sweep::jobs_csv(grid, results, dirs, slurm);
+    const std::string csv = sweep::jobs_csv(grid, results, dirs, a.slurm());
     sweep::write_file_atomic(csv_path, csv);
     sweep::write_file_atomic(
         report_path, sweep::report_markdown(sweep::parse_table(csv),
                                             report_header(sweep_arg, out, sumo_version(results))));
   };
-
-  if (slurm) return slurm_sweep_run(grid, slurm_sweep, collect, no_wait, options.on_update);
-
+  if (a.slurm()) {
+    const SweepOutput output{options.on_update,
+                             [&](const std::vector<sweep::JobResult>& results, bool interrupted) {
+                               options.on_update(results);
+                               return sweep_exit_code(
+                                   print_summary(results, csv_path, report_path), interrupted);
+                             }};
+    return slurm_sweep_run(grid, slurm_sweep, a.collect, a.no_wait, output);
+  }
   std::cerr << "sweep: " << grid.jobs.size() << " jobs, " << options.jobs << " at a time, into "
             << out << '\n';
   const sweep::RunOutcome result = sweep::run_grid(grid, options, std::cerr);
-  const auto bad = print_summary(result.results, csv_path, report_path);
-  if (result.interrupted) return kExitInterrupted;
-  return bad.empty() ? kExitOk : kExitJobsFailed;
+  return sweep_exit_code(print_summary(result.results, csv_path, report_path), result.interrupted);
+}
+
+int print_help(const po::options_description& visible) {
+  std::cout << "usage:\n"
+            << sweep_usage() << '\n'
+            << visible
+            << "\nexit codes: 0 every job ran (whatever its driving outcome), 2 invalid sweep "
+               "input,\n            3 some job failed, crashed, timed out or was interrupted, "
+               "130 the sweep was\n            interrupted; with --backend slurm also 3 if "
+               "sbatch is missing or "
+               "fails\n            (docs/sweeps.md)\n";
+  return kExitOk;
+}
+}  // namespace
+
+const char* sweep_usage() {
+  return "       swarmdrive sweep SWEEP.ini [--jobs N] [--out DIR] [--timeout S] [--dry-run]\n"
+         "                        [--report-only] [--backend local|slurm] [--slurm.<option> V]\n"
+         "                        [--no-wait] [--collect]\n";
+}
+
+int sweep_command(const std::vector<std::string>& args) {
+  SweepArgs a;
+  const po::options_description visible = visible_options(a);
+  parse_args(args, visible, a);
+  if (a.help) return print_help(visible);
+  if (a.vm.count("slurm-task") != 0) return slurm_task(a.task_list, a.task_index);
+  check_exclusions(a);
+  const std::string& sweep_arg = a.positional.front();
+
+  const sweep::SweepFile file = sweep::parse_sweep_file(sweep_arg, key_catalog());
+  const sweep::SlurmOptions slurm = slurm_options(file, a);
+  std::string out = a.out.empty() ? (fs::path("runs") / "sweeps" / file.name).string() : a.out;
+  out = fs::absolute(out).lexically_normal().string();
+  if (a.report_only) return report_only(sweep_arg, out);
+
+  const sweep::RunnerOptions options = runner_options(file, a, out);
+  const sweep::Grid grid = sweep::expand_grid(file);
+  validate_jobs(file, grid);
+  sweep::SlurmSweep slurm_sweep;
+  if (a.slurm()) {
+    slurm_sweep = {file.file,         file.name,         out,  real_executable(),
+                   options.executable, options.timeout_s, options.kill_grace_s, slurm};
+  }
+  if (a.dry_run) return a.slurm() ? slurm_dry_run(grid, slurm_sweep) : local_dry_run(grid, options);
+  return run_sweep(grid, sweep_arg, a, options, slurm_sweep);
 }
 
 }  // namespace swarmdrive::cli
