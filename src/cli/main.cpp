@@ -128,6 +128,43 @@ nlohmann::json timing_json(std::vector<double> ms) {
           {"repeats", ms.size()}};
 }
 
+/// --threads, --seed (each instead of its planner.* key) into `options`, validated; returns
+/// --repeat.
+int apply_plan_args(const PlanArgs& a, const po::variables_map& vm, planner::Options& options) {
+  if (vm.count("threads") != 0) {
+    if (!vm["planner.threads"].defaulted()) {
+      throw InputError("--threads: give either --threads or --planner.threads");
+    }
+    options.threads = parse_option_value<int>("--threads", a.threads);
+  }
+  if (vm.count("seed") != 0) {
+    if (!vm["planner.seed"].defaulted()) {
+      throw InputError("--seed: give either --seed or --planner.seed");
+    }
+    options.pso.seed = parse_option_value<std::uint64_t>("--seed", a.seed);
+  }
+  const int repeat = parse_option_value<int>("--repeat", a.repeat);
+  if (repeat < 1) throw InputError("--repeat: expected an integer >= 1, got '" + a.repeat + "'");
+  validate_options(options);
+  return repeat;
+}
+
+/// Plans `snapshot` `repeat` times with a fresh planner each time (cold start, independent
+/// repeats); returns the first plan, each planning's wall time in `times_ms` (ms).
+planner::Plan plan_repeatedly(const world::Snapshot& snapshot, const planner::Options& options,
+                              bool swarms, int repeat, std::vector<double>& times_ms) {
+  std::optional<planner::Plan> first;
+  for (int r = 0; r < repeat; ++r) {
+    planner::Planner planner(options);
+    const auto t0 = std::chrono::steady_clock::now();
+    planner::Plan cycle = planner.plan(snapshot, swarms);
+    const auto t1 = std::chrono::steady_clock::now();
+    times_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+    if (!first) first = std::move(cycle);
+  }
+  return std::move(*first);
+}
+
 int run_plan(const std::vector<std::string>& args) {
   planner::Options options;
   if (const auto config = find_config(args)) {
@@ -156,21 +193,7 @@ int run_plan(const std::vector<std::string>& args) {
   if (a.snapshot.size() > 1) {
     throw InputError(a.snapshot[1] + ": unexpected argument (plan takes one SNAPSHOT.json)");
   }
-  if (vm.count("threads") != 0) {
-    if (!vm["planner.threads"].defaulted()) {
-      throw InputError("--threads: give either --threads or --planner.threads");
-    }
-    options.threads = parse_option_value<int>("--threads", a.threads);
-  }
-  if (vm.count("seed") != 0) {
-    if (!vm["planner.seed"].defaulted()) {
-      throw InputError("--seed: give either --seed or --planner.seed");
-    }
-    options.pso.seed = parse_option_value<std::uint64_t>("--seed", a.seed);
-  }
-  const int repeat = parse_option_value<int>("--repeat", a.repeat);
-  if (repeat < 1) throw InputError("--repeat: expected an integer >= 1, got '" + a.repeat + "'");
-  validate_options(options);
+  const int repeat = apply_plan_args(a, vm, options);
 
   // Open the output first: a bad --out path fails before the (possibly long) planning.
   const bool write_out = vm.count("out") != 0;
@@ -183,19 +206,11 @@ int run_plan(const std::vector<std::string>& args) {
   }
 
   const world::Snapshot snapshot = world::load_snapshot(a.snapshot.front());
-  std::optional<planner::Plan> first;
   std::vector<double> times_ms;
-  for (int r = 0; r < repeat; ++r) {
-    planner::Planner planner(options);  // fresh each time: cold start, independent repeats
-    const auto t0 = std::chrono::steady_clock::now();
-    planner::Plan cycle = planner.plan(snapshot, a.swarms);
-    const auto t1 = std::chrono::steady_clock::now();
-    times_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
-    if (!first) first = std::move(cycle);
-  }
+  const planner::Plan first = plan_repeatedly(snapshot, options, a.swarms, repeat, times_ms);
 
   const nlohmann::json result = {
-      {"plan", planner::plan_to_json(*first, a.swarms)},
+      {"plan", planner::plan_to_json(first, a.swarms)},
       {"timing_ms", timing_json(times_ms)},
       {"threads", options.threads},
       {"seed", options.pso.seed},

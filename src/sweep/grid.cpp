@@ -135,6 +135,67 @@ std::vector<std::pair<std::string, std::string>> Job::scenario_overrides() const
   return o;
 }
 
+namespace {
+
+/// The densities of one scenario: its own [density] entry, else the sweep's, else the
+/// scenario's; 'shipped' expanded from its traffic template (or the sweep's traffic.routes).
+std::vector<std::string> densities_of(const SweepFile& sweep, const ScenarioInfo& info) {
+  const auto own = sweep.scenario_densities.find(info.name);
+  std::vector<std::string> densities =
+      own != sweep.scenario_densities.end() ? own->second : sweep.densities;
+  if (densities.empty()) densities = {info.density};
+  if (densities.size() != 1 || densities.front() != kShipped) return densities;
+  // A traffic.routes given by the sweep file replaces the scenario's template for 'shipped'.
+  const KeyValues* routes_key = nullptr;
+  for (const KeyValues& kv : sweep.keys) {
+    if (kv.key == "traffic.routes") routes_key = &kv;
+  }
+  std::string templ = info.traffic_template;
+  if (routes_key != nullptr) {
+    if (routes_key->values.size() != 1) {
+      throw InputError(sweep.file + ": density." + info.name + ": '" + kShipped +
+                       "' needs a single traffic.routes, the sweep file varies it");
+    }
+    templ = routes_key->values.front();
+  }
+  return shipped_densities(templ, sweep.file + ": " + info.name);
+}
+
+/// Adds `base` once per combination of the varied keys' values (an odometer: the last key
+/// changes fastest), each named after its values; throws if two share a name or the grid grows
+/// past kMaxJobs.
+void add_varied_jobs(const SweepFile& sweep, const Job& base,
+                     const std::vector<const KeyValues*>& varied, std::set<std::string>& names,
+                     Grid& grid) {
+  // Keys whose values are paths (absolute after parsing) are named by file stem.
+  const auto is_path_value = [](const std::string& v) { return !v.empty() && v.front() == '/'; };
+  std::vector<std::size_t> index(varied.size(), 0);
+  while (true) {
+    Job job = base;
+    for (std::size_t k = 0; k < varied.size(); ++k) {
+      const std::string& value = varied[k]->values[index[k]];
+      job.varied.push_back(value);
+      job.overrides.emplace_back(varied[k]->key, value);
+      job.name += "_" + varied[k]->key + "-" + name_token(value, is_path_value(value));
+    }
+    if (!names.insert(job.name).second) {
+      throw InputError(sweep.file + ": two jobs would share the folder '" + job.name +
+                       "' (values that differ only in characters a folder name "
+                       "cannot hold, or paths with the same file name)");
+    }
+    grid.jobs.push_back(std::move(job));
+    if (grid.jobs.size() > kMaxJobs) {
+      throw InputError(sweep.file + ": the grid has more than " + std::to_string(kMaxJobs) +
+                       " jobs");
+    }
+    std::size_t k = varied.size();
+    while (k > 0 && ++index[k - 1] == varied[k - 1]->values.size()) index[--k] = 0;
+    if (k == 0) break;
+  }
+}
+
+}  // namespace
+
 Grid expand_grid(const SweepFile& sweep,
                  const std::function<ScenarioInfo(const std::string&)>& probe) {
   Grid grid;
@@ -148,73 +209,28 @@ Grid expand_grid(const SweepFile& sweep,
       fixed.emplace_back(kv.key, kv.values.front());
     }
   }
-  // A traffic.routes given by the sweep file replaces the scenario's template for 'shipped'.
-  const KeyValues* routes_key = nullptr;
-  for (const KeyValues& kv : sweep.keys) {
-    if (kv.key == "traffic.routes") routes_key = &kv;
-  }
-  // Keys whose values are paths (absolute after parsing) are named by file stem.
-  const auto is_path_value = [](const std::string& v) { return !v.empty() && v.front() == '/'; };
-
   const std::vector<std::string> drivers =
       sweep.drivers.empty() ? std::vector<std::string>{"swarmdrive"} : sweep.drivers;
   std::set<std::string> names;
   for (const std::string& ini : sweep.scenarios) {
     const ScenarioInfo info = probe(ini);
-    const auto own = sweep.scenario_densities.find(info.name);
-    std::vector<std::string> densities =
-        own != sweep.scenario_densities.end() ? own->second : sweep.densities;
-    if (densities.empty()) densities = {info.density};
-    if (densities.size() == 1 && densities.front() == kShipped) {
-      std::string templ = info.traffic_template;
-      if (routes_key != nullptr) {
-        if (routes_key->values.size() != 1) {
-          throw InputError(sweep.file + ": density." + info.name + ": '" + kShipped +
-                           "' needs a single traffic.routes, the sweep file varies it");
-        }
-        templ = routes_key->values.front();
-      }
-      densities = shipped_densities(templ, sweep.file + ": " + info.name);
-    }
+    const std::vector<std::string> densities = densities_of(sweep, info);
     const std::vector<std::string> seeds =
         sweep.seeds.empty() ? std::vector<std::string>{info.seed} : sweep.seeds;
-
     for (const std::string& driver : drivers) {
       for (const std::string& density : densities) {
         for (const std::string& seed : seeds) {
-          // Odometer over the varied keys: the last key changes fastest.
-          std::vector<std::size_t> index(varied.size(), 0);
-          while (true) {
-            Job job;
-            job.scenario = info.name;
-            job.scenario_file = ini;
-            job.driver = driver;
-            job.pass_driver = !sweep.drivers.empty();
-            job.fcd = sweep.fcd;
-            job.density = density;
-            job.seed = seed;
-            job.overrides = fixed;
-            job.name = info.name + "/" + driver + "/d" + name_token(density, false) + "_s" + seed;
-            for (std::size_t k = 0; k < varied.size(); ++k) {
-              const std::string& value = varied[k]->values[index[k]];
-              job.varied.push_back(value);
-              job.overrides.emplace_back(varied[k]->key, value);
-              job.name += "_" + varied[k]->key + "-" + name_token(value, is_path_value(value));
-            }
-            if (!names.insert(job.name).second) {
-              throw InputError(sweep.file + ": two jobs would share the folder '" + job.name +
-                               "' (values that differ only in characters a folder name "
-                               "cannot hold, or paths with the same file name)");
-            }
-            grid.jobs.push_back(std::move(job));
-            if (grid.jobs.size() > kMaxJobs) {
-              throw InputError(sweep.file + ": the grid has more than " + std::to_string(kMaxJobs) +
-                               " jobs");
-            }
-            std::size_t k = varied.size();
-            while (k > 0 && ++index[k - 1] == varied[k - 1]->values.size()) index[--k] = 0;
-            if (k == 0) break;
-          }
+          Job job;
+          job.scenario = info.name;
+          job.scenario_file = ini;
+          job.driver = driver;
+          job.pass_driver = !sweep.drivers.empty();
+          job.fcd = sweep.fcd;
+          job.density = density;
+          job.seed = seed;
+          job.overrides = fixed;
+          job.name = info.name + "/" + driver + "/d" + name_token(density, false) + "_s" + seed;
+          add_varied_jobs(sweep, job, varied, names, grid);
         }
       }
     }

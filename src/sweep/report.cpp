@@ -86,40 +86,46 @@ std::string utc_now() {
   return buf;
 }
 
-std::string report_markdown(const Table& jobs, const ReportHeader& h) {
+namespace {
+
+using Rows = std::vector<const std::vector<std::string>*>;
+
+/// The rows of jobs.csv grouped for the report: scenarios, drivers and groups in first-appearance
+/// order (the grid's order), the varied keys (the columns between seed and status).
+struct Grouped {
+  std::vector<std::string> varied_keys;
+  std::vector<std::string> scenarios;
+  std::vector<std::string> drivers;
+  std::map<std::string, std::vector<Group>> groups;  ///< per scenario
+  std::map<std::string, int> status_counts;
+};
+
+Grouped group_rows(const Table& jobs) {
   const int c_scenario = jobs.column("scenario");
   const int c_driver = jobs.column("driver");
   const int c_density = jobs.column("density");
   const int c_seed = jobs.column("seed");
   const int c_status = jobs.column("status");
-  const int c_goal = jobs.column("goal_reached");
-  const int c_coll = jobs.column("collisions");
-  std::vector<std::string> varied_keys;
+  Grouped g;
   std::vector<int> varied_cols;
   for (int c = c_seed + 1; c_seed >= 0 && c < c_status; ++c) {
-    varied_keys.push_back(jobs.header[c]);
+    g.varied_keys.push_back(jobs.header[c]);
     varied_cols.push_back(c);
   }
-
-  // Scenarios, drivers and groups in first-appearance order (the grid's order).
-  std::vector<std::string> scenarios;
-  std::vector<std::string> drivers;
-  std::map<std::string, std::vector<Group>> groups;
-  std::map<std::string, int> status_counts;
   for (const auto& row : jobs.rows) {
-    ++status_counts[row[c_status]];
+    ++g.status_counts[row[c_status]];
     const std::string& sc = row[c_scenario];
-    if (std::find(scenarios.begin(), scenarios.end(), sc) == scenarios.end()) {
-      scenarios.push_back(sc);
+    if (std::find(g.scenarios.begin(), g.scenarios.end(), sc) == g.scenarios.end()) {
+      g.scenarios.push_back(sc);
     }
-    if (std::find(drivers.begin(), drivers.end(), row[c_driver]) == drivers.end()) {
-      drivers.push_back(row[c_driver]);
+    if (std::find(g.drivers.begin(), g.drivers.end(), row[c_driver]) == g.drivers.end()) {
+      g.drivers.push_back(row[c_driver]);
     }
     std::vector<std::string> varied;
     for (const int c : varied_cols) varied.push_back(row[c]);
-    auto& list = groups[sc];
-    auto it = std::find_if(list.begin(), list.end(), [&](const Group& g) {
-      return g.density == row[c_density] && g.driver == row[c_driver] && g.varied == varied;
+    auto& list = g.groups[sc];
+    auto it = std::find_if(list.begin(), list.end(), [&](const Group& x) {
+      return x.density == row[c_density] && x.driver == row[c_driver] && x.varied == varied;
     });
     if (it == list.end()) {
       list.push_back({row[c_density], row[c_driver], varied, {}});
@@ -127,8 +133,11 @@ std::string report_markdown(const Table& jobs, const ReportHeader& h) {
     }
     it->rows.push_back(&row);
   }
+  return g;
+}
 
-  std::ostringstream md;
+/// The title, the sweep's header lines and the paragraph that explains the columns.
+void write_header(std::ostream& md, const Table& jobs, const ReportHeader& h, Grouped& g) {
   md << "# Sweep report: " << h.sweep_file << "\n\n";
   md << "- sweep file: `" << h.sweep_file << "`, outputs: `" << h.out_dir << "`\n";
   md << "- date: " << h.date_utc << "\n";
@@ -138,67 +147,77 @@ std::string report_markdown(const Table& jobs, const ReportHeader& h) {
   md << "\n- jobs: " << jobs.rows.size();
   bool first = true;
   for (const char* st : {"ok", "failed", "crashed", "timeout", "interrupted", "pending"}) {
-    if (status_counts[st] == 0) continue;
-    md << (first ? " (" : ", ") << status_counts[st] << ' ' << st;
+    if (g.status_counts[st] == 0) continue;
+    md << (first ? " (" : ", ") << g.status_counts[st] << ' ' << st;
     first = false;
   }
   md << (first ? "" : ")") << "\n\n";
-  md << "One row per density" << (drivers.size() > 1 ? ", driver" : "")
-     << (varied_keys.empty() ? "" : " and value of the varied keys")
+  md << "One row per density" << (g.drivers.size() > 1 ? ", driver" : "")
+     << (g.varied_keys.empty() ? "" : " and value of the varied keys")
      << ", aggregated over the seeds. *ran*: jobs that ran / jobs; *success*: goal reached "
         "without collision, of the jobs that ran; *collisions*: collision episodes, summed; "
         "*min clearance*: the smallest over the seeds; the other columns: means over the seeds "
         "(travel time over the runs that reached the goal). Per-job values: `jobs.csv`.\n";
+}
 
-  const bool show_driver = drivers.size() > 1;
-  for (const std::string& sc : scenarios) {
-    auto& list = groups[sc];
-    std::stable_sort(list.begin(), list.end(), [](const Group& a, const Group& b) {
-      const std::optional<double> x = text::parse_number<double>(a.density);
-      const std::optional<double> y = text::parse_number<double>(b.density);
-      if (x && y) return *x < *y;
-      return x && !y;
-    });
-    md << "\n## " << sc << "\n\n| density (veh/h/lane) |";
-    if (show_driver) md << " driver |";
-    for (const std::string& k : varied_keys) md << ' ' << k << " |";
-    md << " ran | success | collisions | mean speed (m/s) | min clearance (m) | RMS jerk (m/s³) |"
-          " travel time (s) | plan ms p50 | plan ms p99 |\n|---:|";
-    if (show_driver) md << "---|";
-    for (std::size_t k = 0; k < varied_keys.size(); ++k) md << "---:|";
-    md << "---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
-    for (const Group& g : list) {
-      std::vector<const std::vector<std::string>*> ran;
-      for (const auto* r : g.rows) {
-        if ((*r)[c_status] == "ok") ran.push_back(r);
-      }
-      int success = 0;
-      long collisions = 0;
-      for (const auto* r : ran) {
-        const std::optional<double> coll =
-            c_coll >= 0 ? text::parse_number<double>((*r)[c_coll]) : std::nullopt;
-        if (coll) collisions += std::lround(*coll);
-        if (c_goal >= 0 && (*r)[c_goal] == "1" && coll && *coll == 0.0) ++success;
-      }
-      md << "| " << g.density << " |";
-      if (show_driver) md << ' ' << g.driver << " |";
-      for (const std::string& v : g.varied) md << ' ' << v << " |";
-      md << ' ' << ran.size() << '/' << g.rows.size() << " | ";
-      if (ran.empty()) {
-        md << "— | — | — | — | — | — | — | — |\n";
-        continue;
-      }
-      md << fixed(100.0 * success / static_cast<double>(ran.size()), 0) << " % | " << collisions
-         << " | " << show(mean_of(ran, jobs.column("mean_speed_mps")), 2) << " | "
-         << show(min_of(ran, jobs.column("min_clearance_m")), 2) << " | "
-         << show(mean_of(ran, jobs.column("rms_jerk_mps3")), 2) << " | "
-         << show(mean_of(ran, jobs.column("travel_time_s")), 1) << " | "
-         << show(mean_of(ran, jobs.column("plan_ms_p50")), 1) << " | "
-         << show(mean_of(ran, jobs.column("plan_ms_p99")), 1) << " |\n";
-    }
+/// One row of a scenario's table: a group aggregated over its seeds.
+void write_group_row(std::ostream& md, const Table& jobs, const Group& g, bool show_driver) {
+  const int c_status = jobs.column("status");
+  const int c_goal = jobs.column("goal_reached");
+  const int c_coll = jobs.column("collisions");
+  Rows ran;
+  for (const auto* r : g.rows) {
+    if ((*r)[c_status] == "ok") ran.push_back(r);
   }
+  int success = 0;
+  long collisions = 0;
+  for (const auto* r : ran) {
+    const std::optional<double> coll =
+        c_coll >= 0 ? text::parse_number<double>((*r)[c_coll]) : std::nullopt;
+    if (coll) collisions += std::lround(*coll);
+    if (c_goal >= 0 && (*r)[c_goal] == "1" && coll && *coll == 0.0) ++success;
+  }
+  md << "| " << g.density << " |";
+  if (show_driver) md << ' ' << g.driver << " |";
+  for (const std::string& v : g.varied) md << ' ' << v << " |";
+  md << ' ' << ran.size() << '/' << g.rows.size() << " | ";
+  if (ran.empty()) {
+    md << "— | — | — | — | — | — | — | — |\n";
+    return;
+  }
+  md << fixed(100.0 * success / static_cast<double>(ran.size()), 0) << " % | " << collisions
+     << " | " << show(mean_of(ran, jobs.column("mean_speed_mps")), 2) << " | "
+     << show(min_of(ran, jobs.column("min_clearance_m")), 2) << " | "
+     << show(mean_of(ran, jobs.column("rms_jerk_mps3")), 2) << " | "
+     << show(mean_of(ran, jobs.column("travel_time_s")), 1) << " | "
+     << show(mean_of(ran, jobs.column("plan_ms_p50")), 1) << " | "
+     << show(mean_of(ran, jobs.column("plan_ms_p99")), 1) << " |\n";
+}
 
-  // The jobs that did not run, with where to look.
+/// A scenario's section: its table, one row per group in density order.
+void write_scenario(std::ostream& md, const Table& jobs, const std::string& sc, Grouped& g) {
+  const bool show_driver = g.drivers.size() > 1;
+  auto& list = g.groups[sc];
+  std::stable_sort(list.begin(), list.end(), [](const Group& a, const Group& b) {
+    const std::optional<double> x = text::parse_number<double>(a.density);
+    const std::optional<double> y = text::parse_number<double>(b.density);
+    if (x && y) return *x < *y;
+    return x && !y;
+  });
+  md << "\n## " << sc << "\n\n| density (veh/h/lane) |";
+  if (show_driver) md << " driver |";
+  for (const std::string& k : g.varied_keys) md << ' ' << k << " |";
+  md << " ran | success | collisions | mean speed (m/s) | min clearance (m) | RMS jerk (m/s³) |"
+        " travel time (s) | plan ms p50 | plan ms p99 |\n|---:|";
+  if (show_driver) md << "---|";
+  for (std::size_t k = 0; k < g.varied_keys.size(); ++k) md << "---:|";
+  md << "---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  for (const Group& row : list) write_group_row(md, jobs, row, show_driver);
+}
+
+/// The jobs that did not run, with where to look (nothing if every job ran).
+void write_not_run(std::ostream& md, const Table& jobs) {
+  const int c_status = jobs.column("status");
   const int c_job = jobs.column("job");
   const int c_exit = jobs.column("exit_code");
   const int c_slurm = jobs.column("slurm_state");  // Slurm backend only
@@ -214,6 +233,16 @@ std::string report_markdown(const Table& jobs, const ReportHeader& h) {
        << (c_exit >= 0 && !row[c_exit].empty() ? row[c_exit] : "—") << " | `logs/" << row[c_job]
        << ".log` |\n";
   }
+}
+
+}  // namespace
+
+std::string report_markdown(const Table& jobs, const ReportHeader& h) {
+  Grouped g = group_rows(jobs);
+  std::ostringstream md;
+  write_header(md, jobs, h, g);
+  for (const std::string& sc : g.scenarios) write_scenario(md, jobs, sc, g);
+  write_not_run(md, jobs);
   return md.str();
 }
 

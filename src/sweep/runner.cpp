@@ -143,139 +143,176 @@ std::vector<JobResult> resume_state(const Grid& grid, const RunnerOptions& optio
   return results;
 }
 
-RunOutcome run_grid(const Grid& grid, const RunnerOptions& options, std::ostream& progress_os) {
-  RunOutcome outcome;
-  outcome.results = resume_state(grid, options);
-  std::vector<std::size_t> todo;
-  for (std::size_t i = 0; i < grid.jobs.size(); ++i) {
-    if (outcome.results[i].status != Status::ok) todo.push_back(i);
+namespace {
+
+/// One run of the pool: the jobs to do, the running ones, and what they gave.
+class Pool {
+ public:
+  Pool(const Grid& grid, const RunnerOptions& options, std::ostream& progress_os)
+      : grid_(grid), options_(options) {
+    outcome_.results = resume_state(grid, options);
+    for (std::size_t i = 0; i < grid.jobs.size(); ++i) {
+      if (outcome_.results[i].status != Status::ok) todo_.push_back(i);
+    }
+    update();
+    progress_.emplace(progress_os, grid.jobs.size(), grid.jobs.size() - todo_.size(),
+                      options.progress_bar);
   }
-  const auto update = [&] {
-    if (options.on_update) options.on_update(outcome.results);
-  };
-  update();
 
-  Progress progress(progress_os, grid.jobs.size(), grid.jobs.size() - todo.size(),
-                    options.progress_bar);
-  const SignalBlock block;
-  const sigset_t signals = sweep_signals();
-  std::map<pid_t, Slot> running;
-  std::size_t next = 0;
-  int interrupts = 0;
+  RunOutcome run() {
+    const SignalBlock block;
+    const sigset_t signals = sweep_signals();
+    while (true) {
+      // Start jobs while there is room (none once interrupted).
+      while (interrupts_ == 0 && next_ < todo_.size() &&
+             static_cast<int>(running_.size()) < options_.jobs) {
+        start(todo_[next_++], block.old_mask());
+      }
+      if (running_.empty() && (interrupts_ > 0 || next_ == todo_.size())) break;
+      timespec wait{0, kPollNs};
+      siginfo_t info{};
+      const int sig = sigtimedwait(&signals, &info, &wait);
+      if (sig == SIGINT || sig == SIGTERM || sig == SIGHUP) interrupt();
+      reap();
+      check_timeouts();
+      progress_->tick(running());
+    }
+    progress_->close();
+    update();
+    return std::move(outcome_);
+  }
 
-  const auto terminate = [&](Slot& s, bool timeout) {
+ private:
+  int running() const { return static_cast<int>(running_.size()); }
+  void update() {
+    if (options_.on_update) options_.on_update(outcome_.results);
+  }
+  std::string dir_of(const Job& job) const { return job_dir(options_.out_dir, job); }
+
+  /// Starts job `i`: a fresh job folder, its record ("running") and its log with the command.
+  void start(std::size_t i, const sigset_t& child_mask) {
+    const Job& job = grid_.jobs[i];
+    const std::string dir = dir_of(job);
+    const std::string log = log_path(options_.out_dir, job);
+    std::vector<std::string> argv = job.run_args(dir);
+    const nlohmann::json record = job_record(job, argv, "running", nullptr);
+    argv.insert(argv.begin(), options_.executable);
+    std::error_code ec;
+    fs::remove_all(dir, ec);  // a stale summary.json must never pass for this run's
+    fs::create_directories(fs::path(log).parent_path(), ec);
+    write_file_atomic(record_path(options_.out_dir, job), record.dump(2) + '\n');
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd < 0) throw Error(log + ": cannot open for writing (" + std::strerror(errno) + ")");
+    std::string header = "# swarmdrive sweep job " + job.name + "\n# command:";
+    for (const std::string& a : argv) {
+      header += ' ';
+      header += shell_quote(a);
+    }
+    header += "\n";
+    [[maybe_unused]] const ssize_t n = ::write(fd, header.data(), header.size());
+    Slot slot;
+    slot.index = i;
+    slot.start = Clock::now();
+    slot.pid = spawn(argv, fd, child_mask);
+    const int fork_errno = errno;
+    ::close(fd);
+    if (slot.pid < 0)
+      throw Error("cannot start a job (fork: " + std::string(std::strerror(fork_errno)) + ")");
+    running_.emplace(slot.pid, slot);
+    progress_->started(job, running());
+  }
+
+  void terminate(Slot& s, bool timeout) {
     if (s.term_sent) return;
     ::killpg(s.pid, SIGTERM);
     s.term_sent = Clock::now();
     (timeout ? s.timed_out : s.interrupted) = true;
-  };
+  }
 
-  while (true) {
-    // Start jobs while there is room (none once interrupted).
-    while (interrupts == 0 && next < todo.size() &&
-           static_cast<int>(running.size()) < options.jobs) {
-      const std::size_t i = todo[next++];
-      const Job& job = grid.jobs[i];
-      const std::string dir = job_dir(options.out_dir, job);
-      const std::string log = log_path(options.out_dir, job);
-      std::vector<std::string> argv = job.run_args(dir);
-      const nlohmann::json record = job_record(job, argv, "running", nullptr);
-      argv.insert(argv.begin(), options.executable);
-      std::error_code ec;
-      fs::remove_all(dir, ec);  // a stale summary.json must never pass for this run's
-      fs::create_directories(fs::path(log).parent_path(), ec);
-      write_file_atomic(record_path(options.out_dir, job), record.dump(2) + '\n');
-      const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-      if (fd < 0) throw Error(log + ": cannot open for writing (" + std::strerror(errno) + ")");
-      std::string header = "# swarmdrive sweep job " + job.name + "\n# command:";
-      for (const std::string& a : argv) {
-        header += ' ';
-        header += shell_quote(a);
-      }
-      header += "\n";
-      [[maybe_unused]] const ssize_t n = ::write(fd, header.data(), header.size());
-      Slot slot;
-      slot.index = i;
-      slot.start = Clock::now();
-      slot.pid = spawn(argv, fd, block.old_mask());
-      const int fork_errno = errno;
-      ::close(fd);
-      if (slot.pid < 0)
-        throw Error("cannot start a job (fork: " + std::string(std::strerror(fork_errno)) + ")");
-      running.emplace(slot.pid, slot);
-      progress.started(job, static_cast<int>(running.size()));
-    }
-    if (running.empty() && (interrupts > 0 || next == todo.size())) break;
-
-    timespec wait{0, kPollNs};
-    siginfo_t info{};
-    const int sig = sigtimedwait(&signals, &info, &wait);
-    if (sig == SIGINT || sig == SIGTERM || sig == SIGHUP) {
-      ++interrupts;
-      outcome.interrupted = true;
-      if (interrupts == 1) {
-        progress.note("sweep: interrupted: stopping " + std::to_string(running.size()) +
+  /// SIGINT/SIGTERM/SIGHUP: the first stops the running jobs (SIGTERM), the next kills them.
+  void interrupt() {
+    ++interrupts_;
+    outcome_.interrupted = true;
+    if (interrupts_ == 1) {
+      progress_->note("sweep: interrupted: stopping " + std::to_string(running_.size()) +
                           " running job(s) (SIGTERM; again to kill them at once)",
-                      static_cast<int>(running.size()));
-        for (auto& [pid, s] : running) terminate(s, false);
-      } else {
-        for (auto& [pid, s] : running) {
-          ::killpg(pid, SIGKILL);
-          s.killed = true;
-        }
+                      running());
+      for (auto& [pid, s] : running_) terminate(s, false);
+    } else {
+      for (auto& [pid, s] : running_) {
+        ::killpg(pid, SIGKILL);
+        s.killed = true;
       }
     }
+  }
 
-    // Reap every child that ended.
+  /// Reaps every child that ended and records its result.
+  void reap() {
     int status = 0;
     pid_t pid = 0;
     while ((pid = ::waitpid(-1, &status, WNOHANG)) > 0) {
-      const auto it = running.find(pid);
-      if (it == running.end()) continue;
+      const auto it = running_.find(pid);
+      if (it == running_.end()) continue;
       const Slot s = it->second;
-      running.erase(it);
+      running_.erase(it);
       ::killpg(pid, SIGKILL);  // whatever the job left behind in its group
-      const Job& job = grid.jobs[s.index];
-      JobResult r;
-      r.wall_s = std::round(seconds(Clock::now() - s.start) * 100.0) / 100.0;
-      r.exit_code = exit_code_of(status);
-      r.summary = read_summary(job_dir(options.out_dir, job));
-      r.status = classify(status, s.timed_out, s.interrupted, r.summary);
-      outcome.results[s.index] = r;
-      write_file_atomic(
-          record_path(options.out_dir, job),
-          job_record(job, job.run_args(job_dir(options.out_dir, job)), to_string(r.status), &r)
-                  .dump(2) +
-              '\n');
-      append_line(
-          log_path(options.out_dir, job),
-          std::string("# sweep: ") + to_string(r.status) + ", exit code " +
-              std::to_string(*r.exit_code) + ", " + text::format_number(r.wall_s) + " s" +
-              (s.timed_out ? " (timeout after " + text::format_number(options.timeout_s) + " s)"
-                           : ""));
-      progress.finished(job, r, static_cast<int>(running.size()));
-      update();
+      record(s, status);
     }
+  }
 
-    // Timeouts and the SIGKILL escalation.
+  /// The result of the ended job `s` (wait status `status`): its record, log line and progress.
+  void record(const Slot& s, int status) {
+    const Job& job = grid_.jobs[s.index];
+    JobResult r;
+    r.wall_s = std::round(seconds(Clock::now() - s.start) * 100.0) / 100.0;
+    r.exit_code = exit_code_of(status);
+    r.summary = read_summary(dir_of(job));
+    r.status = classify(status, s.timed_out, s.interrupted, r.summary);
+    outcome_.results[s.index] = r;
+    write_file_atomic(record_path(options_.out_dir, job),
+                      job_record(job, job.run_args(dir_of(job)), to_string(r.status), &r).dump(2) +
+                          '\n');
+    append_line(
+        log_path(options_.out_dir, job),
+        std::string("# sweep: ") + to_string(r.status) + ", exit code " +
+            std::to_string(*r.exit_code) + ", " + text::format_number(r.wall_s) + " s" +
+            (s.timed_out ? " (timeout after " + text::format_number(options_.timeout_s) + " s)"
+                         : ""));
+    progress_->finished(job, r, running());
+    update();
+  }
+
+  /// Timeouts (SIGTERM) and the SIGKILL escalation after the grace period.
+  void check_timeouts() {
     const Clock::time_point now = Clock::now();
-    for (auto& [p, s] : running) {
-      if (options.timeout_s > 0.0 && !s.term_sent && seconds(now - s.start) > options.timeout_s) {
-        progress.note("sweep: " + grid.jobs[s.index].name + ": timeout after " +
-                          format_duration(options.timeout_s) + ", terminating it",
-                      static_cast<int>(running.size()));
+    for (auto& [p, s] : running_) {
+      if (options_.timeout_s > 0.0 && !s.term_sent && seconds(now - s.start) > options_.timeout_s) {
+        progress_->note("sweep: " + grid_.jobs[s.index].name + ": timeout after " +
+                            format_duration(options_.timeout_s) + ", terminating it",
+                        running());
         terminate(s, true);
       }
-      if (s.term_sent && !s.killed && seconds(now - *s.term_sent) > options.kill_grace_s) {
+      if (s.term_sent && !s.killed && seconds(now - *s.term_sent) > options_.kill_grace_s) {
         ::killpg(p, SIGKILL);
         s.killed = true;
       }
     }
-    progress.tick(static_cast<int>(running.size()));
   }
-  progress.close();
-  update();
-  return outcome;
+
+  const Grid& grid_;
+  const RunnerOptions& options_;
+  RunOutcome outcome_;
+  std::vector<std::size_t> todo_;
+  std::optional<Progress> progress_;
+  std::map<pid_t, Slot> running_;
+  std::size_t next_ = 0;
+  int interrupts_ = 0;
+};
+
+}  // namespace
+
+RunOutcome run_grid(const Grid& grid, const RunnerOptions& options, std::ostream& progress_os) {
+  return Pool(grid, options, progress_os).run();
 }
 
 }  // namespace swarmdrive::sweep

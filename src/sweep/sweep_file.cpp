@@ -148,112 +148,99 @@ std::vector<std::string> parse_value_list(const std::string& text, const std::st
   return out;
 }
 
-SweepFile parse_sweep_file(const std::string& path, const KeyCatalog& catalog) {
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) throw InputError(path + ": is a directory, not a sweep file");
-  const std::string text = read_file(path);
-  SweepFile s;
-  s.file = fs::absolute(path).lexically_normal().string();
-  s.name = fs::path(path).stem().string();
-  const fs::path dir = fs::path(s.file).parent_path();
-  check_sections(text, path, key_sections(catalog));
+namespace {
 
+/// A key of the [sweep] section (`k`: the name after "sweep.") into `s`.
+void set_sweep_key(SweepFile& s, const std::string& k, const std::string& value,
+                   const std::string& where, const std::string& path, const fs::path& dir) {
+  std::error_code ec;
+  if (k == "scenarios") {
+    for (const std::string& p : parse_value_list(value, where)) {
+      const std::string abs = resolve(p, dir);
+      if (!fs::is_regular_file(abs, ec)) {
+        throw InputError(where + ": scenario file not found: " + abs);
+      }
+      if (fs::path(abs).extension() != ".ini") {
+        throw InputError(where + ": expected scenario .ini files, got '" + p + "'");
+      }
+      s.scenarios.push_back(abs);
+    }
+  } else if (k == "density") {
+    s.densities = parse_densities(value, where);
+  } else if (k == "seed") {
+    for (const std::string& v : parse_value_list(value, where)) {
+      long seed = 0;
+      if (!parse_integer(v, seed) || seed < 0) {
+        throw InputError(where + ": expected integers >= 0 (or A..B), got '" + v + "'");
+      }
+      s.seeds.push_back(std::to_string(seed));
+    }
+  } else if (k == "driver") {
+    for (const std::string& v : parse_value_list(value, where)) {
+      const auto& d = known_drivers();
+      if (std::find(d.begin(), d.end(), v) == d.end()) {
+        throw InputError(where + ": expected swarmdrive or sumo, got '" + v + "'");
+      }
+      s.drivers.push_back(v);
+    }
+  } else if (k == "fcd") {
+    if (value != "true" && value != "false") {
+      throw InputError(where + ": expected true or false, got '" + value + "'");
+    }
+    s.fcd = value == "true";
+  } else if (k == "timeout") {
+    s.timeout_s = parse_seconds(value, where, /*allow_zero=*/true);
+  } else if (k == "kill_grace") {
+    s.kill_grace_s = parse_seconds(value, where, /*allow_zero=*/false);
+  } else {
+    throw InputError(path + ": unknown key '" + "sweep." + k +
+                     "' (expected scenarios, density, seed, driver, fcd, timeout, kill_grace)");
+  }
+}
+
+/// The values a scenario key sweeps over; paths resolved against the sweep file's folder.
+KeyValues scenario_key_values(const KeyCatalog& catalog, const std::string& key,
+                              const std::string& value, const std::string& where,
+                              const fs::path& dir) {
+  if (const std::string hint = reserved_hint(key); !hint.empty()) {
+    throw InputError(where + ": not allowed in a sweep file (" + hint + ")");
+  }
+  const bool list_key = catalog.path_list_keys.count(key) != 0;
+  KeyValues kv{key, parse_value_list(value, where, /*split_at_comma=*/!list_key)};
+  if (catalog.path_keys.count(key) == 0 && !list_key) return kv;
+  for (std::string& v : kv.values) {
+    if (!list_key) {
+      v = resolve(v, dir);
+      continue;
+    }
+    std::string joined;
+    for (const std::string& part : text::split(v, ',')) {
+      if (part.empty()) {
+        throw InputError(where + ": empty entry in the path list '" + v + "'");
+      }
+      if (!joined.empty()) joined += ',';
+      joined += resolve(part, dir);
+    }
+    v = joined;
+  }
+  return kv;
+}
+
+/// The sweep file's entries, in file order (boost's config-file syntax).
+std::vector<po::option> read_entries(const std::string& text, const std::string& path) {
   const po::options_description none;
-  po::parsed_options parsed(&none);
   try {
     std::istringstream in(text);
-    parsed = po::parse_config_file(in, none, /*allow_unregistered=*/true);
+    return po::parse_config_file(in, none, /*allow_unregistered=*/true).options;
   } catch (const po::error& e) {
     throw InputError(path + ": " + e.what());
   }
+}
 
-  std::set<std::string> seen;
-  std::vector<std::pair<std::string, std::string>> density_entries;  // [density], file order
-  for (const po::option& o : parsed.options) {
-    const std::string& key = o.string_key;
-    const std::string value =
-        o.value.empty() ? std::string() : std::string(text::trim(o.value.front()));
-    const std::string where = path + ": " + key;
-    if (!seen.insert(key).second)
-      throw InputError(path + ": key '" + key + "' given more than once");
-    if (value.empty()) throw InputError(where + ": expected a value");
-    if (key.rfind("sweep.", 0) == 0) {
-      const std::string k = key.substr(6);
-      if (k == "scenarios") {
-        for (const std::string& p : parse_value_list(value, where)) {
-          const std::string abs = resolve(p, dir);
-          if (!fs::is_regular_file(abs, ec)) {
-            throw InputError(where + ": scenario file not found: " + abs);
-          }
-          if (fs::path(abs).extension() != ".ini") {
-            throw InputError(where + ": expected scenario .ini files, got '" + p + "'");
-          }
-          s.scenarios.push_back(abs);
-        }
-      } else if (k == "density") {
-        s.densities = parse_densities(value, where);
-      } else if (k == "seed") {
-        for (const std::string& v : parse_value_list(value, where)) {
-          long seed = 0;
-          if (!parse_integer(v, seed) || seed < 0) {
-            throw InputError(where + ": expected integers >= 0 (or A..B), got '" + v + "'");
-          }
-          s.seeds.push_back(std::to_string(seed));
-        }
-      } else if (k == "driver") {
-        for (const std::string& v : parse_value_list(value, where)) {
-          const auto& d = known_drivers();
-          if (std::find(d.begin(), d.end(), v) == d.end()) {
-            throw InputError(where + ": expected swarmdrive or sumo, got '" + v + "'");
-          }
-          s.drivers.push_back(v);
-        }
-      } else if (k == "fcd") {
-        if (value != "true" && value != "false") {
-          throw InputError(where + ": expected true or false, got '" + value + "'");
-        }
-        s.fcd = value == "true";
-      } else if (k == "timeout") {
-        s.timeout_s = parse_seconds(value, where, /*allow_zero=*/true);
-      } else if (k == "kill_grace") {
-        s.kill_grace_s = parse_seconds(value, where, /*allow_zero=*/false);
-      } else {
-        throw InputError(path + ": unknown key '" + key +
-                         "' (expected scenarios, density, seed, driver, fcd, timeout, kill_grace)");
-      }
-    } else if (key.rfind("slurm.", 0) == 0) {
-      set_slurm_option(s.slurm, key.substr(6), value, where);
-    } else if (key.rfind("density.", 0) == 0) {
-      density_entries.emplace_back(key.substr(8), value);
-    } else if (catalog.keys.count(key) != 0) {
-      if (const std::string hint = reserved_hint(key); !hint.empty()) {
-        throw InputError(where + ": not allowed in a sweep file (" + hint + ")");
-      }
-      const bool list_key = catalog.path_list_keys.count(key) != 0;
-      KeyValues kv{key, parse_value_list(value, where, /*split_at_comma=*/!list_key)};
-      if (catalog.path_keys.count(key) != 0 || list_key) {
-        for (std::string& v : kv.values) {
-          if (!list_key) {
-            v = resolve(v, dir);
-            continue;
-          }
-          std::string joined;
-          for (const std::string& part : text::split(v, ',')) {
-            if (part.empty()) {
-              throw InputError(where + ": empty entry in the path list '" + v + "'");
-            }
-            if (!joined.empty()) joined += ',';
-            joined += resolve(part, dir);
-          }
-          v = joined;
-        }
-      }
-      s.keys.push_back(std::move(kv));
-    } else {
-      throw InputError(path + ": unknown key '" + key + "'");
-    }
-  }
-
+/// The checks after every key: sweep.scenarios given, with distinct names, and each
+/// [density] entry naming one of them.
+void check_scenarios(SweepFile& s, const std::string& path,
+                     const std::vector<std::pair<std::string, std::string>>& density_entries) {
   if (s.scenarios.empty()) throw InputError(path + ": missing required key 'sweep.scenarios'");
   std::set<std::string> names;
   for (const std::string& sc : s.scenarios) {
@@ -269,6 +256,43 @@ SweepFile parse_sweep_file(const std::string& path, const KeyCatalog& catalog) {
     }
     s.scenario_densities[name] = parse_densities(value, where);
   }
+}
+
+}  // namespace
+
+SweepFile parse_sweep_file(const std::string& path, const KeyCatalog& catalog) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw InputError(path + ": is a directory, not a sweep file");
+  const std::string text = read_file(path);
+  SweepFile s;
+  s.file = fs::absolute(path).lexically_normal().string();
+  s.name = fs::path(path).stem().string();
+  const fs::path dir = fs::path(s.file).parent_path();
+  check_sections(text, path, key_sections(catalog));
+
+  std::set<std::string> seen;
+  std::vector<std::pair<std::string, std::string>> density_entries;  // [density], file order
+  for (const po::option& o : read_entries(text, path)) {
+    const std::string& key = o.string_key;
+    const std::string value =
+        o.value.empty() ? std::string() : std::string(text::trim(o.value.front()));
+    const std::string where = path + ": " + key;
+    if (!seen.insert(key).second)
+      throw InputError(path + ": key '" + key + "' given more than once");
+    if (value.empty()) throw InputError(where + ": expected a value");
+    if (key.rfind("sweep.", 0) == 0) {
+      set_sweep_key(s, key.substr(6), value, where, path, dir);
+    } else if (key.rfind("slurm.", 0) == 0) {
+      set_slurm_option(s.slurm, key.substr(6), value, where);
+    } else if (key.rfind("density.", 0) == 0) {
+      density_entries.emplace_back(key.substr(8), value);
+    } else if (catalog.keys.count(key) != 0) {
+      s.keys.push_back(scenario_key_values(catalog, key, value, where, dir));
+    } else {
+      throw InputError(path + ": unknown key '" + key + "'");
+    }
+  }
+  check_scenarios(s, path, density_entries);
   return s;
 }
 
