@@ -229,6 +229,33 @@ TaskStates current_states(const std::string& out_dir, const std::string& job_id,
   return states;
 }
 
+namespace {
+
+/// The first interrupt while waiting: scancel, and a line saying whether it worked.
+void cancel_array(const std::string& job_id, std::ostream& progress) {
+  const std::vector<std::string> argv = {"scancel", job_id};
+  const CommandOutput r = run_command(argv, kCommandTimeoutS);
+  progress << "sweep: interrupted: "
+           << (r.started && r.exit_code == 0 ? "cancelled Slurm job " + job_id
+                                             : describe_failure(argv, r))
+           << " (again to stop waiting for its tasks)\n"
+           << std::flush;
+}
+
+/// The states after the wait: sacct (accounting) is authoritative; scontrol's answer only adds
+/// to the last poll's `states`.
+void add_final_states(const std::string& job_id, TaskStates& states) {
+  std::string source;
+  const TaskStates final_states = query_states(job_id, &source);
+  if (source == "sacct") {
+    states = final_states;
+  } else {
+    for (const auto& [i, s] : final_states) states[i] = s;
+  }
+}
+
+}  // namespace
+
 WaitResult wait_for_array(const std::string& job_id, std::size_t n, const SlurmSweep& sweep,
                           std::ostream& progress,
                           const std::function<void(const TaskStates&)>& on_change) {
@@ -274,23 +301,10 @@ WaitResult wait_for_array(const std::string& job_id, std::size_t n, const SlurmS
       if (cancelled) break;  // a second interrupt: stop waiting at once
       w.interrupted = true;
       cancelled = Clock::now();
-      const std::vector<std::string> argv = {"scancel", job_id};
-      const CommandOutput r = run_command(argv, kCommandTimeoutS);
-      progress << "sweep: interrupted: "
-               << (r.started && r.exit_code == 0 ? "cancelled Slurm job " + job_id
-                                                 : describe_failure(argv, r))
-               << " (again to stop waiting for its tasks)\n"
-               << std::flush;
+      cancel_array(job_id, progress);
     }
   }
-  // sacct (accounting) is authoritative; scontrol's answer only adds to the last poll.
-  std::string source;
-  const TaskStates final_states = query_states(job_id, &source);
-  if (source == "sacct") {
-    w.states = final_states;
-  } else {
-    for (const auto& [i, s] : final_states) w.states[i] = s;
-  }
+  add_final_states(job_id, w.states);
   return w;
 }
 
