@@ -12,6 +12,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "swarmdrive/common/child_process.hpp"
 #include "swarmdrive/common/error.hpp"
 #include "swarmdrive/common/exit_code.hpp"
 #include "swarmdrive/sim/cosimulation.hpp"
@@ -109,16 +110,10 @@ std::string make_plots(const std::string& out_dir) {
   }
   std::cout.flush();
   std::cerr.flush();
-  const pid_t pid = ::fork();
-  if (pid < 0) return "cannot start " + std::string(kPython);
-  if (pid == 0) {
-    ::execl(kPython, kPython, script.c_str(), out_dir.c_str(), static_cast<char*>(nullptr));
-    ::_exit(to_int(ExitCode::kNotStarted));
-  }
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) return "cannot wait for " + std::string(kPython);
-  }
+  const process::Spawned child = process::spawn({kPython, script, out_dir});
+  if (child.pid < 0) return "cannot start " + std::string(kPython);
+  const int status = process::wait_for(child.pid);
+  if (status < 0) return "cannot wait for " + std::string(kPython);
   const std::string cmd = std::string(kPython) + " " + script + " " + out_dir;
   if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return {};
   if (WIFEXITED(status) && WEXITSTATUS(status) == to_int(ExitCode::kNotStarted)) {

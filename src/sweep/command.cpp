@@ -4,7 +4,6 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -15,9 +14,8 @@
 #include <cstring>
 #include <filesystem>
 
+#include "swarmdrive/common/child_process.hpp"
 #include "swarmdrive/common/text.hpp"
-
-extern char** environ;
 
 namespace swarmdrive::sweep {
 namespace fs = std::filesystem;
@@ -37,58 +35,14 @@ std::string find_program(const std::string& name) {
   return {};
 }
 
-CommandOutput run_command(const std::vector<std::string>& argv, double timeout_s) {
-  CommandOutput r;
-  if (argv.empty()) return r;
-  const std::string program = find_program(argv[0]);
-  if (program.empty()) {
-    r.err = "not found on PATH";
-    return r;
-  }
-  int out_pipe[2];
-  int err_pipe[2];
-  if (::pipe2(out_pipe, O_CLOEXEC) != 0) return r;
-  if (::pipe2(err_pipe, O_CLOEXEC) != 0) {
-    ::close(out_pipe[0]);
-    ::close(out_pipe[1]);
-    return r;
-  }
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_adddup2(&actions, out_pipe[1], 1);
-  posix_spawn_file_actions_adddup2(&actions, err_pipe[1], 2);
-  posix_spawnattr_t attr;
-  posix_spawnattr_init(&attr);
-  sigset_t none;
-  sigemptyset(&none);
-  sigset_t all;
-  sigfillset(&all);
-  posix_spawnattr_setsigmask(&attr, &none);
-  posix_spawnattr_setsigdefault(&attr, &all);
-  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
-  std::vector<char*> args;
-  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args[0] = const_cast<char*>(program.c_str());
-  args.push_back(nullptr);
-  pid_t pid = -1;
-  const int rc = ::posix_spawn(&pid, program.c_str(), &actions, &attr, args.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  posix_spawnattr_destroy(&attr);
-  ::close(out_pipe[1]);
-  ::close(err_pipe[1]);
-  if (rc != 0) {
-    ::close(out_pipe[0]);
-    ::close(err_pipe[0]);
-    r.err = std::strerror(rc);
-    return r;
-  }
-  r.started = true;
+namespace {
 
-  using Clock = std::chrono::steady_clock;
-  const Clock::time_point deadline =
-      Clock::now() + std::chrono::milliseconds(static_cast<long>(timeout_s * 1000.0));
-  std::array<pollfd, 2> fds{{{out_pipe[0], POLLIN, 0}, {err_pipe[0], POLLIN, 0}}};
+using Clock = std::chrono::steady_clock;
+
+/// Reads `out_fd` and `err_fd` into r.out and r.err until both close; kills `pid` (SIGKILL) at
+/// `deadline`. Closes both descriptors.
+void drain(pid_t pid, int out_fd, int err_fd, Clock::time_point deadline, CommandOutput& r) {
+  std::array<pollfd, 2> fds{{{out_fd, POLLIN, 0}, {err_fd, POLLIN, 0}}};
   std::array<std::string*, 2> sinks{&r.out, &r.err};
   int open_fds = 2;
   std::array<char, 4096> buf{};
@@ -117,12 +71,51 @@ CommandOutput run_command(const std::vector<std::string>& argv, double timeout_s
   for (const pollfd& p : fds) {
     if (p.fd >= 0) ::close(p.fd);
   }
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+}
+
+}  // namespace
+
+CommandOutput run_command(const std::vector<std::string>& argv, double timeout_s) {
+  CommandOutput r;
+  if (argv.empty()) return r;
+  const std::string program = find_program(argv[0]);
+  if (program.empty()) {
+    r.err = "not found on PATH";
+    return r;
   }
-  r.exit_code = WIFEXITED(status)     ? WEXITSTATUS(status)
-                : WIFSIGNALED(status) ? -WTERMSIG(status)
-                                      : -1;
+  int out_pipe[2];
+  int err_pipe[2];
+  if (::pipe2(out_pipe, O_CLOEXEC) != 0) return r;
+  if (::pipe2(err_pipe, O_CLOEXEC) != 0) {
+    ::close(out_pipe[0]);
+    ::close(out_pipe[1]);
+    return r;
+  }
+  std::vector<std::string> args = argv;
+  args[0] = program;
+  sigset_t none;
+  sigemptyset(&none);
+  process::SpawnOptions o;
+  o.stdin_null = true;
+  o.stdout_fd = out_pipe[1];
+  o.stderr_fd = err_pipe[1];
+  o.default_signals = true;
+  o.signal_mask = &none;
+  const process::Spawned child = process::spawn(args, o);
+  ::close(out_pipe[1]);
+  ::close(err_pipe[1]);
+  if (child.error != 0) {
+    ::close(out_pipe[0]);
+    ::close(err_pipe[0]);
+    if (child.pid > 0) process::wait_for(child.pid);  // exec failed: the child exits 127
+    r.err = std::strerror(child.error);
+    return r;
+  }
+  r.started = true;
+  const Clock::time_point deadline =
+      Clock::now() + std::chrono::milliseconds(static_cast<long>(timeout_s * 1000.0));
+  drain(child.pid, out_pipe[0], err_pipe[0], deadline, r);
+  r.exit_code = process::exit_code_of_status(process::wait_for(child.pid));
   return r;
 }
 

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "swarmdrive/common/child_process.hpp"
 #include "swarmdrive/common/exit_code.hpp"
 #include "swarmdrive/common/run_files.hpp"
 #include "swarmdrive/common/text.hpp"
@@ -99,9 +100,7 @@ nlohmann::json read_summary(const std::string& job_dir) {
 }
 
 int exit_code_of(int wait_status) {
-  if (WIFEXITED(wait_status)) return WEXITSTATUS(wait_status);
-  if (WIFSIGNALED(wait_status)) return -WTERMSIG(wait_status);
-  return -1;
+  return process::exit_code_of_status(wait_status);
 }
 
 Status classify(int wait_status, bool timed_out, bool interrupted, const nlohmann::json& summary) {

@@ -2,7 +2,6 @@
 #include "swarmdrive/sweep/runner.hpp"
 
 #include <fcntl.h>
-#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -16,6 +15,7 @@
 #include <optional>
 #include <ostream>
 
+#include "swarmdrive/common/child_process.hpp"
 #include "swarmdrive/common/error.hpp"
 #include "swarmdrive/common/exit_code.hpp"
 #include "swarmdrive/common/text.hpp"
@@ -30,7 +30,6 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 constexpr long kPollNs = 200'000'000;  ///< wake-up period for timeouts and the bar (0.2 s)
-constexpr int kExitNotStarted = to_int(ExitCode::kNotStarted);  ///< the child could not exec
 
 /// A running job.
 struct Slot {
@@ -84,34 +83,21 @@ class SignalBlock {
 };
 
 /// Starts `argv` with stdout+stderr appended to `log_fd` and stdin from /dev/null, in a process
-/// group of its own, dying with the sweep (PR_SET_PDEATHSIG). Only async-signal-safe calls after
-/// fork.
+/// group of its own, dying with the sweep (PR_SET_PDEATHSIG). -1 if fork fails (errno set); a
+/// program that cannot be executed writes why to its log and exits 127 (reaped as any job).
 pid_t spawn(const std::vector<std::string>& argv, int log_fd, const sigset_t& child_mask) {
-  std::vector<char*> args;
-  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  const pid_t parent = ::getpid();
-  const pid_t pid = ::fork();
-  if (pid != 0) {
-    if (pid > 0) ::setpgid(pid, pid);  // also in the child: whichever runs first
-    return pid;
-  }
-  ::setpgid(0, 0);
-  ::prctl(PR_SET_PDEATHSIG, SIGTERM);
-  if (::getppid() != parent) ::_exit(kExitNotStarted);
-  for (const int sig : {SIGINT, SIGTERM, SIGHUP, SIGPIPE, SIGCHLD}) ::signal(sig, SIG_DFL);
-  ::pthread_sigmask(SIG_SETMASK, &child_mask, nullptr);
-  const int null_fd = ::open("/dev/null", O_RDONLY);
-  if (null_fd >= 0) ::dup2(null_fd, 0);
-  ::dup2(log_fd, 1);
-  ::dup2(log_fd, 2);
-  ::execv(args[0], args.data());
-  const char* what = "sweep: cannot execute the job's program: ";
-  const char* why = std::strerror(errno);
-  [[maybe_unused]] ssize_t n = ::write(2, what, std::strlen(what));
-  n = ::write(2, why, std::strlen(why));
-  n = ::write(2, "\n", 1);
-  ::_exit(kExitNotStarted);
+  process::SpawnOptions o;
+  o.stdin_null = true;
+  o.stdout_fd = log_fd;
+  o.stderr_fd = log_fd;
+  o.own_process_group = true;
+  o.die_with_parent = true;
+  o.default_signals = true;
+  o.signal_mask = &child_mask;
+  o.exec_failure_message = "sweep: cannot execute the job's program: ";
+  const process::Spawned child = process::spawn(argv, o);
+  if (child.pid < 0) errno = child.error;
+  return child.pid;
 }
 
 void append_line(const std::string& path, const std::string& line) {
