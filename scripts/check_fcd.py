@@ -39,6 +39,9 @@ import os
 import sys
 import xml.etree.ElementTree as ET
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import run_files  # noqa: E402
+
 # SUMO's default vehicle sizes by vClass (length, width in m; SUMO 1.15 vehicle type defaults).
 VCLASS_SIZE = {"passenger": (5.0, 1.8), "private": (5.0, 1.8), "taxi": (5.0, 1.8),
                "truck": (7.1, 2.4), "trailer": (16.5, 2.55), "bus": (12.0, 2.5),
@@ -360,17 +363,17 @@ def tripinfo(path, ego):
 def check(run_dir, net_path, route_files, ego="ego", fcd=None, tls_file=None, tol=1e-3):
     net = Net(net_path)
     types, route = read_routes(route_files, ego)
-    fcd = fcd or os.path.join(run_dir, "fcd.xml")
+    fcd = fcd or os.path.join(run_dir, run_files.FCD)
     steps, samples, overlaps, min_clear = scan_fcd(fcd, ego, types, tol)
     if not samples:
         raise InputError(f"{fcd}: vehicle '{ego}' is in no time step")
     covered, length = route_progress(samples, route, net)
     crossings = signal_crossings(samples, net, TlsStates(net, tls_file))
-    trip = tripinfo(os.path.join(run_dir, "tripinfo.xml"), ego)
+    trip = tripinfo(os.path.join(run_dir, run_files.TRIPINFO), ego)
     arrived = bool(trip) and float(trip.get("arrival", "-1")) >= 0 and not trip.get("vaporized")
     on_goal = bool(route) and lane_edge(samples[-1][4]) == route[-1]
     path_len = sum(math.hypot(b[1] - a[1], b[2] - a[2]) for a, b in zip(samples, samples[1:]))
-    collisions = sumo_collisions(os.path.join(run_dir, "collisions.xml"), ego)
+    collisions = sumo_collisions(os.path.join(run_dir, run_files.COLLISIONS), ego)
     red = [c for c in crossings if c["red"]]
     report = {
         "run_dir": os.path.abspath(run_dir), "net": os.path.abspath(net_path), "ego": ego,
@@ -437,7 +440,7 @@ def main(argv=None):
         return 2
     line, ok = verdict_line(r, a.require_arrival)
     r["verdict"] = line
-    out = a.json or os.path.join(a.run_dir, "fcd_check.json")
+    out = a.json or os.path.join(a.run_dir, run_files.FCD_CHECK)
     with open(out + ".tmp", "w") as f:
         json.dump(r, f, indent=1)
         f.write("\n")

@@ -30,6 +30,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import check_fcd  # noqa: E402
+import run_files  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -48,7 +49,7 @@ def scenario_files(ini_path, density):
 
 
 def fcd_file(run_dir):
-    for name in ("fcd.xml", "fcd.xml.gz"):
+    for name in (run_files.FCD, run_files.FCD + ".gz"):
         if os.path.isfile(os.path.join(run_dir, name)):
             return os.path.join(run_dir, name)
     return None
@@ -56,7 +57,7 @@ def fcd_file(run_dir):
 
 def check_run(run_dir, ini, density, recheck, compress):
     """The check_fcd report of a run folder (cached in fcd_check.json), or None without FCD."""
-    cached = os.path.join(run_dir, "fcd_check.json")
+    cached = os.path.join(run_dir, run_files.FCD_CHECK)
     fcd = fcd_file(run_dir)
     if os.path.isfile(cached) and not recheck and (
             fcd is None or os.path.getmtime(cached) >= os.path.getmtime(fcd)):

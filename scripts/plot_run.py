@@ -27,6 +27,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from plot_common import (COST_TERMS, EXIT_INPUT, InputError, finite, number_column,  # noqa: E402
                          read_csv, run_main, save_figure)
 import plot_scene  # noqa: E402
+import run_files  # noqa: E402
 
 import matplotlib.pyplot as plt  # noqa: E402
 
@@ -103,7 +104,7 @@ def normalise_costs(costs, mode):
 
 def load_summary(run_dir):
     """summary.json as a dict, or {} if it is absent (a run still going or killed)."""
-    path = os.path.join(run_dir, "summary.json")
+    path = os.path.join(run_dir, run_files.SUMMARY)
     if not os.path.exists(path):
         return {}
     try:
@@ -122,7 +123,7 @@ def load_summary(run_dir):
 def dump_files(run_dir):
     """(cycle, path) of every snapshots/cycle_NNNNNN.json, by cycle."""
     found = []
-    for path in glob.glob(os.path.join(run_dir, "snapshots", "cycle_*.json")):
+    for path in glob.glob(os.path.join(run_dir, run_files.SNAPSHOTS_DIR, "cycle_*.json")):
         m = re.fullmatch(r"cycle_(\d+)\.json", os.path.basename(path))
         if m:
             found.append((int(m.group(1)), path))
@@ -261,9 +262,9 @@ def make_plots(run_dir, out_dir, cost_norm="share", scenes=True, log=print):
         raise InputError(f"{run_dir}: no such run folder")
     summary = load_summary(run_dir)
     title = run_title(summary)
-    cycles = load_cycles(os.path.join(run_dir, "cycles.csv"))
+    cycles = load_cycles(os.path.join(run_dir, run_files.CYCLES))
     if not cycles["time"]:
-        raise InputError(f"{os.path.join(run_dir, 'cycles.csv')}: no rows (no cycle recorded)")
+        raise InputError(f"{os.path.join(run_dir, run_files.CYCLES)}: no rows (no cycle recorded)")
     dumps = dump_files(run_dir)
     limits, mode = limits_from_dump(dumps[0][1]) if dumps else ({}, {})
     swarm_size = None
