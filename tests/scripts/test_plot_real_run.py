@@ -81,15 +81,15 @@ class RealRun(support.TempDirMixin, unittest.TestCase):
         self.assertPng(os.path.join(out, "plots", "motion.png"))
 
 
-def has_sweep():
-    if not SWARMDRIVE:
-        return False
-    r = subprocess.run([SWARMDRIVE, "sweep", "--help"], capture_output=True, text=True)
-    return r.returncode == 0
-
-
-@unittest.skipUnless(has_sweep(), "needs a swarmdrive with the sweep command")
+@unittest.skipUnless(SWARMDRIVE, "needs --swarmdrive PATH or SWARMDRIVE_BINARY")
 class RealSweep(support.TempDirMixin, unittest.TestCase):
+    def test_sweep_help(self):
+        # A given binary whose sweep command fails is a failure, not a reason to skip.
+        r = subprocess.run([SWARMDRIVE, "sweep", "--help"], capture_output=True, text=True,
+                           timeout=60)
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        self.assertIn("sweep options", r.stdout)
+
     def test_tiny_sweep(self):
         sweep_ini = os.path.join(self.tmp, "tiny.ini")
         with open(sweep_ini, "w") as f:

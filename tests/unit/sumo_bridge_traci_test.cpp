@@ -234,7 +234,10 @@ class Xvfb {
       return;
     }
     // A display number no other X server holds (its lock file); Xvfb refuses a taken one, so
-    // parallel tests that race for the same number just try the next.
+    // parallel tests that race for the same number just try the next. One bounded wait for all
+    // attempts (60 s: a loaded machine is slow, not broken); a server that is still starting
+    // when it ends is a failure, not a reason to try another number.
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
     for (int n = 100 + ::getpid() % 400; n < 1000 && pid_ <= 0; n += 7) {
       const std::string lock = "/tmp/.X" + std::to_string(n) + "-lock";
       const std::string socket = "/tmp/.X11-unix/X" + std::to_string(n);
@@ -248,8 +251,7 @@ class Xvfb {
                  "tcp", static_cast<char*>(nullptr));
         ::_exit(127);
       }
-      // Up to 30 s for the socket: a loaded machine is slow, not broken.
-      for (int i = 0; i < 1200 && !fs::exists(socket); ++i) {
+      while (!fs::exists(socket) && std::chrono::steady_clock::now() < deadline) {
         int status = 0;
         if (::waitpid(pid_, &status, WNOHANG) == pid_) {  // refused (taken) or failed
           pid_ = -1;
@@ -258,7 +260,13 @@ class Xvfb {
         std::this_thread::sleep_for(std::chrono::milliseconds(25));
       }
       if (pid_ > 0 && !fs::exists(socket)) {
-        stop();
+        stop();  // still starting after the whole wait: broken, not slow
+        why_ = "Xvfb " + display_ + " did not open its socket within 60 s";
+        return;
+      }
+      if (pid_ <= 0 && std::chrono::steady_clock::now() >= deadline) {
+        why_ = "Xvfb refused every display number tried within 60 s";
+        return;
       }
     }
     if (pid_ <= 0) {
@@ -281,6 +289,7 @@ class Xvfb {
   Xvfb& operator=(const Xvfb&) = delete;
   bool installed() const { return installed_; }  ///< the Xvfb binary is on PATH
   bool ok() const { return pid_ > 0; }           ///< it runs and DISPLAY names it
+  const std::string& why() const { return why_; }  ///< why it is not ok
 
  private:
   void stop() {
@@ -291,6 +300,7 @@ class Xvfb {
     pid_ = -1;
   }
   std::string display_, saved_;
+  std::string why_ = "Xvfb did not start a display";
   bool had_ = false;
   bool installed_ = false;
   pid_t pid_ = -1;
@@ -311,11 +321,15 @@ std::pair<int, int> png_size(const fs::path& file) {
 }
 
 TEST_F(SumoBridgeTraci, SumoGuiDrawsTracksAndTakesScreenshots) {
+  // Skipped only where a dependency is absent; installed but broken is a failure.
+  if (std::system("command -v sumo-gui >/dev/null 2>&1") != 0) {
+    GTEST_SKIP() << "no sumo-gui on PATH (Debian package sumo)";
+  }
   Xvfb x;
   if (!x.installed()) {
     GTEST_SKIP() << "no Xvfb (Debian package xvfb)";
   }
-  ASSERT_TRUE(x.ok()) << "Xvfb is installed but did not start a display";
+  ASSERT_TRUE(x.ok()) << "Xvfb is installed but broken: " << x.why();
   Bridge::Options o = options();
   o.gui = true;
   o.args.insert(o.args.end(), {"--window-size", "800,600", "--delay", "0"});
