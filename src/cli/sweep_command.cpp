@@ -8,9 +8,9 @@
 #include <sys/file.h>
 #include <unistd.h>
 
-#include <boost/program_options.hpp>
 #include <algorithm>
 #include <array>
+#include <boost/program_options.hpp>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
@@ -266,8 +266,8 @@ constexpr std::array<Conflict, 1> kConflicts = {{
 /// Options only `--backend slurm` takes, checked in this order ("--X: only with --backend
 /// slurm"); --jobs is the one the Slurm backend refuses.
 constexpr std::array<const char*, 9> kSlurmOnly = {
-    "slurm.extra", "slurm.max-parallel", "slurm.partition", "slurm.poll", "slurm.time",
-    "slurm.wait-timeout", "slurm.setup", "no-wait", "collect"};
+    "slurm.extra",        "slurm.max-parallel", "slurm.partition", "slurm.poll", "slurm.time",
+    "slurm.wait-timeout", "slurm.setup",        "no-wait",         "collect"};
 /// The modes: at most one of them.
 constexpr std::array<const char*, 4> kModes = {"dry-run", "report-only", "collect", "no-wait"};
 
@@ -288,8 +288,8 @@ void check_exclusions(const SweepArgs& a) {
       throw InputError(std::string("--") + option + ": only with --backend slurm");
     }
   }
-  const auto modes = std::count_if(kModes.begin(), kModes.end(),
-                                   [&](const char* m) { return a.given(m); });
+  const auto modes =
+      std::count_if(kModes.begin(), kModes.end(), [&](const char* m) { return a.given(m); });
   if (modes > 1) {
     throw InputError("sweep: give at most one of --dry-run, --report-only, --collect, --no-wait");
   }
@@ -344,8 +344,7 @@ sweep::RunnerOptions runner_options(const sweep::SweepFile& file, const SweepArg
   if (a.given("timeout")) {
     options.timeout_s = sim::parse_option_value<double>("--timeout", a.timeout_text);
     if (options.timeout_s < 0.0) {
-      throw InputError("--timeout: expected seconds >= 0 (0: none), got '" + a.timeout_text +
-                       "'");
+      throw InputError("--timeout: expected seconds >= 0 (0: none), got '" + a.timeout_text + "'");
     }
   }
   options.kill_grace_s = file.kill_grace_s;
@@ -399,12 +398,11 @@ int run_sweep(const sweep::Grid& grid, const std::string& sweep_arg, const Sweep
                                             report_header(sweep_arg, out, sumo_version(results))));
   };
   if (a.slurm()) {
-    const SweepOutput output{options.on_update,
-                             [&](const std::vector<sweep::JobResult>& results, bool interrupted) {
-                               options.on_update(results);
-                               return sweep_exit_code(
-                                   print_summary(results, csv_path, report_path), interrupted);
-                             }};
+    const SweepOutput output{
+        options.on_update, [&](const std::vector<sweep::JobResult>& results, bool interrupted) {
+          options.on_update(results);
+          return sweep_exit_code(print_summary(results, csv_path, report_path), interrupted);
+        }};
     return slurm_sweep_run(grid, slurm_sweep, a.collect, a.no_wait, output);
   }
   std::cerr << "sweep: " << grid.jobs.size() << " jobs, " << options.jobs << " at a time, into "
@@ -452,8 +450,14 @@ int sweep_command(const std::vector<std::string>& args) {
   validate_jobs(file, grid);
   sweep::SlurmSweep slurm_sweep;
   if (a.slurm()) {
-    slurm_sweep = {file.file,         file.name,         out,  real_executable(),
-                   options.executable, options.timeout_s, options.kill_grace_s, slurm};
+    slurm_sweep = {file.file,
+                   file.name,
+                   out,
+                   real_executable(),
+                   options.executable,
+                   options.timeout_s,
+                   options.kill_grace_s,
+                   slurm};
   }
   if (a.dry_run) return a.slurm() ? slurm_dry_run(grid, slurm_sweep) : local_dry_run(grid, options);
   return run_sweep(grid, sweep_arg, a, options, slurm_sweep);

@@ -38,8 +38,8 @@ namespace {
   const int error = errno;
   if (o.exec_failure_message != nullptr) {
     const char* why = std::strerror(error);
-    [[maybe_unused]] ssize_t n = ::write(2, o.exec_failure_message,
-                                         std::strlen(o.exec_failure_message));
+    [[maybe_unused]] ssize_t n =
+        ::write(2, o.exec_failure_message, std::strlen(o.exec_failure_message));
     n = ::write(2, why, std::strlen(why));
     n = ::write(2, "\n", 1);
   }

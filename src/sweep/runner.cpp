@@ -255,9 +255,9 @@ class Pool {
     r.summary = read_summary(dir_of(job));
     r.status = classify(status, s.timed_out, s.interrupted, r.summary);
     outcome_.results[s.index] = r;
-    write_file_atomic(record_path(options_.out_dir, job),
-                      job_record(job, job.run_args(dir_of(job)), to_string(r.status), &r).dump(2) +
-                          '\n');
+    write_file_atomic(
+        record_path(options_.out_dir, job),
+        job_record(job, job.run_args(dir_of(job)), to_string(r.status), &r).dump(2) + '\n');
     append_line(
         log_path(options_.out_dir, job),
         std::string("# sweep: ") + to_string(r.status) + ", exit code " +

@@ -75,7 +75,8 @@ TEST(ChildProcess, AnExecFailureReachesTheParentAndTheChildExits127WithItsMessag
   err.close_write();
   ASSERT_GT(c.pid, 0);
   EXPECT_EQ(c.error, ENOENT);
-  EXPECT_EQ(read_all(err.fd[0]), std::string("test: cannot execute: ") + std::strerror(ENOENT) + "\n");
+  EXPECT_EQ(read_all(err.fd[0]),
+            std::string("test: cannot execute: ") + std::strerror(ENOENT) + "\n");
   EXPECT_EQ(process::exit_code_of_status(process::wait_for(c.pid)),
             swarmdrive::to_int(swarmdrive::ExitCode::kNotStarted));
 }

@@ -48,8 +48,8 @@ std::vector<std::string> python_all() {
   std::vector<std::string> names;
   const std::string list = m[1];
   const std::regex name(R"([A-Z_]+)");
-  for (auto it = std::sregex_iterator(list.begin(), list.end(), name);
-       it != std::sregex_iterator(); ++it) {
+  for (auto it = std::sregex_iterator(list.begin(), list.end(), name); it != std::sregex_iterator();
+       ++it) {
     names.push_back(it->str());
   }
   return names;

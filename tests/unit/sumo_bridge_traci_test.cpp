@@ -287,8 +287,8 @@ class Xvfb {
   }
   Xvfb(const Xvfb&) = delete;
   Xvfb& operator=(const Xvfb&) = delete;
-  bool installed() const { return installed_; }  ///< the Xvfb binary is on PATH
-  bool ok() const { return pid_ > 0; }           ///< it runs and DISPLAY names it
+  bool installed() const { return installed_; }    ///< the Xvfb binary is on PATH
+  bool ok() const { return pid_ > 0; }             ///< it runs and DISPLAY names it
   const std::string& why() const { return why_; }  ///< why it is not ok
 
  private:
