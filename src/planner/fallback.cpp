@@ -12,15 +12,27 @@ void fallback_controls(const Scene& scene, std::span<const trajectory::Control> 
   const double dt = scene.dt_s;
   const world::VehicleLimits& lim = scene.limits;
   const double decel = std::min(scene.options->fallback_decel_mps2, lim.max_decel_mps2);
-  double v = std::max(0.0, trajectory::arc_length(scene.prefix.last) / dt);
-  double a = (v - trajectory::arc_length(scene.prefix.before_last) / dt) / dt;
-  double curvature = trajectory::arc_curvature(scene.prefix.last);
+  // The frozen horizon is kept unchanged (the vehicle is already executing it); braking starts
+  // from the state at its end: the last two controls before the free part.
+  const std::size_t nf = std::min(scene.frozen.size(), out.size());
+  std::copy(scene.frozen.begin(), scene.frozen.begin() + static_cast<std::ptrdiff_t>(nf),
+            out.begin());
+  const trajectory::Control& last = nf >= 1 ? out[nf - 1] : scene.prefix.last;
+  const trajectory::Control& before_last =
+      nf >= 2 ? out[nf - 2] : (nf == 1 ? scene.prefix.last : scene.prefix.before_last);
+  double v = std::max(0.0, trajectory::arc_length(last) / dt);
+  double a = (v - trajectory::arc_length(before_last) / dt) / dt;
+  double curvature = trajectory::arc_curvature(last);
 
-  // Curvature of the previous path as a function of the distance travelled along it.
+  // Curvature of the previous path as a function of the distance travelled along it (the
+  // frozen part of it already travelled).
   std::size_t seg = 0;
   double seg_start = 0.0;
   double travelled = 0.0;
-  for (std::size_t i = 0; i < out.size(); ++i) {
+  for (std::size_t i = 0; i < nf; ++i) {
+    travelled += std::abs(trajectory::arc_length(out[i]));
+  }
+  for (std::size_t i = nf; i < out.size(); ++i) {
     // Deceleration ramps up at the jerk limit and fades out before standstill: after this step
     // the speed left, v + a·Δt, must cover the fade-out a²/(2j), i.e.
     // |a| <= j·(sqrt(Δt² + 2v/j) − Δt), so the stop itself stays within the jerk limit.

@@ -128,6 +128,41 @@ TEST(PlannerBehaviour, InfeasibleStartGivesFlaggedBrakingFallback) {
   EXPECT_NEAR(kin.back().speed_mps, 0.0, 1e-9) << "7.2 s at 3 m/s² stop from 8 m/s";
 }
 
+TEST(PlannerBehaviour, AWarmFallbackKeepsTheFrozenHorizonUnchanged) {
+  ClosedLoop loop(straight_road(-20.0, 400.0, -1.75, 1.75, 8.0, 10.0), Options{}, 0.05);
+  planner::Plan previous = loop.step();
+  for (int c = 0; c < 5; ++c) {
+    previous = loop.step();
+  }
+  ASSERT_EQ(previous.status, PlanStatus::kOptimised);
+  // A car appears across the lane 1 m ahead of the front bumper: at ~8 m/s the frozen part
+  // (>= 0.3 s) already reaches it, so no trajectory is valid.
+  const world::Snapshot& now = loop.snapshot();
+  const double front = now.ego.pose.x + now.ego.shape.length_m - now.ego.shape.rear_overhang_m;
+  loop.snapshot().obstacles.push_back(parked_car("sudden", front + 1.0 + 2.25, 0.0));
+  const planner::Plan plan = loop.step();
+  ASSERT_EQ(plan.status, PlanStatus::kFallback);
+  ASSERT_TRUE(plan.warm_started);
+  ASSERT_GE(plan.frozen_controls, 1);
+  // The frozen controls are the previous plan's, exactly (the vehicle is executing them).
+  const double shift = (plan.start_time_s - previous.start_time_s) / 0.3;
+  const auto k = static_cast<std::size_t>(std::lround(shift));
+  ASSERT_NEAR(shift, static_cast<double>(k), 1e-9);
+  const auto& pc = previous.trajectory.controls;
+  const auto& fc = plan.trajectory.controls;
+  for (std::size_t i = 0; i < static_cast<std::size_t>(plan.frozen_controls); ++i) {
+    EXPECT_EQ(fc[i].l_m, pc[i + k].l_m) << "frozen control " << i;
+    EXPECT_EQ(fc[i].kappa_1pm, pc[i + k].kappa_1pm) << "frozen control " << i;
+  }
+  // Then it brakes: monotone from the end of the frozen part to a stop.
+  const auto& kin = plan.trajectory.kinematics;
+  ASSERT_TRUE(all_finite(plan.trajectory));
+  for (std::size_t i = static_cast<std::size_t>(plan.frozen_controls) + 1; i < kin.size(); ++i) {
+    EXPECT_LE(kin[i].speed_mps, kin[i - 1].speed_mps + 1e-9) << "monotone braking, pose " << i;
+  }
+  EXPECT_NEAR(kin.back().speed_mps, 0.0, 1e-9);
+}
+
 TEST(PlannerBehaviour, BitIdenticalAcrossThreadCounts) {
   world::Snapshot s = straight_road(-20.0, 300.0, -1.75, 5.25, 8.0, 10.0);
   s.obstacles.push_back(parked_car("a", 30.0, 0.0));

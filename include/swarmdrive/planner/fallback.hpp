@@ -1,8 +1,9 @@
 #pragma once
-/// The fallback trajectory, used when no particle is valid: brake to a stop along the previous
-/// path (or, on a cold start, along the current curvature fading to straight), ramping the
-/// deceleration up to Options::fallback_decel_mps2 at the jerk limit. It is flagged in the Plan;
-/// it is never empty and never contains NaN.
+/// The fallback trajectory, used when no particle is valid: the frozen controls (scene.frozen)
+/// unchanged, then braking to a stop along the previous path (or, on a cold start, along the
+/// current curvature fading to straight), ramping the deceleration up to
+/// Options::fallback_decel_mps2 at the jerk limit. It is flagged in the Plan; it is never empty
+/// and never contains NaN.
 #include <span>
 
 #include "swarmdrive/planner/scene.hpp"
