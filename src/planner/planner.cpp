@@ -467,8 +467,11 @@ void Planner::Impl::remember(const Cycle& cy, const Swarm& swarm, bool keep_swar
     for (int k = 0; k < particles; ++k) {
       cy.problem.to_controls(std::span<const double>(buf.positions.col(k).data(), d), buf.controls);
       plan.initial_swarm.push_back(rollout_poses(cy.scene.start, buf.controls));
-      plan.final_swarm.push_back(
-          rollout_poses(cy.scene.start, previous_swarm[static_cast<std::size_t>(k)]));
+      // The final positions, not the memory: with remember_personal_bests the memory is the
+      // personal bests, which converge onto the chosen trajectory and hide under it.
+      cy.problem.to_controls(std::span<const double>(swarm.position.col(k).data(), d),
+                             buf.controls);
+      plan.final_swarm.push_back(rollout_poses(cy.scene.start, buf.controls));
     }
   }
   has_previous = true;

@@ -100,8 +100,8 @@ struct Options {
 /// cycle from the personal bests, a warm swarm at rest (a cold one keeps its ±5 % noise), and the
 /// stagnation rule 10 × 1e-4 once the swarm has recovered. Bench costs within 0.1 % of the
 /// defaults or better and more valid particles everywhere, but not the default: with a small swarm
-/// (20 × 10) the ego enters an 8 m/s zone at 9.4 m/s instead of 8.6
-/// (CliRunSpeedRestriction), and the swarm drawing of SimGuiRun changes.
+/// (20 × 10) the ego enters an 8 m/s zone at 9.4 m/s, not 8.6 (CliRunSpeedRestriction: the smooth
+/// plan lags a per-cycle limit; today at 60 × 50 too, docs/benchmarks.md); SimGuiRun draws less.
 inline Options issue13_dynamics(Options o = {}) {
   o.pso.scale_velocity = true;
   o.warm_initial_velocity_fraction = 0.0;

@@ -49,8 +49,8 @@ struct Plan {
   double min_clearance_m = 0.0;
   std::vector<std::string> warnings;  ///< e.g. "ego starts inside obstacle car_3"
   /// Optional (Planner::Options-independent switch `keep_swarms`): poses of every particle.
-  std::vector<std::vector<geometry::Pose2>> initial_swarm;
-  std::vector<std::vector<geometry::Pose2>> final_swarm;
+  std::vector<std::vector<geometry::Pose2>> initial_swarm;  ///< before the PSO
+  std::vector<std::vector<geometry::Pose2>> final_swarm;    ///< final positions after the PSO
 };
 
 }  // namespace swarmdrive::planner
