@@ -67,8 +67,10 @@ find_package(Threads REQUIRED)
 find_package(SUMO CONFIG REQUIRED PATHS /usr/share/sumo/cmake)
 find_package(CGAL REQUIRED)
 # pugixml (Debian libpugixml-dev): the XML parser of the sim library (.sumocfg, route files) and
-# of the sumo library (the .net.xml's speed restrictions).
+# of the sumo library (the .net.xml: sumo::NetFile).
 find_package(pugixml 1.11 CONFIG REQUIRED)
+# zlib (Debian zlib1g-dev): sumo::NetFile gunzips a .net.xml.gz as SUMO does.
+find_package(ZLIB REQUIRED)
 
 add_library(swarmdrive_warnings INTERFACE)
 target_compile_options(swarmdrive_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
@@ -136,8 +138,9 @@ target_include_directories(swarmdrive_sumo PUBLIC ${PROJECT_SOURCE_DIR}/include)
 # Boost.Process (with Boost.Filesystem) starts the SUMO child of the libtraci Bridge.
 target_link_libraries(swarmdrive_sumo PUBLIC swarmdrive_core swarmdrive_road SUMO::libsumocpp
                       SUMO::libtracicpp PRIVATE swarmdrive_warnings Boost::filesystem)
-# pugixml: the .net.xml's per-vClass speed restrictions (speed_restrictions.cpp).
-target_link_libraries(swarmdrive_sumo PRIVATE pugixml::pugixml)
+# pugixml and zlib: the .net.xml, plain or gzipped, parsed once (net_file.cpp) for the lanes'
+# neighbours, the per-vClass speed restrictions and the junction requests.
+target_link_libraries(swarmdrive_sumo PRIVATE pugixml::pugixml ZLIB::ZLIB)
 set_target_properties(swarmdrive_sumo PROPERTIES LINKER_LANGUAGE CXX)
 
 swarmdrive_module(sim DEPS swarmdrive_sumo nlohmann_json::nlohmann_json Boost::program_options)

@@ -13,6 +13,8 @@ PACKAGES=(
   libcgal-dev
   # pugixml: the one XML parser for every XML swarmdrive reads (.sumocfg, route files; issue 14).
   libpugixml-dev
+  # zlib: sumo::NetFile reads gzipped networks (.net.xml.gz).
+  zlib1g-dev
   sumo sumo-tools
   python3 python3-matplotlib
   # pagmo2: only the benchmark comparing our PSO with a generic one (tests/bench) links it.

@@ -47,8 +47,10 @@ class ApiBridge final : public Bridge {
   using GUI = typename Api::GUI;
 
  public:
-  /// Starts SUMO (Api::Session); closes it on destruction.
-  explicit ApiBridge(const Options& options) : Bridge(options.gui), session_(options) {}
+  /// Starts SUMO (Api::Session) and loads its network file once; closes SUMO on destruction.
+  explicit ApiBridge(const Options& options) : Bridge(options.gui), session_(options) {
+    net_file_ = load_net_file(*this);
+  }
 
   double time_s() const override {
     return guarded("Simulation::getTime", "", [] { return Simulation::getTime(); });
@@ -254,6 +256,8 @@ class ApiBridge final : public Bridge {
   std::string option(const std::string& name) const override {
     return guarded("Simulation::getOption", name, [&] { return Simulation::getOption(name); });
   }
+
+  const NetFile& net_file() const override { return net_file_; }
 
   std::vector<BestLane> best_lanes(const std::string& id) const override {
     const auto data =
@@ -486,6 +490,7 @@ class ApiBridge final : public Bridge {
   typename Api::Session session_;  ///< first member: SUMO is closed after everything else
   std::string subscribed_ego_;     ///< ego of the context subscription ("" = none)
   double radius_m_ = 0.0;
+  NetFile net_file_;  ///< SUMO's net-file, loaded once at the start
   std::vector<std::string> last_arrived_;
   std::vector<std::string> last_teleported_;
   std::vector<std::string> arrived_by_bridge_;  ///< arrive() since the last step

@@ -64,14 +64,7 @@ std::vector<std::pair<std::string, double>> ApiBridge<Api>::foes_approaching(
       }
     });
   }
-  if (!requests_) {
-    std::string net;
-    try {
-      net = option("net-file");
-    } catch (const Error&) {
-    }
-    requests_ = net.empty() ? JunctionRequests{} : read_junction_requests(net);
-  }
+  if (!requests_) requests_ = read_junction_requests(net_file_);
   const std::string own_incoming = incoming_of(internal_lane);
   const LinkRequest* own = request_of(internal_lane);
   const auto foes = guarded("Lane::getInternalFoes", internal_lane,

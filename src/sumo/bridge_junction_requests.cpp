@@ -1,15 +1,14 @@
 #include "bridge_junction_requests.hpp"
 
-#include <pugixml.hpp>
 #include <vector>
+
+#include "net_file_document.hpp"
 
 namespace swarmdrive::sumo::detail {
 
-JunctionRequests read_junction_requests(const std::string& net_path) {
+JunctionRequests read_junction_requests(const NetFile& net_file) {
   JunctionRequests out;
-  pugi::xml_document doc;
-  if (!doc.load_file(net_path.c_str())) return out;
-  const pugi::xml_node net = doc.child("net");
+  const pugi::xml_node net = net_root(net_file);
   // junction id → request rows by index
   std::unordered_map<std::string, std::unordered_map<int, const pugi::xml_node>> rows;
   for (const pugi::xml_node j : net.children("junction")) {

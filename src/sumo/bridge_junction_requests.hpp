@@ -6,6 +6,8 @@
 #include <string>
 #include <unordered_map>
 
+#include "swarmdrive/sumo/net_file.hpp"
+
 namespace swarmdrive::sumo::detail {
 
 /// One link's row of its junction's request.
@@ -20,9 +22,9 @@ struct LinkRequest {
 /// Internal lane id (the `via` of a `<connection>` from a normal edge) → its link's request row.
 using JunctionRequests = std::unordered_map<std::string, LinkRequest>;
 
-/// Reads every junction's request of `net_path`. Empty when the file cannot be parsed as plain
-/// XML (a gzipped net, say): foes_approaching then keeps every internal foe SUMO lists.
-JunctionRequests read_junction_requests(const std::string& net_path);
+/// Reads every junction's request of the network `net` (plain or gzipped). Empty for no network:
+/// foes_approaching then keeps every internal foe SUMO lists.
+JunctionRequests read_junction_requests(const NetFile& net);
 
 /// Bit `k` of a request bit string (false when k is outside it).
 bool request_bit(const std::string& bits, int k);

@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
-#include <pugixml.hpp>
 #include <utility>
 
+#include "net_file_document.hpp"
 #include "swarmdrive/common/error.hpp"
 #include "swarmdrive/road/turn_fillet.hpp"
 
@@ -55,11 +55,9 @@ std::vector<std::string> reverse_edge_names(const std::string& edge) {
   return out;
 }
 
-std::unordered_map<std::string, std::string> read_net_neighbours(const std::string& path) {
+std::unordered_map<std::string, std::string> read_net_neighbours(const NetFile& net) {
   std::unordered_map<std::string, std::string> out;
-  pugi::xml_document doc;
-  if (!doc.load_file(path.c_str())) return out;
-  for (const pugi::xml_node edge : doc.child("net").children("edge")) {
+  for (const pugi::xml_node edge : net_root(net).children("edge")) {
     for (const pugi::xml_node lane : edge.children("lane")) {
       const std::string id = lane.attribute("id").value();
       const pugi::xml_node neigh = lane.child("neigh");
@@ -147,15 +145,7 @@ std::string NetworkCache::opposite_lane(const std::string& lane_id) {
   const auto cached = opposites_.find(lane_id);
   if (cached != opposites_.end()) return cached->second;
   std::string result;
-  if (!net_neighbours_) {
-    std::string net;
-    try {
-      net = bridge_.option("net-file");
-    } catch (const Error&) {
-    }
-    net_neighbours_ =
-        net.empty() ? std::unordered_map<std::string, std::string>{} : read_net_neighbours(net);
-  }
+  if (!net_neighbours_) net_neighbours_ = read_net_neighbours(bridge_.net_file());
   const auto neigh = net_neighbours_->find(lane_id);
   if (neigh != net_neighbours_->end()) {
     result = neigh->second;
@@ -200,15 +190,7 @@ std::string NetworkCache::opposite_by_name(const std::string& lane_id) {
 }
 
 double NetworkCache::speed_limit(const std::string& lane_id, const std::string& vclass) {
-  if (!restrictions_) {
-    std::string net;
-    try {
-      net = bridge_.option("net-file");
-    } catch (const std::exception&) {
-      net.clear();  // unknown: every lane keeps its own speed
-    }
-    restrictions_ = net.empty() ? SpeedRestrictions{} : read_speed_restrictions(net);
-  }
+  if (!restrictions_) restrictions_ = read_speed_restrictions(bridge_.net_file());
   return restricted_speed(*restrictions_, lane_id, vclass, lane_info(lane_id).max_speed_mps);
 }
 

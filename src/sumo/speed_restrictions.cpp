@@ -1,15 +1,12 @@
 #include "swarmdrive/sumo/speed_restrictions.hpp"
 
-#include <pugixml.hpp>
-#include <stdexcept>
+#include "net_file_document.hpp"
 
 namespace swarmdrive::sumo {
 
-SpeedRestrictions read_speed_restrictions(const std::string& net_path) {
+SpeedRestrictions read_speed_restrictions(const NetFile& net_file) {
   SpeedRestrictions out;
-  pugi::xml_document doc;
-  if (!doc.load_file(net_path.c_str())) return out;
-  const pugi::xml_node net = doc.child("net");
+  const pugi::xml_node net = net_root(net_file);
   // Edge type → vClass → speed.
   std::unordered_map<std::string, std::unordered_map<std::string, double>> by_type;
   for (const pugi::xml_node type : net.children("type")) {

@@ -44,7 +44,7 @@ class RestrictedNet : public ::testing::Test {
 };
 
 TEST_F(RestrictedNet, TheEdgeTypesRestrictionAppliesToItsEdgesLanes) {
-  const SpeedRestrictions r = read_speed_restrictions(net_);
+  const SpeedRestrictions r = read_speed_restrictions(NetFile::load(net_));
   ASSERT_EQ(r.count("bc_0"), 1u);
   EXPECT_DOUBLE_EQ(r.at("bc_0").at("passenger"), 8.0);
   EXPECT_EQ(r.count("ab_0"), 0u) << "ab has no type";
@@ -54,9 +54,9 @@ TEST_F(RestrictedNet, TheEdgeTypesRestrictionAppliesToItsEdgesLanes) {
   for (const auto& [lane, classes] : r) EXPECT_NE(lane.front(), ':') << "internal: none";
 }
 
-TEST_F(RestrictedNet, AnUnreadableNetHasNone) {
-  EXPECT_TRUE(read_speed_restrictions(dir_.path("missing.net.xml")).empty());
-  EXPECT_TRUE(read_speed_restrictions(dir_.write("bad.net.xml", "<net><edge")).empty());
+// A file that cannot be read is NetFile::load's InputError (sumo_net_file_test.cpp).
+TEST_F(RestrictedNet, NoNetworkHasNone) {
+  EXPECT_TRUE(read_speed_restrictions(NetFile{}).empty());
 }
 
 TEST_F(RestrictedNet, SumoAppliesItToThePassengerOnly) {

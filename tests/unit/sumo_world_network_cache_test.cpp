@@ -46,14 +46,14 @@ TEST(SumoWorldNetworkCache, ReadsTheNeighPairingOfANetFile) {
     </edge>
 </net>
 )";
-  const auto n = read_net_neighbours(path.string());
+  const auto n = read_net_neighbours(NetFile::load(path.string()));
   fs::remove(path);
   // Only <neigh> children count: not other children, comments or self-closed lanes; an element
   // on one line with its lane counts (an XML parser, not a line scanner).
   ASSERT_EQ(n.size(), 2u);
   EXPECT_EQ(n.at("a_1"), "-a_0");
   EXPECT_EQ(n.at("b_0"), "-b_0");
-  EXPECT_TRUE(read_net_neighbours("/nonexistent/file.net.xml").empty());
+  EXPECT_TRUE(read_net_neighbours(NetFile{}).empty()) << "no network";
 }
 
 TEST(SumoWorldNetworkCache, ReverseEdgeNamesFollowTheCommonConventions) {

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "swarmdrive/sumo/net_file.hpp"
 #include "swarmdrive/sumo/types.hpp"
 
 namespace swarmdrive::sumo {
@@ -93,6 +94,9 @@ class Bridge {
   virtual std::vector<ShapeInfo> shapes(const std::vector<std::string>& types) const = 0;
   /// The value of a SUMO option of the running simulation, e.g. option("lateral-resolution").
   virtual std::string option(const std::string& name) const = 0;
+  /// SUMO's network file (option net-file, plain or gzipped), parsed once when SUMO started (a
+  /// file SUMO read but pugixml cannot is an InputError then); empty if SUMO names none.
+  virtual const NetFile& net_file() const = 0;
 
   // --- The ego
   static constexpr double kTakeOverSpeedFactor = 3.0;    ///< take_over: speed factor (-)

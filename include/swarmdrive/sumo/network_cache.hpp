@@ -10,14 +10,14 @@
 
 #include "swarmdrive/road/lane_geometry.hpp"
 #include "swarmdrive/sumo/bridge.hpp"
+#include "swarmdrive/sumo/net_file.hpp"
 #include "swarmdrive/sumo/speed_restrictions.hpp"
 #include "swarmdrive/sumo/world_options.hpp"
 
 namespace swarmdrive::sumo {
 
-/// Lane → <neigh lane> of a .net.xml (net/edge/lane/neigh, read with pugixml); empty map if the
-/// file cannot be read or is not well-formed XML.
-std::unordered_map<std::string, std::string> read_net_neighbours(const std::string& path);
+/// Lane → <neigh lane> of a .net.xml (net/edge/lane/neigh); empty map for no network.
+std::unordered_map<std::string, std::string> read_net_neighbours(const NetFile& net);
 
 /// Candidate ids of the reverse edge of `edge` by common naming conventions ("eb1"/"wb1",
 /// "east"/"west", "A_B"/"B_A", "x_in"/"x_out", "E"/"-E"), most specific first.
@@ -74,7 +74,7 @@ class NetworkCache {
   bool sublanes();
 
   /// The lane's speed limit (m/s) for vClass `vclass` as SUMO applies it: the per-vClass
-  /// restriction of its edge's type in the .net.xml (read once, from SUMO's net-file option;
+  /// restriction of its edge's type in the .net.xml (read once from Bridge::net_file;
   /// read_speed_restrictions), else its own speed (Lane::getMaxSpeed).
   double speed_limit(const std::string& lane_id, const std::string& vclass);
 
