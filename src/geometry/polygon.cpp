@@ -156,4 +156,24 @@ double polygon_distance(const Polygon& a, const Polygon& b) {
   return best;
 }
 
+Polygon convex_hull(std::vector<Vec2> points) {
+  std::sort(points.begin(), points.end(), [](const Vec2& a, const Vec2& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  points.erase(std::unique(points.begin(), points.end()), points.end());
+  if (points.size() < 3) return Polygon{std::move(points)};
+  std::vector<Vec2> hull(2 * points.size());
+  std::size_t k = 0;
+  for (const Vec2& p : points) {  // lower hull
+    while (k >= 2 && orient(hull[k - 2], hull[k - 1], p) <= 0.0) --k;
+    hull[k++] = p;
+  }
+  for (std::size_t i = points.size() - 1, lower = k + 1; i-- > 0;) {  // upper hull
+    while (k >= lower && orient(hull[k - 2], hull[k - 1], points[i]) <= 0.0) --k;
+    hull[k++] = points[i];
+  }
+  hull.resize(k - 1);  // the last point equals the first
+  return Polygon{std::move(hull)};
+}
+
 }  // namespace swarmdrive::geometry

@@ -193,27 +193,6 @@ std::vector<Polygon> lane_strip_pieces(const std::vector<Vec2>& centre, double w
   return out;
 }
 
-Polygon convex_hull(std::vector<Vec2> points) {
-  std::sort(points.begin(), points.end(), [](const Vec2& a, const Vec2& b) {
-    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
-  });
-  points.erase(std::unique(points.begin(), points.end()), points.end());
-  if (points.size() < 3) return {};
-  std::vector<Vec2> hull(2 * points.size());
-  std::size_t k = 0;
-  for (const Vec2& p : points) {  // lower hull
-    while (k >= 2 && cross(hull[k - 1] - hull[k - 2], p - hull[k - 2]) <= 0.0) --k;
-    hull[k++] = p;
-  }
-  for (std::size_t i = points.size() - 1, lower = k + 1; i-- > 0;) {  // upper hull
-    while (k >= lower && cross(hull[k - 1] - hull[k - 2], points[i] - hull[k - 2]) <= 0.0) --k;
-    hull[k++] = points[i];
-  }
-  hull.resize(k - 1);
-  if (hull.size() < 3) return {};
-  return Polygon{std::move(hull)};
-}
-
 Polygon clean_ring(const Polygon& ring, double tol_m) {
   // Near-duplicates first (including the closing vertex), then collinear vertices until stable.
   std::vector<Vec2> v;

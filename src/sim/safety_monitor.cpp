@@ -63,7 +63,7 @@ double shoelace(const std::vector<Vec2>& v) {
 /// The polygon as a convex counter-clockwise clip region: itself if convex, else its hull.
 std::vector<Vec2> convex_clip_region(const Polygon& p) {
   if (is_convex(p)) return geometry::counter_clockwise(p).vertices;
-  return convex_hull(p).vertices;
+  return geometry::convex_hull(p.vertices).vertices;
 }
 
 }  // namespace
@@ -91,27 +91,6 @@ bool is_convex(const Polygon& poly) {
     total += std::atan2(d0.x() * d1.y() - d0.y() * d1.x(), d0.dot(d1));
   }
   return sign != 0 && std::abs(std::abs(total) - 2.0 * std::numbers::pi) < 1e-6;
-}
-
-Polygon convex_hull(const Polygon& poly) {
-  std::vector<Vec2> pts = poly.vertices;
-  std::sort(pts.begin(), pts.end(), [](const Vec2& a, const Vec2& b) {
-    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
-  });
-  pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
-  if (pts.size() < 3) return Polygon{pts};
-  std::vector<Vec2> hull(2 * pts.size());
-  std::size_t k = 0;
-  for (const Vec2& p : pts) {  // lower hull
-    while (k >= 2 && orient(hull[k - 2], hull[k - 1], p) <= 0.0) --k;
-    hull[k++] = p;
-  }
-  for (std::size_t i = pts.size() - 1, lower = k + 1; i-- > 0;) {  // upper hull
-    while (k >= lower && orient(hull[k - 2], hull[k - 1], pts[i]) <= 0.0) --k;
-    hull[k++] = pts[i];
-  }
-  hull.resize(k - 1);  // the last point equals the first
-  return Polygon{hull};
 }
 
 double overlap_area(const Polygon& a, const Polygon& b) {

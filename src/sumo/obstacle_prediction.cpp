@@ -308,7 +308,7 @@ const std::vector<world::Obstacle>& ObstaclePredictor::shape_obstacles() {
     for (const ShapeInfo& s : net_.bridge().shapes(options_.static_shape_types)) {
       Polygon outline = road::clean_ring(Polygon{s.outline}, 1e-6);
       if (outline.vertices.size() < 3 || !geometry::is_simple(outline)) {
-        outline = road::convex_hull(s.outline);
+        outline = geometry::convex_hull(s.outline);  // < 3 vertices: skipped below
       }
       if (outline.vertices.size() < 3) continue;
       world::Obstacle o;

@@ -234,5 +234,39 @@ TEST(PolygonDistance, MatchesDenseSamplingOnRandomBoxes) {
   }
 }
 
+// convex_hull: the one hull of the project (lane shapes, the safety monitor's clip regions).
+TEST(GeometryConvexHull, ContainsEveryPointAndIsConvexCounterClockwise) {
+  std::mt19937 rng(39);
+  std::uniform_real_distribution<double> u(-10.0, 10.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    std::vector<Vec2> pts(3 + trial % 20);
+    for (Vec2& p : pts) p = Vec2(u(rng), u(rng));
+    const Polygon hull = convex_hull(pts);
+    ASSERT_GE(hull.vertices.size(), 3u) << trial;
+    EXPECT_GT(signed_area(hull), 0.0) << "counter-clockwise, trial " << trial;
+    const std::size_t n = hull.vertices.size();
+    for (std::size_t i = 0; i < n; ++i) {  // strictly convex: every turn to the left
+      const Vec2 a = hull.vertices[i], b = hull.vertices[(i + 1) % n], c = hull.vertices[(i + 2) % n];
+      EXPECT_GT((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x(), 0.0) << trial;
+    }
+    for (const Vec2& p : pts) EXPECT_LE(signed_distance(hull, p), 1e-9) << trial;
+    for (const Vec2& v : hull.vertices) {  // its vertices are input points
+      EXPECT_NE(std::find(pts.begin(), pts.end(), v), pts.end()) << trial;
+    }
+  }
+}
+
+TEST(GeometryConvexHull, DegenerateInputKeepsFewerThanThreeVertices) {
+  EXPECT_TRUE(convex_hull({}).vertices.empty());
+  EXPECT_EQ(convex_hull({{1, 1}, {1, 1}, {1, 1}}).vertices.size(), 1u) << "one distinct point";
+  const Polygon line = convex_hull({{0, 0}, {2, 2}, {1, 1}, {3, 3}});
+  ASSERT_EQ(line.vertices.size(), 2u) << "collinear: the two ends";
+  EXPECT_EQ(line.vertices[0], Vec2(0, 0));
+  EXPECT_EQ(line.vertices[1], Vec2(3, 3));
+  const Polygon square = convex_hull({{0, 0}, {1, 0}, {2, 0}, {2, 2}, {0, 2}, {1, 1}});
+  EXPECT_EQ(square.vertices.size(), 4u) << "no collinear vertex, no inner point";
+  EXPECT_NEAR(signed_area(square), 4.0, 1e-12);
+}
+
 }  // namespace
 }  // namespace swarmdrive::geometry

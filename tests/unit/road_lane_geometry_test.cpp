@@ -219,7 +219,7 @@ TEST(RoadLaneMove, ConstantSpeedAlongTheCurveOfCurveTest) {
 }
 
 TEST(RoadLaneHull, ConvexHullAndCleanRing) {
-  const Polygon hull = convex_hull({{0, 0}, {2, 0}, {1, 1}, {2, 2}, {0, 2}, {1, 0}});
+  const Polygon hull = geometry::convex_hull({{0, 0}, {2, 0}, {1, 1}, {2, 2}, {0, 2}, {1, 0}});
   EXPECT_EQ(hull.vertices.size(), 4u);
   EXPECT_NEAR(geometry::signed_area(hull), 4.0, 1e-12);
   const Polygon cleaned =

@@ -17,7 +17,7 @@ using swarmdrive::geometry::oriented_box;
 using swarmdrive::geometry::Pose2;
 using swarmdrive::geometry::Vec2;
 using swarmdrive::sim::area_outside;
-using swarmdrive::sim::convex_hull;
+using swarmdrive::geometry::convex_hull;
 using swarmdrive::sim::inside_rings;
 using swarmdrive::sim::is_convex;
 using swarmdrive::sim::kNoClearance_m;
@@ -231,7 +231,7 @@ TEST(OverlapArea, ExactForBoxesAndNonConvexOthers) {
 
 TEST(ConvexHull, Basics) {
   const Polygon ell{{{0.0, 0.0}, {2.0, 0.0}, {2.0, 1.0}, {1.0, 1.0}, {1.0, 2.0}, {0.0, 2.0}}};
-  const Polygon hull = convex_hull(ell);
+  const Polygon hull = convex_hull(ell.vertices);
   EXPECT_EQ(hull.vertices.size(), 5u);
   EXPECT_NEAR(swarmdrive::geometry::signed_area(hull), 3.5, 1e-12);  // counter-clockwise
   EXPECT_TRUE(is_convex(hull));

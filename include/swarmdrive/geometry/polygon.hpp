@@ -57,4 +57,9 @@ Polygon to_world(const Pose2& pose, const Polygon& local);
 /// The polygon in counter-clockwise order (reversed if it was clockwise).
 Polygon counter_clockwise(Polygon poly);
 
+/// Convex hull of the points, counter-clockwise, without collinear points (Andrew's monotone
+/// chain). Fewer than 3 vertices when the points are fewer than 3 distinct ones (then those) or
+/// all collinear (then the two ends): callers that need an area check the size.
+Polygon convex_hull(std::vector<Vec2> points);
+
 }  // namespace swarmdrive::geometry

@@ -36,9 +36,6 @@ Polygon lane_strip(const std::vector<Vec2>& centre, double width_m, double exten
 std::vector<Polygon> lane_strip_pieces(const std::vector<Vec2>& centre, double width_m,
                                        double extend_start_m = 0.0, double extend_end_m = 0.0);
 
-/// Convex hull of the points, counter-clockwise (empty if fewer than 3 non-collinear points).
-Polygon convex_hull(std::vector<Vec2> points);
-
 /// Cleans a ring: drops a repeated closing vertex, vertices closer than tol_m to the previous one
 /// and vertices within tol_m of the line through their neighbours. May return < 3 vertices.
 Polygon clean_ring(const Polygon& ring, double tol_m = 1e-6);

@@ -61,9 +61,6 @@ class SafetyMonitor {
 /// True if the polygon (>= 3 vertices) is convex (collinear vertices allowed).
 bool is_convex(const world::Polygon& poly);
 
-/// Convex hull, counter-clockwise, without collinear points (Andrew's monotone chain).
-world::Polygon convex_hull(const world::Polygon& poly);
-
 /// Area of a ∩ b (m²). Exact (up to rounding) when at least one of them is convex: the other, any
 /// simple polygon, is clipped against it with Sutherland–Hodgman, which keeps the winding number
 /// inside the clip polygon; the degenerate edges it may add along the clip lines enclose no area.
