@@ -152,6 +152,7 @@ CoSimulation::CoSimulation(const Scenario& scenario, const RunOptions& options)
   for (const std::string& notice : scenario.notices) {
     std::cerr << "swarmdrive: notice: " << notice << '\n';
   }
+  world_options_ = scenario.world;  // the world.<field> keys
   world_options_.prediction_steps = scenario.planner.controls();
   world_options_.prediction_dt_s = scenario.planner.dt_s;
   world_options_.desired_speed_mps = scenario.desired_speed_mps;  // unset: SUMO's rule

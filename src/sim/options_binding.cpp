@@ -1,4 +1,4 @@
-// planner::Options <-> "planner.<name>" program options
+// planner::Options <-> "planner.<name>" and sumo::WorldOptions <-> "world.<name>" program options
 // (include/swarmdrive/sim/options_binding.hpp). Part of swarmdrive_sim: the scenario loader and the
 // executable share this one binding.
 #include "swarmdrive/sim/options_binding.hpp"
@@ -126,6 +126,116 @@ void for_each_field(planner::Options& o, F&& f) {
     "braking of the fallback trajectory (m/s^2, <= the ego's max deceleration)");
 }
 
+/// Calls f(name, field, description) for every user-settable field of sumo::WorldOptions, name
+/// without the "world." prefix (= the field's name). Not listed: what the co-simulation sets
+/// itself (prediction_steps/prediction_dt_s from the planner, desired_speed_mps from
+/// ego.desired_speed, arrival_* from the ego's trip and sim.arrival_tolerance).
+template <class F>
+void for_each_world_field(sumo::WorldOptions& o, F&& f) {
+  f("neighbour_radius_m", o.neighbour_radius_m, "SUMO vehicles within this of the ego are seen (m)");
+  f("area_behind_m", o.area_behind_m, "driving area reaches this far behind the ego's rear (m)");
+  f("area_ahead_min_m", o.area_ahead_min_m, "... and at least this far ahead of it (m)");
+  f("area_ahead_time_s", o.area_ahead_time_s,
+    "area ahead = max(area_ahead_min_m, speed * this + area_ahead_extra_m) (s)");
+  f("area_ahead_extra_m", o.area_ahead_extra_m, "... the extra of that (m)");
+  f("area_quantum_m", o.area_quantum_m, "the area's reach is rounded outwards to this (m)");
+  f("chain_margin_m", o.chain_margin_m, "lane chain reaches this beyond area + quantum (m)");
+  f("max_chain_pieces", o.max_chain_pieces, "at most this many lanes in the chain (-)");
+  f("localise_window_m", o.localise_window_m, "ego located within its lane +- this (m)");
+  f("localise_edges_ahead", o.localise_edges_ahead,
+    "SUMO's lane for the ego accepted up to this many route edges ahead (-)");
+  f("reference_spacing_m", o.reference_spacing_m, "max point spacing of the reference line (m)");
+  f("fallback_box_width_m", o.fallback_box_width_m, "box area width when no lane is in reach (m)");
+  f("min_area_piece_m", o.min_area_piece_m, "shorter lane parts at the reach are dropped (m)");
+  f("lead_in_max_m", o.lead_in_max_m, "straight lead-in before a route's first lane, at most (m)");
+  f("lead_out_max_m", o.lead_out_max_m, "straight lead-out after a route's last lane, at most (m)");
+  f("ego_patch_margin_m", o.ego_patch_margin_m,
+    "an ego partly off the lanes gets a box this much wider per side (m)");
+  f("ego_patch_ahead_m", o.ego_patch_ahead_m, "... reaching this far ahead of its front (m)");
+  f("strip_inflation_m", o.strip_inflation_m, "lane strips widened per side (m)");
+  f("strip_join_m", o.strip_join_m, "strips lengthened where a lane joins the next (m)");
+  f("junction_inflation_m", o.junction_inflation_m, "junction lanes widened per side on top (m)");
+  f("junction_area", o.junction_area, "the crossed junctions' shapes join the area (true/false)");
+  f("turn_min_radius_m", o.turn_min_radius_m,
+    "junction lanes turning tighter are driven along a fillet (m; 0: SUMO's shapes)");
+  f("stop_gap_s", o.stop_gap_s, "stop sign / yield: go when no foe is nearer in time (s)");
+  f("stop_line_margin_m", o.stop_line_margin_m, "a stop line lies this far before the lane end (m)");
+  f("foe_speed_max_mps", o.foe_speed_max_mps, "foes queried within stop_gap_s * this (m/s)");
+  f("comfort_decel_fraction", o.comfort_decel_fraction,
+    "lower limits ahead anticipated at this fraction of the max deceleration (-, (0, 1])");
+  f("allow_passing", o.allow_passing, "a blocked ego lane may open the adjacent lane (true/false)");
+  f("allow_opposite_lane", o.allow_opposite_lane, "... including the opposite one (true/false)");
+  f("passing_lookahead_m", o.passing_lookahead_m, "static blockers this far ahead open a lane (m)");
+  f("passing_behind_m", o.passing_behind_m, "... until their end is this far behind the ego (m)");
+  f("passing_margin_m", o.passing_margin_m, "passing lane opened this far around a blocker (m)");
+  f("blocker_search_extra_m", o.blocker_search_extra_m,
+    "blockers looked for within passing_lookahead_m + this (m)");
+  f("blocker_projection_margin_m", o.blocker_projection_margin_m,
+    "a blocker's corners projected within the reach +- this (m)");
+  f("blocking_overlap_m", o.blocking_overlap_m, "lateral overlap with the ego lane that blocks (m)");
+  f("keep_passing_margin_m", o.keep_passing_margin_m,
+    "a passing lane stays open while the ego's cover + this touches it (m)");
+  f("keep_passing_quanta_ahead", o.keep_passing_quanta_ahead,
+    "... kept this many area quanta ahead (-)");
+  f("keep_passing_quanta_behind", o.keep_passing_quanta_behind, "... and this many behind (-)");
+  f("opposite_distance_tol_m", o.opposite_distance_tol_m,
+    "opposite lane by name: centre distance within +-this of the half widths (m)");
+  f("opposite_antiparallel_cos", o.opposite_antiparallel_cos,
+    "... and directions differing by more than acos(this) (-, [-1, 1])");
+  f("static_shape_types", o.static_shape_types,
+    "SUMO polygon types that are static obstacles (comma-separated; default none)");
+  f("static_speed_mps", o.static_speed_mps, "vehicles slower than this are static (m/s)");
+  f("on_lane_m", o.on_lane_m, "farther from its lane a vehicle is predicted straight on (m)");
+  f("route_match_window_m", o.route_match_window_m,
+    "a vehicle's route path matched within -(length + this) .. +this (m)");
+  f("straight_extra_m", o.straight_extra_m, "straight-on prediction paths reach this beyond (m)");
+  f("follow_gap_m", o.follow_gap_m, "followers predicted to stop this far behind the ego (m)");
+  f("follow_lateral_m", o.follow_lateral_m, "... when overlapping the ego laterally + this (m)");
+  f("follow_aligned_cos", o.follow_aligned_cos, "... and heading within acos(this) of it (-)");
+  f("against_lane_cos", o.against_lane_cos,
+    "heading more than acos(this) off its lane: driving it the wrong way (-)");
+  f("sees_ahead_m", o.sees_ahead_m, "a vehicle's lanes this far ahead can hold the ego (m)");
+  f("predict_stops", o.predict_stops,
+    "vehicles that must stop (red, yellow, a queue) are predicted to brake (true/false)");
+  f("signal_stop_offset_m", o.signal_stop_offset_m,
+    "SUMO's vehicles stand this far before a red lane end (m)");
+  f("signal_stop_decel_mps2", o.signal_stop_decel_mps2,
+    "a vehicle stops for yellow if it can with at most this (m/s^2)");
+  f("signal_red_stop_decel_mps2", o.signal_red_stop_decel_mps2,
+    "... for red with at most this (m/s^2)");
+  f("queue_gap_m", o.queue_gap_m, "queueing vehicles stand this far behind the one ahead (m)");
+  f("arrival_creep_mps", o.arrival_creep_mps,
+    "an arrivalSpeed below this is approached at this (m/s, > 0)");
+  f("arrival_decel_fraction", o.arrival_decel_fraction,
+    "the ramp to the arrival speed at this fraction of the max deceleration (-)");
+  f("arrival_lead_m", o.arrival_lead_m, "the ramp reaches the arrival speed this far early (m)");
+  f("ego_lane_margin_m", o.ego_lane_margin_m,
+    "the area holds the ego edge's lanes its cover + this reaches into (m)");
+  road::LaneChoiceOptions& c = o.lane_choice;
+  f("lane_choice.enabled", c.enabled, "choose a target lane (false: keep the ego's) (true/false)");
+  f("lane_choice.change_min_m", c.change_min_m,
+    "one lane change needs max(this, speed * change_time_s) of road (m)");
+  f("lane_choice.change_time_s", c.change_time_s, "... (s)");
+  f("lane_choice.lookahead_min_m", c.lookahead_min_m,
+    "route changes start within changes * max(this, speed * lookahead_time_s) (m)");
+  f("lane_choice.lookahead_time_s", c.lookahead_time_s, "... (s)");
+  f("lane_choice.route_tolerance_m", c.route_tolerance_m,
+    "lanes whose route distance is within this of the longest are equally good (m)");
+  f("lane_choice.discretionary_margin", c.discretionary_margin,
+    "a lane not needed by the route must continue it this many times farther (-)");
+  f("lane_choice.gap_min_m", c.gap_min_m, "min free space to the target lane's leader/follower (m)");
+  f("lane_choice.gap_time_s", c.gap_time_s, "... plus the closing speed times this (s)");
+  f("lane_choice.follower_headway_s", c.follower_headway_s,
+    "... plus the follower's speed times this (s)");
+  f("lane_choice.keep_right_free_s", c.keep_right_free_s,
+    "keep right when the right lane is free ahead this long (s)");
+  f("lane_choice.overtake_speed_gain_mps", c.overtake_speed_gain_mps,
+    "overtake a leader slower than the desired speed by more than this (m/s)");
+  f("lane_choice.overtake_lookahead_s", c.overtake_lookahead_s,
+    "... that the ego would reach within this (s)");
+  f("lane_choice.hold_s", c.hold_s, "a keep-right or overtaking choice is kept this long (s)");
+}
+
 /// The only planner key whose value may be infinite.
 bool allows_infinite(std::string_view name) {
   return name == "target_fitness";
@@ -142,6 +252,11 @@ template <class T>
 std::string format_value(T v) {
   return std::to_string(v);
 }
+std::string format_value(const std::vector<std::string>& v) {
+  std::string out;
+  for (const std::string& x : v) out += (out.empty() ? "" : ",") + x;
+  return out;
+}
 
 template <class T>
 const char* value_name() {
@@ -149,6 +264,8 @@ const char* value_name() {
     return "X";
   } else if constexpr (std::is_same_v<T, bool>) {
     return "true|false";
+  } else if constexpr (std::is_same_v<T, std::vector<std::string>>) {
+    return "A,B";
   } else {
     return "N";
   }
@@ -191,6 +308,17 @@ bool parse_option_value<bool>(const std::string& key, const std::string& text, b
   if (s == "true" || s == "1" || s == "yes" || s == "on") return true;
   if (s == "false" || s == "0" || s == "no" || s == "off") return false;
   throw InputError("", key, "expected true or false, got '" + shown(text) + "'");
+}
+
+template <>
+std::vector<std::string> parse_option_value<std::vector<std::string>>(const std::string& /*key*/,
+                                                                      const std::string& text,
+                                                                      bool /*unused*/) {
+  std::vector<std::string> out;
+  for (std::string& part : text::split(text, ',')) {
+    if (!part.empty()) out.push_back(std::move(part));
+  }
+  return out;
 }
 
 template <class T>
@@ -253,6 +381,43 @@ void add_planner_options(po::options_description& desc, planner::Options& target
             }),
         text.c_str());
   });
+}
+
+std::vector<OptionInfo> world_option_table(const sumo::WorldOptions& defaults) {
+  sumo::WorldOptions copy = defaults;
+  std::vector<OptionInfo> table;
+  for_each_world_field(copy, [&table](const std::string& name, auto& field, const std::string& text) {
+    table.push_back({"world." + name, format_value(field), text});
+  });
+  return table;
+}
+
+void add_world_options(po::options_description& desc, sumo::WorldOptions& target) {
+  auto add = desc.add_options();
+  for_each_world_field(target,
+                       [&add](const std::string& name, auto& field, const std::string& text) {
+                         using T = std::remove_reference_t<decltype(field)>;
+                         const std::string key = "world." + name;
+                         add(key.c_str(),
+                             po::value<std::string>()
+                                 ->value_name(value_name<T>())
+                                 ->default_value(format_value(field))
+                                 ->notifier([&field, key](const std::string& v) {
+                                   field = parse_option_value<T>(key, v);
+                                 }),
+                             text.c_str());
+                       });
+}
+
+void validate_world_options(const sumo::WorldOptions& options) {
+  // WorldOptions::validate(): "world.<field> = <value>: expected <what>" (world_options.hpp).
+  const std::string e = options.validate();
+  if (e.empty()) return;
+  const std::size_t eq = e.find(" = ");
+  const std::size_t colon = e.find(": expected ", eq == std::string::npos ? 0 : eq);
+  if (eq == std::string::npos || colon == std::string::npos) throw InputError("", "", e);
+  throw InputError("", e.substr(0, eq),
+                   e.substr(colon + 2) + ", got " + e.substr(eq + 3, colon - eq - 3));
 }
 
 void validate_options(const planner::Options& options) {

@@ -43,6 +43,10 @@ bool is_planner_key(const std::string& key) {
   return key.rfind("planner.", 0) == 0;
 }
 
+bool is_world_key(const std::string& key) {
+  return key.rfind("world.", 0) == 0;
+}
+
 /// Keys a .sumocfg scenario cannot take: SUMO reads net and routes from the .sumocfg itself.
 bool is_file_key(const std::string& key) {
   return key == "sim.net" || key == "sim.routes" || key == "sim.additional" ||
@@ -92,15 +96,16 @@ class Values {
   std::set<std::string> overridden_;
 };
 
-/// Registers the scenario keys (as text: converted and checked by load_scenario) and the planner
-/// keys (bound to `planner`) on one description.
-po::options_description scenario_description(planner::Options& planner) {
+/// Registers the scenario keys (as text: converted and checked by load_scenario), the planner
+/// keys (bound to `planner`) and the world keys (bound to `world`) on one description.
+po::options_description scenario_description(planner::Options& planner, sumo::WorldOptions& world) {
   po::options_description desc;
   auto add = desc.add_options();
   for (const ScenarioKey& k : scenario_keys()) {
     add(k.key.c_str(), po::value<std::string>()->value_name(k.value_name), k.description.c_str());
   }
   add_planner_options(desc, planner);
+  add_world_options(desc, world);
   return desc;
 }
 
@@ -378,12 +383,14 @@ void store_ini_file(const std::string& text, const std::string& path,
   }
 }
 
-/// Planner keys: runs each binding notifier (converts the text into `planner`) with its source,
-/// then validates the planner options.
-void apply_planner_keys(const po::options_description& desc, const po::variables_map& vm,
-                        const Values& v, planner::Options& planner) {
+/// Planner and world keys: runs each binding notifier (converts the text into `planner` or
+/// `world`; the world defaults are not converted back from text) with its source, then
+/// validates the planner options and the world options, once.
+void apply_bound_keys(const po::options_description& desc, const po::variables_map& vm,
+                      const Values& v, planner::Options& planner, const sumo::WorldOptions& world) {
   for (const auto& [key, value] : vm) {
-    if (!is_planner_key(key) || value.empty()) continue;
+    if (value.empty()) continue;
+    if (!is_planner_key(key) && !(is_world_key(key) && !value.defaulted())) continue;
     try {
       desc.find(key, false).semantic()->notify(value.value());
     } catch (const InputError& e) {
@@ -392,6 +399,7 @@ void apply_planner_keys(const po::options_description& desc, const po::variables
   }
   try {
     validate_options(planner);
+    validate_world_options(world);
   } catch (const InputError& e) {
     throw e.with_source(v.source(e.key()));  // the key's source: the file or the command line
   }
@@ -446,13 +454,13 @@ Scenario load_scenario(const std::string& path,
   s.file = fs::absolute(path).lexically_normal().string();
   s.name = fs::path(path).stem().string();
 
-  po::options_description desc = scenario_description(s.planner);
+  po::options_description desc = scenario_description(s.planner, s.world);
   po::variables_map vm;
   const std::set<std::string> overridden = store_overrides(desc, vm, overrides, path, from_sumocfg);
   // (Storing the overrides also stored the planner defaults: a .sumocfg needs no parse of its own.)
   if (!from_sumocfg) store_ini_file(text, path, desc, vm);
   const Values v(path, vm, overridden);
-  apply_planner_keys(desc, vm, v, s.planner);
+  apply_bound_keys(desc, vm, v, s.planner, s.world);
 
   if (from_sumocfg) {
     s.sumocfg = s.file;

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "swarmdrive/common/error.hpp"
+#include "swarmdrive/sim/options_binding.hpp"
 #include "swarmdrive/sim/scenario.hpp"
 #include "test_support.hpp"
 
@@ -742,6 +743,60 @@ TEST(Scenario, SumocfgThatCannotRunIsAnInputError) {
                           }),
             1);
   EXPECT_EQ(arg_value(s.sumo_args("/tmp/run"), "--end"), "3610");
+}
+
+TEST(Scenario, WorldKeysSetTheWorldOptionsFromFileAndCommandLine) {
+  TempDir dir;
+  const std::string ini = dir.write(
+      "a.ini", suburban_ini() + "\n[world]\narea_quantum_m = 5\nallow_passing = false\n"
+                                "static_shape_types = building, fence\n"
+                                "[world.lane_choice]\nhold_s = 1.5\n");
+  const Scenario s = load_scenario(ini, {{"world.stop_gap_s", "2.5"}});
+  EXPECT_EQ(s.world.area_quantum_m, 5.0);
+  EXPECT_FALSE(s.world.allow_passing);
+  EXPECT_EQ(s.world.static_shape_types, (std::vector<std::string>{"building", "fence"}));
+  EXPECT_EQ(s.world.lane_choice.hold_s, 1.5);
+  EXPECT_EQ(s.world.stop_gap_s, 2.5) << "from the command line";
+  EXPECT_EQ(load_scenario(ini, {{"world.area_quantum_m", "20"}}).world.area_quantum_m, 20.0)
+      << "the command line wins";
+
+  // Without world keys every field keeps WorldOptions' default, bit for bit.
+  const Scenario plain = load_scenario((kScenarios / "suburban_main.ini").string());
+  const auto defaults = swarmdrive::sim::world_option_table();
+  const auto loaded = swarmdrive::sim::world_option_table(plain.world);
+  ASSERT_EQ(loaded.size(), defaults.size());
+  for (std::size_t i = 0; i < defaults.size(); ++i) {
+    EXPECT_EQ(loaded[i].default_text, defaults[i].default_text) << defaults[i].key;
+  }
+  EXPECT_EQ(plain.world.area_quantum_m, swarmdrive::sumo::WorldOptions{}.area_quantum_m);
+}
+
+TEST(Scenario, ABadWorldValueNamesSourceKeyAndExpectation) {
+  TempDir dir;
+  const std::string ini = dir.write("a.ini", suburban_ini() + "\n[world]\narea_quantum_m = 0\n");
+  EXPECT_EQ(error_of(ini), ini + ": world.area_quantum_m: expected > 0, got 0");
+  const std::string ok = dir.write("b.ini", suburban_ini());
+  EXPECT_EQ(error_of(ok, {{"world.max_chain_pieces", "many"}}),
+            "command line: world.max_chain_pieces: expected an integer, got 'many'");
+  EXPECT_EQ(error_of(ok, {{"world.follow_aligned_cos", "2"}}),
+            "command line: world.follow_aligned_cos: expected in [-1, 1], got 2");
+  EXPECT_EQ(error_of(ok, {{"world.lane_choice.change_time_s", "-1"}}),
+            "command line: world.lane_choice.change_time_s: expected >= 0, got -1");
+  EXPECT_EQ(error_of(ok, {{"world.prediction_steps", "3"}}),
+            "command line: unknown key 'world.prediction_steps'")
+      << "set by the co-simulation from the planner, not a key";
+  const std::string typo = dir.write("c.ini", suburban_ini() + "\n[world]\narea_quantum = 5\n");
+  EXPECT_EQ(error_of(typo), typo + ": unknown key 'world.area_quantum'");
+}
+
+TEST(Scenario, WorldKeyTableMatchesTheDocs) {
+  const std::string doc = read_file(kSource / "docs" / "scenarios.md");
+  const auto table = swarmdrive::sim::world_option_table();
+  ASSERT_GT(table.size(), 60u);
+  for (const auto& k : table) {
+    const std::string shown = k.default_text.empty() ? "none" : k.default_text;
+    EXPECT_CONTAINS(doc, "| `" + k.key + "` | " + shown + " |");
+  }
 }
 
 TEST(Scenario, KeyTableMatchesTheDocs) {

@@ -9,10 +9,11 @@
 
 #include "swarmdrive/common/error.hpp"
 #include "swarmdrive/planner/options.hpp"
+#include "swarmdrive/sumo/world_options.hpp"
 
 namespace swarmdrive::sim {
 
-/// One planner key: its name ("planner.particles"), default as text and one-line description.
+/// One planner (or world) key: its name ("planner.particles"), default as text and one-line description.
 struct OptionInfo {
   std::string key;
   std::string default_text;
@@ -36,10 +37,30 @@ void add_planner_options(boost::program_options::options_description& desc,
 /// the file: InputError::with_source).
 void validate_options(const planner::Options& options);
 
+/// Every world key ("world.<field>", the sumo::WorldOptions a user may set) with the defaults of
+/// `defaults`, in registration order (docs/scenarios.md lists them).
+std::vector<OptionInfo> world_option_table(const sumo::WorldOptions& defaults = {});
+
+/// Registers the user-settable fields of sumo::WorldOptions under "world.<field>" (the field's
+/// own name, e.g. world.area_quantum_m, world.lane_choice.enabled), as add_planner_options does:
+/// notify() writes them into `target` and throws InputError naming key and value for a value of
+/// the wrong type. Call validate_world_options afterwards.
+void add_world_options(boost::program_options::options_description& desc,
+                       sumo::WorldOptions& target);
+
+/// WorldOptions::validate() as an InputError whose key() is the world key at fault and whose
+/// message says what was expected ("world.area_quantum_m: expected > 0, got 0"); source() empty.
+void validate_world_options(const sumo::WorldOptions& options);
+
 /// Parses one option value of type T (int, std::uint64_t or double; doubles must be finite unless
 /// allow_infinite). Throws InputError "<key>: expected an integer, got '<text>'".
 template <class T>
 T parse_option_value(const std::string& key, const std::string& text, bool allow_infinite = false);
+/// A comma-separated list (items trimmed, empty ones dropped).
+template <>
+std::vector<std::string> parse_option_value<std::vector<std::string>>(const std::string& key,
+                                                                      const std::string& text,
+                                                                      bool);
 /// bool: true/1/yes/on or false/0/no/off ("<key>: expected true or false, got '<text>'").
 template <>
 bool parse_option_value<bool>(const std::string& key, const std::string& text, bool);

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "swarmdrive/planner/options.hpp"
+#include "swarmdrive/sumo/world_options.hpp"
 
 namespace swarmdrive::sim {
 
@@ -66,6 +67,9 @@ struct Scenario {
   std::string traffic_routes;  ///< template with {density} (resolved path, placeholder kept)
   // [planner]
   planner::Options planner;
+  /// [world]: the world builder's tunables (world.<field> keys, docs/scenarios.md); the
+  /// co-simulation sets the prediction, desired-speed and arrival fields itself.
+  sumo::WorldOptions world;
   /// A .sumocfg's own settings (all empty for an .ini).
   SumocfgSettings sumocfg_settings;
   /// One-line notices about settings swarmdrive chose differently from the configuration (e.g.
