@@ -28,7 +28,7 @@ constexpr int kStyle = po::command_line_style::unix_style ^ po::command_line_sty
 
 /// True for the scenario keys that may be overridden on the command line.
 bool is_scenario_key(const std::string& key) {
-  for (const char* section : {"sim.", "ego.", "traffic.", "planner."}) {
+  for (const char* section : {"sim.", "ego.", "traffic.", "planner.", "world."}) {
     if (key.rfind(section, 0) == 0) {
       return true;
     }
@@ -154,7 +154,8 @@ const char* run_usage() {
          "                      [--arrival-tolerance M]\n"
          "                      [--screenshots DIR] [--screenshot-every N]  (with --gui)\n"
          "                      [--sim.<key> V] [--ego.<key> V] [--traffic.<key> V] "
-         "[--planner.<key> V]\n";
+         "[--planner.<key> V]\n"
+         "                      [--world.<key> V]\n";
 }
 
 namespace {

@@ -45,7 +45,8 @@ constexpr int kExitInterrupted = to_int(ExitCode::kInterrupted);
 /// Test hook (docs/sweeps.md): the program each job runs instead of this executable.
 constexpr const char* kChildEnv = "SWARMDRIVE_SWEEP_CHILD";
 
-/// The scenario keys a sweep file may set, from the scenario reader and the planner binding.
+/// The scenario keys a sweep file may set, from the scenario reader and the planner and world
+/// bindings.
 sweep::KeyCatalog key_catalog() {
   sweep::KeyCatalog c;
   for (const sim::ScenarioKey& k : sim::scenario_keys()) {
@@ -54,6 +55,7 @@ sweep::KeyCatalog key_catalog() {
     if (k.value_name == "PATHS") c.path_list_keys.insert(k.key);
   }
   for (const sim::OptionInfo& o : sim::planner_option_table()) c.keys.insert(o.key);
+  for (const sim::OptionInfo& o : sim::world_option_table()) c.keys.insert(o.key);
   return c;
 }
 
