@@ -1,7 +1,8 @@
 #pragma once
-// The co-simulation's loop in a test (snapshot → plan → move the ego along the plan → SUMO step)
-// with the independent safety monitor, on a net netconvert builds from plain XML in a scratch dir
-// of the test's own: for the real-SUMO tests where the planner drives (lane changes, sharp turns).
+// The co-simulation's loop in a test (snapshot → plan → move the ego along the plan → SUMO step,
+// or SUMO's own driver as `run --driver sumo`) with the independent safety monitor, on a net
+// netconvert builds from plain XML in a scratch dir of the test's own: for the real-SUMO tests
+// of the world builder under either driver (lane changes, sharp turns, ramps).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -10,13 +11,16 @@
 #include <fstream>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <set>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "swarmdrive/planner/planner.hpp"
+#include "swarmdrive/sim/ego_driver.hpp"
 #include "swarmdrive/sim/ego_motion.hpp"
+#include "swarmdrive/sim/observed_motion.hpp"
 #include "swarmdrive/sim/outcome.hpp"
 #include "swarmdrive/sim/safety_monitor.hpp"
 #include "swarmdrive/sumo/bridge.hpp"
@@ -78,13 +82,15 @@ class NetconvertNet {
 /// How a drive ended.
 struct Drive {
   bool reached = false;  ///< the goal predicate held
+  bool arrived = false;  ///< SUMO no longer lists the ego (it arrived at its route's end)
   double end_time_s = 0.0;
   double distance_m = 0.0;        ///< driven by the ego
   int collisions = 0;             ///< the safety monitor's collision episodes
   int area_exits = 0;             ///< ... and its exits from the driving area
   std::set<std::string> lanes;    ///< every lane SUMO had the ego on
+  std::string lane_sequence;      ///< ... in driving order, " a b c"
   std::set<std::string> targets;  ///< every target lane of the world builder
-  std::string events;             ///< the safety events, kind@time
+  std::string events;  ///< the safety events, kind@time (lane, front pose, overlap)
   std::string last_lane;          ///< SUMO's lane of the ego at the end
   double last_pos_m = 0.0;        ///< ... and its position there (m)
 };
@@ -101,41 +107,65 @@ inline std::string describe(const Drive& d) {
 
 /// The co-simulation's loop with the planner's default options and world options `wo` (its
 /// prediction steps set to the planner's), for at most `duration_s` of simulated time or until
-/// `reached` holds for SUMO's view of the ego; `each_step` (if any) sees that view after every
-/// SUMO step.
+/// `reached` holds for SUMO's view of the ego (or SUMO no longer lists it); `each_step` (if any)
+/// sees that view after every SUMO step. `driver`: the planner drives (SUMO's control of the ego
+/// taken over, the ego moved along each plan: EgoMotion) or SUMO's own driver does (the ego
+/// observed: ObservedMotion); either way the world builder builds every step's snapshot and the
+/// safety monitor checks the ego's footprint after the step against its area.
 inline Drive drive(sumo::Bridge& b, sumo::WorldOptions wo, double duration_s,
                    const std::function<bool(const sumo::VehicleInfo&)>& reached,
-                   const std::function<void(const sumo::VehicleInfo&)>& each_step = {}) {
+                   const std::function<void(const sumo::VehicleInfo&)>& each_step = {},
+                   Driver driver = Driver::kSwarmdrive) {
   while (!b.has_vehicle("ego")) b.step();
-  b.take_over("ego");
+  const bool planned = driver == Driver::kSwarmdrive;
+  if (planned) b.take_over("ego");
   planner::Options popt;
   planner::Planner planner(popt);
   wo.prediction_steps = popt.controls();
   wo.prediction_dt_s = popt.dt_s;
   sumo::WorldBuilder world(b, wo);
   const double step = b.step_length_s();
-  EgoMotion ego(b.vehicle("ego"), popt.dt_s, step, b.time_s());
+  std::optional<EgoMotion> moved;     // the planner's ego
+  std::optional<ObservedMotion> seen;  // SUMO's
+  if (planned) {
+    moved.emplace(b.vehicle("ego"), popt.dt_s, step, b.time_s());
+  } else {
+    seen.emplace(b.vehicle("ego"), popt.dt_s, step, b.time_s());
+  }
   SafetyMonitor monitor;
   Drive out;
   const double t_end = b.time_s() + duration_s;
   while (b.time_s() < t_end) {
-    const world::Snapshot snap = world.build(ego.track());
+    const world::Snapshot snap = world.build(planned ? moved->track() : seen->track());
     out.targets.insert(world.last_stats().ego_lane);
-    const planner::Plan plan = planner.plan(snap);
-    const EgoMotion::Step next = ego.advance(plan, b.time_s() + step);
-    out.distance_m += next.distance_m;
-    b.move_ego("ego", next.front, next.speed_mps, 3);
+    if (planned) {
+      const planner::Plan plan = planner.plan(snap);
+      const EgoMotion::Step next = moved->advance(plan, b.time_s() + step);
+      out.distance_m += next.distance_m;
+      b.move_ego("ego", next.front, next.speed_mps, 3);
+    }
     b.step();
-    if (!b.has_vehicle("ego")) break;
+    if (!b.has_vehicle("ego")) {
+      out.arrived = true;
+      break;
+    }
     const sumo::VehicleInfo v = b.vehicle("ego");
+    if (!planned) out.distance_m += seen->observe(v, b.time_s()).distance_m;
     if (each_step) each_step(v);
     out.lanes.insert(v.lane_id);
+    if (v.lane_id != out.last_lane) out.lane_sequence += " " + v.lane_id;
     out.last_lane = v.lane_id;
     out.last_pos_m = v.lane_pos_m;
     std::vector<std::pair<std::string, world::Polygon>> others;
     for (const sumo::VehicleInfo& o : b.neighbours("ego"))
       others.emplace_back(o.id, footprint_of(o));
-    monitor.check(b.time_s(), ego.footprint(), others, snap.area.rings);
+    const world::Polygon own = planned ? moved->footprint() : seen->footprint();
+    for (const SafetyEvent& e : monitor.check(b.time_s(), own, others, snap.area.rings)) {
+      out.events += " " + std::string(outcome_name(e.kind)) + "@" + std::to_string(e.time_s) +
+                    " (" + v.lane_id + " at x " + std::to_string(v.front.x) + ", y " +
+                    std::to_string(v.front.y) + ", yaw " + std::to_string(v.front.yaw_rad) +
+                    ", " + std::to_string(e.overlap_m2) + " m2)";
+    }
     if (reached(v)) {
       out.reached = true;
       break;
@@ -143,10 +173,7 @@ inline Drive drive(sumo::Bridge& b, sumo::WorldOptions wo, double duration_s,
   }
   out.end_time_s = b.time_s();
   out.collisions = monitor.collisions();
-  for (const SafetyEvent& e : monitor.events()) {
-    out.area_exits += e.kind == Outcome::kLeftDrivingArea;
-    out.events += " " + std::string(outcome_name(e.kind)) + "@" + std::to_string(e.time_s);
-  }
+  for (const SafetyEvent& e : monitor.events()) out.area_exits += e.kind == Outcome::kLeftDrivingArea;
   return out;
 }
 

@@ -12,7 +12,6 @@
 #include "sim_planner_drive.hpp"
 #include "swarmdrive/geometry/polygon.hpp"
 #include "swarmdrive/planner/options.hpp"
-#include "swarmdrive/sim/observed_motion.hpp"
 #include "swarmdrive/sim/safety_monitor.hpp"
 #include "swarmdrive/sumo/bridge.hpp"
 #include "swarmdrive/sumo/network_cache.hpp"
@@ -166,51 +165,13 @@ TEST(Ramps, ThePlannerTakesTheExitOverTheDecelerationLane) {
   EXPECT_GT(speed_at_node, 18.0) << describe(d);
 }
 
-/// SUMO's own driver drives the ego (the corpus's baseline); every step the world builder builds
-/// the snapshot from the observed ego and the safety monitor checks the footprint after the step
-/// against that snapshot's area, as the co-simulation does. Returns the area exits as kind@time
-/// with where.
-struct SumoDrive {
-  bool arrived = false;
-  int area_exits = 0;
-  std::string events;
-  std::string lanes;
-};
-
-SumoDrive sumo_drive(sumo::Bridge& b, double duration_s) {
-  while (!b.has_vehicle("ego")) b.step();
-  const planner::Options popt;
-  sumo::WorldOptions wo = motorway_options();
-  wo.prediction_steps = popt.controls();
-  wo.prediction_dt_s = popt.dt_s;
-  sumo::WorldBuilder world(b, wo);
-  const double step = b.step_length_s();
-  ObservedMotion ego(b.vehicle("ego"), popt.dt_s, step, b.time_s());
-  SafetyMonitor monitor;
-  SumoDrive out;
-  std::string last_lane;
-  const double t_end = b.time_s() + duration_s;
-  while (b.time_s() < t_end) {
-    const world::Snapshot snap = world.build(ego.track());
-    b.step();
-    if (!b.has_vehicle("ego")) {
-      out.arrived = true;
-      break;
-    }
-    const sumo::VehicleInfo v = b.vehicle("ego");
-    if (v.lane_id != last_lane) out.lanes += " " + v.lane_id;
-    last_lane = v.lane_id;
-    ego.observe(v, b.time_s());
-    for (const SafetyEvent& e : monitor.check(b.time_s(), ego.footprint(), {}, snap.area.rings)) {
-      out.events += " " + std::string(outcome_name(e.kind)) + "@" + std::to_string(e.time_s) +
-                    " (" + v.lane_id + " at x " + std::to_string(v.front.x) + ", y " +
-                    std::to_string(v.front.y) + ", yaw " + std::to_string(v.front.yaw_rad) + ", " +
-                    std::to_string(e.overlap_m2) + " m2)";
-    }
-  }
-  for (const SafetyEvent& e : monitor.events())
-    out.area_exits += e.kind == Outcome::kLeftDrivingArea;
-  return out;
+/// SUMO's own driver drives the ego (the corpus's baseline) on the motorway options until it
+/// arrives (test::drive with Driver::kSumo): every step the world builder builds the snapshot
+/// from the observed ego and the safety monitor checks the footprint after the step against that
+/// snapshot's area, as the co-simulation does.
+Drive sumo_drive(sumo::Bridge& b, double duration_s) {
+  const auto never = [](const sumo::VehicleInfo&) { return false; };
+  return test::drive(b, motorway_options(), duration_s, never, {}, Driver::kSumo);
 }
 
 TEST(Ramps, SumosDriverStaysInTheAreaFromTheOnRampToTheOffRamp) {
@@ -222,9 +183,9 @@ TEST(Ramps, SumosDriverStaysInTheAreaFromTheOnRampToTheOffRamp) {
   <trip id="ego" type="ego_type" depart="0" from="r_on" to="r_off"/>
 )"),
                                 {"--lateral-resolution", "0.8"});
-  const SumoDrive d = sumo_drive(*bridge, 120.0);
-  EXPECT_TRUE(d.arrived) << d.lanes;
-  EXPECT_EQ(d.area_exits, 0) << d.events << "; lanes:" << d.lanes;
+  const Drive d = sumo_drive(*bridge, 120.0);
+  EXPECT_TRUE(d.arrived) << d.lane_sequence;
+  EXPECT_EQ(d.area_exits, 0) << d.events << "; lanes:" << d.lane_sequence;
 }
 
 TEST(Ramps, SumosDriverStaysInTheAreaThroughTheLaneDrop) {
@@ -235,9 +196,9 @@ TEST(Ramps, SumosDriverStaysInTheAreaThroughTheLaneDrop) {
   <trip id="ego" type="ego_type" depart="0" from="m_w_on" to="m_off_e" departLane="0"/>
 )"),
                                 {"--lateral-resolution", "0.8"});
-  const SumoDrive d = sumo_drive(*bridge, 150.0);
-  EXPECT_TRUE(d.arrived) << d.lanes;
-  EXPECT_EQ(d.area_exits, 0) << d.events << "; lanes:" << d.lanes;
+  const Drive d = sumo_drive(*bridge, 150.0);
+  EXPECT_TRUE(d.arrived) << d.lane_sequence;
+  EXPECT_EQ(d.area_exits, 0) << d.events << "; lanes:" << d.lane_sequence;
 }
 
 }  // namespace
