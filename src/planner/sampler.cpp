@@ -9,20 +9,6 @@ namespace swarmdrive::planner {
 using geometry::Pose2;
 using trajectory::Control;
 
-geometry::Vec2 point_at(const ReferencePath& ref, double s_m) {
-  const std::size_t n = ref.points().size();
-  if (n == 1) {
-    return ref.points().front();
-  }
-  // Segment containing s; the first and last segments are extended beyond the ends.
-  const auto it = std::upper_bound(ref.s().begin(), ref.s().end(), s_m);
-  std::size_t i = it == ref.s().begin() ? 0 : static_cast<std::size_t>(it - ref.s().begin()) - 1;
-  i = std::min(i, n - 2);
-  const double len = ref.s()[i + 1] - ref.s()[i];
-  const double t = len > 0.0 ? (s_m - ref.s()[i]) / len : 0.0;
-  return ref.points()[i] + t * (ref.points()[i + 1] - ref.points()[i]);
-}
-
 Control control_from_arc(double arc_m, double curvature_1pm) {
   const double theta = curvature_1pm * arc_m;
   const double half = 0.5 * theta;
@@ -67,8 +53,8 @@ Sampler::Sampler(const Scene& scene) : scene_(scene) {
     double hi = -1e9;
     for (const double ahead : {8.0, 20.0, 40.0}) {
       const double s = s0 + ahead;
-      const geometry::Vec2 p = point_at(scene.reference, s);
-      const geometry::Vec2 q = point_at(scene.reference, s + 0.5);
+      const geometry::Vec2 p = scene.reference.point_at(s);
+      const geometry::Vec2 q = scene.reference.point_at(s + 0.5);
       const geometry::Vec2 dir = (q - p).normalized();
       const geometry::Vec2 normal(-dir.y(), dir.x());
       for (double d = -8.0; d <= 8.0; d += 0.25) {
@@ -172,8 +158,8 @@ void Sampler::generate(const SampleSpec& spec, Rng& rng, std::span<Control> out)
     double steer_des = steer;
     if (has_ref) {
       const double look = std::max(4.0, spec.lookahead_gain_s * std::abs(v));
-      const geometry::Vec2 p = point_at(sc.reference, pr.s_m + look);
-      const geometry::Vec2 q = point_at(sc.reference, pr.s_m + look + 0.5);
+      const geometry::Vec2 p = sc.reference.point_at(pr.s_m + look);
+      const geometry::Vec2 q = sc.reference.point_at(pr.s_m + look + 0.5);
       const geometry::Vec2 dir = (q - p).normalized();
       const geometry::Vec2 target = p + spec.target_offset_m * geometry::Vec2(-dir.y(), dir.x());
       const geometry::Vec2 to = target - pose.position();

@@ -48,8 +48,6 @@ class Sampler {
   double steer0_ = 0.0;
 };
 
-/// The point of the reference path at arc length s (m), extrapolated beyond both ends.
-geometry::Vec2 point_at(const ReferencePath& ref, double s_m);
 
 /// The chord control of an arc of length `arc_m` (m) and exact curvature `curvature_1pm`.
 trajectory::Control control_from_arc(double arc_m, double curvature_1pm);
