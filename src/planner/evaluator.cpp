@@ -28,6 +28,8 @@ const char* to_string(Violation v) {
       return "curvature";
     case Violation::kSteerRate:
       return "steer_rate";
+    case Violation::kSteerAcceleration:
+      return "steer_acceleration";
     case Violation::kStopLine:
       return "stop_line";
     case Violation::kDrivingArea:

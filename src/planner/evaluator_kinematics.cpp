@@ -46,6 +46,40 @@ class SteerRateCheck {
   double tan_change_;
 };
 
+/// Steering acceleration |δ_i − 2δ_{i−1} + δ_{i−2}| / Δt² <= limit (Options::
+/// max_steer_accel_radps2, off at 0). δ_{−1}, δ_{−2} come from the prefix; a frozen step counts
+/// as an earlier step. Three atan per checked step: it costs only when it is on.
+class SteerAccelCheck {
+ public:
+  SteerAccelCheck(const Scene& sc, std::span<const StepKinematics> kin, double tol)
+      : kin_(kin),
+        wheelbase_m_(sc.shape.wheelbase_m),
+        prefix_(sc.prefix),
+        max_change2_(sc.options->max_steer_accel_radps2 * tol * sc.dt_s * sc.dt_s) {}
+
+  bool exceeded(int i) const {
+    if (!(max_change2_ > 0.0)) {
+      return false;
+    }
+    return std::abs(steer(i) - 2.0 * steer(i - 1) + steer(i - 2)) > max_change2_;
+  }
+
+ private:
+  /// δ_i (rad); i = −1, −2: the prefix's last and before-last steps.
+  double steer(int i) const {
+    if (i >= 0) {
+      return std::atan(kin_[static_cast<std::size_t>(i)].steer_tan);
+    }
+    const trajectory::Control& c = i == -1 ? prefix_.last : prefix_.before_last;
+    return std::atan(wheelbase_m_ * trajectory::arc_curvature(c));
+  }
+
+  std::span<const StepKinematics> kin_;
+  double wheelbase_m_;
+  trajectory::Prefix prefix_;
+  double max_change2_;  ///< limit · Δt² (rad)
+};
+
 }  // namespace
 
 void check_internal(const Scene& sc, std::span<const StepKinematics> kin, bool early_exit,
@@ -64,6 +98,7 @@ void check_internal(const Scene& sc, std::span<const StepKinematics> kin, bool e
       prefix_accel > lim.max_accel_mps2 || prefix_accel < -lim.max_decel_mps2;
   const double tol = 1.0 + kLimitSlack;
   const SteerRateCheck steer(sc, kin, tol);
+  const SteerAccelCheck steer_accel(sc, kin, tol);
   for (int i = first_free; i < n && (!early_exit || ev.violation == Violation::kNone); ++i) {
     const StepKinematics& k = kin[static_cast<std::size_t>(i)];
     const double envelope = sc.speed_envelope_mps[static_cast<std::size_t>(i)];
@@ -83,6 +118,8 @@ void check_internal(const Scene& sc, std::span<const StepKinematics> kin, bool e
       record_violation(ev, Violation::kCurvature, i);
     } else if (steer.exceeded(i)) {
       record_violation(ev, Violation::kSteerRate, i);
+    } else if (steer_accel.exceeded(i)) {
+      record_violation(ev, Violation::kSteerAcceleration, i);
     }
   }
 }

@@ -90,6 +90,7 @@ void Options::validate() const {
   require_non_negative("safety_margin", safety_margin_m);
   require_non_negative("area_margin", area_margin_m);
   require_non_negative("speed_tolerance", speed_tolerance);
+  require_non_negative("max_steer_accel", max_steer_accel_radps2);
   for (std::size_t k = 0; k < kNumCostTerms; ++k) {
     require_non_negative(std::string("weight.") + kCostTermNames[k], weights[k]);
   }

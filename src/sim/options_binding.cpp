@@ -93,6 +93,8 @@ void for_each_field(planner::Options& o, F&& f) {
     "hard constraint: circles stay this far inside the driving area (m)");
   f("speed_tolerance", o.speed_tolerance,
     "fraction by which the speed limit may be exceeded, for numerics (-)");
+  f("max_steer_accel", o.max_steer_accel_radps2,
+    "hard constraint: steering acceleration |δ̈| <= this, 0 = no limit (rad/s²)");
   for (std::size_t k = 0; k < planner::kNumCostTerms; ++k) {
     f(std::string("weight.") + planner::kCostTermNames[k], o.weights[k],
       std::string("weight of the ") + planner::kCostTermNames[k] +

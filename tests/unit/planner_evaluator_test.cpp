@@ -127,6 +127,54 @@ TEST(Evaluator, EachInternalLimitIsDetected) {
   EXPECT_EQ(medium.eval(c).violation, Violation::kSteerRate);
 }
 
+TEST(Evaluator, SteeringAccelerationLimitRejectsOnlyTrajectoriesOverIt) {
+  // A steering ramp from step 4: κ rises by 0.006 1/m per step at 5 m/s, so δ changes by about
+  // 0.0162 rad per 0.3 s step (0.054 rad/s, far within the steering-rate limit) and δ̈ at the
+  // ramp's start is about 0.0162 / 0.09 = 0.18 rad/s², 0 along the ramp.
+  std::vector<Control> c = constant(5.0);
+  for (std::size_t i = 4; i < c.size(); ++i) {
+    c[i] = planner::control_from_arc(1.5, 0.006 * static_cast<double>(i - 3));
+  }
+  const double wheelbase = straight_road(-20, 400, -30, 30, 5, 5).ego.shape.wheelbase_m;
+  const double d4 = std::atan(wheelbase * trajectory::arc_curvature(c[4]));
+  const double accel = d4 / (0.3 * 0.3);  // δ_3 = δ_2 = 0
+  ASSERT_GT(accel, 0.1);
+  ASSERT_LT(accel, 0.3);
+  auto with_limit = [&](double limit) {
+    Fixture f(straight_road(-20, 400, -30, 30, 5, 5), 5.0);
+    f.options.max_steer_accel_radps2 = limit;
+    f.options.validate();
+    return f.eval(c, false);
+  };
+  const auto off = with_limit(0.0);
+  ASSERT_EQ(off.violation, Violation::kNone) << planner::to_string(off.violation);
+  const auto over = with_limit(0.9 * accel);
+  EXPECT_EQ(over.violation, Violation::kSteerAcceleration);
+  EXPECT_EQ(over.violation_step, 4);
+  const auto under = with_limit(1.1 * accel);
+  EXPECT_EQ(under.violation, Violation::kNone) << planner::to_string(under.violation);
+  EXPECT_EQ(under.total, off.total) << "a constraint, not a cost";
+  // The prefix counts: a ramp that starts at step 0 is judged against δ_{−1} = δ_{−2} = 0.
+  std::vector<Control> early = constant(5.0);
+  for (std::size_t i = 0; i < early.size(); ++i) {
+    early[i] = planner::control_from_arc(1.5, 0.006 * static_cast<double>(i + 1));
+  }
+  Fixture g(straight_road(-20, 400, -30, 30, 5, 5), 5.0);
+  g.options.max_steer_accel_radps2 = 0.9 * accel;
+  const auto e = g.eval(early, false);
+  EXPECT_EQ(e.violation, Violation::kSteerAcceleration);
+  EXPECT_EQ(e.violation_step, 0);
+  EXPECT_STREQ(planner::to_string(Violation::kSteerAcceleration), "steer_acceleration");
+  Options bad;
+  bad.max_steer_accel_radps2 = -1.0;
+  try {
+    bad.validate();
+    FAIL() << "max_steer_accel = -1 accepted";
+  } catch (const InputError& err) {
+    EXPECT_NE(std::string(err.what()).find("planner.max_steer_accel"), std::string::npos);
+  }
+}
+
 TEST(Evaluator, ReversingOnlyWhenAllowed) {
   world::Snapshot s = straight_road(-40, 400, -10, 10, 0, 0);
   Fixture f(s, 0.0);

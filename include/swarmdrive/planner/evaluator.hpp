@@ -19,9 +19,10 @@ enum class Violation {
   kYawRate,
   kCurvature,
   kSteerRate,
-  kStopLine,     ///< front bumper beyond an enforced stop line
-  kDrivingArea,  ///< an ego circle leaves the driving area
-  kCollision,    ///< an ego circle closer than the safety margin to an obstacle
+  kSteerAcceleration,  ///< |δ̈| above Options::max_steer_accel_radps2
+  kStopLine,           ///< front bumper beyond an enforced stop line
+  kDrivingArea,        ///< an ego circle leaves the driving area
+  kCollision,          ///< an ego circle closer than the safety margin to an obstacle
 };
 const char* to_string(Violation v);
 

@@ -73,6 +73,11 @@ struct Options {
   double safety_margin_m = 0.15;  ///< hard constraint: circle-to-obstacle distance >= this
   double area_margin_m = 0.0;     ///< hard constraint: circles stay this far inside the area
   double speed_tolerance = 0.02;  ///< speed limit may be exceeded by this fraction (numerics)
+  /// Steering-acceleration limit (rad/s², road-wheel angle): |δ_i − 2δ_{i−1} + δ_{i−2}| / Δt² <=
+  /// this on every free step, δ = atan(wheelbase · κ) (paper §Constraints: actuator limits,
+  /// "steering speed and acceleration"). 0, the default, is no limit: the steering-rate limit
+  /// already bounds it by 2 · max_steer_rate / Δt (4 rad/s² at 0.6 rad/s and Δt = 0.3 s).
+  double max_steer_accel_radps2 = 0.0;
   /// Road users behind the ego in its own path, heading the same way, do not constrain it: they
   /// keep their distance themselves, and predicting them at constant speed would drive them
   /// through an ego that brakes (every stop would look like a rear-end collision).
