@@ -99,28 +99,45 @@ void check_internal(const Scene& sc, std::span<const StepKinematics> kin, bool e
   const double tol = 1.0 + kLimitSlack;
   const SteerRateCheck steer(sc, kin, tol);
   const SteerAccelCheck steer_accel(sc, kin, tol);
-  for (int i = first_free; i < n && (!early_exit || ev.violation == Violation::kNone); ++i) {
+  // The limits with their slack, once (the same operands as per step, so the same bits).
+  const double speed_factor = 1.0 + opt.speed_tolerance;
+  const double max_accel = lim.max_accel_mps2 * tol;
+  const double min_accel = -lim.max_decel_mps2 * tol;
+  const double max_jerk = lim.max_jerk_mps3 * tol;
+  const double max_yaw_rate = lim.max_yaw_rate_radps * tol;
+  const double max_curvature = sc.max_curvature_1pm * tol;
+  // The first violation in locals, stored once at the end.
+  Violation found = Violation::kNone;
+  int found_step = -1;
+  auto record = [&](Violation v, int i) {
+    if (found == Violation::kNone) {
+      found = v;
+      found_step = i;
+    }
+  };
+  for (int i = first_free; i < n && (!early_exit || found == Violation::kNone); ++i) {
     const StepKinematics& k = kin[static_cast<std::size_t>(i)];
     const double envelope = sc.speed_envelope_mps[static_cast<std::size_t>(i)];
     if (!lim.allow_reverse && k.speed_mps < -1e-9) {
-      record_violation(ev, Violation::kReverse, i);
-    } else if (std::abs(k.speed_mps) > envelope * (1.0 + opt.speed_tolerance) + 1e-6) {
-      record_violation(ev, Violation::kSpeedLimit, i);
-    } else if (k.accel_mps2 > lim.max_accel_mps2 * tol ||
-               k.accel_mps2 < -lim.max_decel_mps2 * tol) {
-      record_violation(ev, Violation::kAcceleration, i);
-    } else if (std::abs(k.jerk_mps3) > lim.max_jerk_mps3 * tol &&
-               !(i == first_free && prefix_beyond_limits)) {
-      record_violation(ev, Violation::kJerk, i);
-    } else if (std::abs(k.yaw_rate_radps) > lim.max_yaw_rate_radps * tol) {
-      record_violation(ev, Violation::kYawRate, i);
-    } else if (std::abs(k.curvature_1pm) > sc.max_curvature_1pm * tol) {
-      record_violation(ev, Violation::kCurvature, i);
+      record(Violation::kReverse, i);
+    } else if (std::abs(k.speed_mps) > envelope * speed_factor + 1e-6) {
+      record(Violation::kSpeedLimit, i);
+    } else if (k.accel_mps2 > max_accel || k.accel_mps2 < min_accel) {
+      record(Violation::kAcceleration, i);
+    } else if (std::abs(k.jerk_mps3) > max_jerk && !(i == first_free && prefix_beyond_limits)) {
+      record(Violation::kJerk, i);
+    } else if (std::abs(k.yaw_rate_radps) > max_yaw_rate) {
+      record(Violation::kYawRate, i);
+    } else if (std::abs(k.curvature_1pm) > max_curvature) {
+      record(Violation::kCurvature, i);
     } else if (steer.exceeded(i)) {
-      record_violation(ev, Violation::kSteerRate, i);
+      record(Violation::kSteerRate, i);
     } else if (steer_accel.exceeded(i)) {
-      record_violation(ev, Violation::kSteerAcceleration, i);
+      record(Violation::kSteerAcceleration, i);
     }
+  }
+  if (found != Violation::kNone) {
+    record_violation(ev, found, found_step);
   }
 }
 
