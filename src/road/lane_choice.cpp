@@ -89,6 +89,20 @@ class EdgeView {
     return l.leader_gap_m >= lead_need && l.follower_gap_m >= follow_need;
   }
 
+  /// Room on lane i for an urgent change: SUMO's follower keeps its minGap, the ego its own.
+  bool urgent_gap(int i) const {
+    const LaneOption& l = lane(i);
+    const double v = in_.speed_mps;
+    const double lead_need =
+        o_.urgent_leader_gap_m + std::max(0.0, v - l.leader_speed_mps) * o_.gap_time_s;
+    const double follow_need =
+        o_.urgent_follower_gap_m + std::max(0.0, l.follower_speed_mps - v) * o_.gap_time_s;
+    return l.leader_gap_m >= lead_need && l.follower_gap_m >= follow_need;
+  }
+
+  /// The ego's rear is still in the edge's first metres (see entry_zone_m).
+  bool in_entry_zone() const { return in_.rear_pos_m < o_.entry_zone_m; }
+
   /// The current lane's leader is slower than wanted and soon reached.
   bool slow_leader() const {
     const LaneOption& l = lane(c_);
@@ -124,6 +138,9 @@ std::string LaneChoiceOptions::validate() const {
   require_at_least(e, "gap_min_m", gap_min_m, 0.0);
   require_at_least(e, "gap_time_s", gap_time_s, 0.0);
   require_at_least(e, "follower_headway_s", follower_headway_s, 0.0);
+  require_at_least(e, "urgent_leader_gap_m", urgent_leader_gap_m, 0.0);
+  require_at_least(e, "urgent_follower_gap_m", urgent_follower_gap_m, 0.0);
+  require_at_least(e, "entry_zone_m", entry_zone_m, 0.0);
   require_at_least(e, "keep_right_free_s", keep_right_free_s, 0.0);
   require_at_least(e, "overtake_speed_gain_mps", overtake_speed_gain_mps, 0.0);
   require_at_least(e, "overtake_lookahead_s", overtake_lookahead_s, 0.0);
@@ -159,9 +176,15 @@ LaneDecision choose_lane(const LaneChoiceInput& in, const LaneChoiceOptions& opt
   if (!e.serves(c, 1.0)) {
     const int b = e.nearest_best(c);
     const int t = c + (b > c ? 1 : -1);
-    if (e.urgent() || e.gap(t)) return {t, LaneReason::kRoute};
+    // A lane the ego may not drive is left at once; an urgent change waits (at the lane's end
+    // if need be) for a gap that SUMO's 1-D lane view accepts too.
+    if (!e.lane(c).allowed) return {t, LaneReason::kRoute};
+    if (e.urgent() ? e.urgent_gap(t) : (e.gap(t) && !e.in_entry_zone())) {
+      return {t, LaneReason::kRoute};
+    }
     return {c, LaneReason::kStay};  // waiting for a gap
   }
+  if (e.in_entry_zone()) return {c, LaneReason::kStay};
   // Keep right unless that would pass a slower leader on the right.
   const bool slow = e.slow_leader();
   const double margin = options.discretionary_margin;

@@ -87,6 +87,7 @@ TEST(LaneChoice, InvariantsOnRandomBestLaneTables) {
   std::mt19937 rng(12);
   int route_changes = 0;
   int urgent_cases = 0;
+  int urgent_waits = 0;
   for (int k = 0; k < 20000; ++k) {
     const LaneChoiceInput in = random_edge(rng);
     const LaneDecision d = choose_lane(in, o);
@@ -107,7 +108,8 @@ TEST(LaneChoice, InvariantsOnRandomBestLaneTables) {
     }
     ASSERT_EQ(d.reason == LaneReason::kStay, d.target == c) << describe(in);
     // Short of the lane's end on the route: the target is the neighbour towards a lane that goes
-    // on farther, with or without a gap.
+    // on farther once that lane has an urgent gap (else the ego waits in its lane); a lane
+    // change chosen so urgently always leaves SUMO's follower and the leader their room.
     bool better = false;
     for (int j : reach) {
       better = better ||
@@ -115,7 +117,13 @@ TEST(LaneChoice, InvariantsOnRandomBestLaneTables) {
     }
     if (cur.allowed && better && cur.route_m <= change_distance_m(o, in.speed_mps)) {
       ++urgent_cases;
+      if (d.reason == LaneReason::kStay) {
+        ++urgent_waits;
+        continue;
+      }
       ASSERT_EQ(d.reason, LaneReason::kRoute) << describe(in);
+      ASSERT_GE(t.follower_gap_m, o.urgent_follower_gap_m) << describe(in);
+      ASSERT_GE(t.leader_gap_m, o.urgent_leader_gap_m) << describe(in);
       bool towards = false;
       for (int j : reach) {
         towards = towards || ((j - c) * (d.target - c) > 0 &&
@@ -135,6 +143,8 @@ TEST(LaneChoice, InvariantsOnRandomBestLaneTables) {
   }
   // The tables exercise the cases above (not a vacuous loop).
   EXPECT_GT(urgent_cases, 500);
+  EXPECT_GT(urgent_waits, 50);
+  EXPECT_GT(urgent_cases - urgent_waits, 250);
   EXPECT_GT(route_changes, 1000);
 }
 
@@ -175,10 +185,16 @@ TEST(LaneChoice, RightLaneEndingInAnExitOffTheRoute) {
   in.lanes[1].leader_gap_m = -2.0;
   in.lanes[1].leader_speed_mps = 25.0;
   EXPECT_EQ(choose_lane(in, o).target, 0);
-  // ... and sets the target anyway once the change is urgent (25 m/s · 3 s = 75 m).
+  // ... and, once the change is urgent (25 m/s · 3 s = 75 m), also while the car is alongside:
+  // it waits in its lane, whose driving area ends at the exit, until the car is past ...
   in.lanes[0].route_m = 70.0;
+  EXPECT_EQ(choose_lane(in, o).target, 0);
+  // ... and then merges behind it with less room than a change that could wait.
+  in.lanes[1].leader_gap_m = 2.0;
   EXPECT_EQ(choose_lane(in, o).target, 1);
   EXPECT_EQ(choose_lane(in, o).reason, LaneReason::kRoute);
+  in.lanes[0].route_m = 200.0;
+  EXPECT_EQ(choose_lane(in, o).target, 0) << "not urgent: the full gap is needed";
   // On lane 1 it does not keep right into the exit lane.
   LaneChoiceInput on1 = edge({400.0, kFar, kFar}, 1, 25.0, 30.0);
   EXPECT_EQ(choose_lane(on1, o).target, 1);
@@ -330,6 +346,67 @@ TEST(LaneChoice, FillTrafficFindsLeadersFollowersAndNeighboursAlongside) {
   EXPECT_DOUBLE_EQ(lanes[2].follower_gap_m, 35.5);
 }
 
+TEST(LaneChoice, UrgentChangeWaitsForRoomSumosFollowerAccepts) {
+  // rand_3l_s16 d120: lane 0 leaves the route 20 m ahead; the target lane 1 is a standing
+  // queue. A 4.7 m hole for the 4.5 m ego (leader 0.1 m ahead, follower 0.1 m behind) made
+  // SUMO register two collisions (its 1-D lane view): the ego waits.
+  const LaneChoiceOptions o;
+  LaneChoiceInput in = edge({20.0, kFar}, 0, 0.0, 13.9);
+  in.lanes[1].leader_gap_m = 0.1;
+  in.lanes[1].leader_speed_mps = 0.0;
+  in.lanes[1].follower_gap_m = 0.1;
+  in.lanes[1].follower_speed_mps = 0.0;
+  EXPECT_EQ(choose_lane(in, o).target, 0);
+  EXPECT_EQ(choose_lane(in, o).reason, LaneReason::kStay);
+  // The queue moves up and leaves 3 m behind the ego and 1 m ahead: it goes.
+  in.lanes[1].leader_gap_m = 1.0;
+  in.lanes[1].follower_gap_m = 3.0;
+  EXPECT_EQ(choose_lane(in, o).target, 1);
+  EXPECT_EQ(choose_lane(in, o).reason, LaneReason::kRoute);
+  // A follower closing in at 4 m/s needs 2 s of that more.
+  in.lanes[1].follower_speed_mps = 4.0;
+  EXPECT_EQ(choose_lane(in, o).target, 0);
+  in.lanes[1].follower_gap_m = 11.0;
+  EXPECT_EQ(choose_lane(in, o).target, 1);
+  // The control: with no urgent room asked for, the old behaviour (merge into the hole).
+  LaneChoiceOptions none = o;
+  none.urgent_leader_gap_m = none.urgent_follower_gap_m = 0.0;
+  in.lanes[1].leader_gap_m = in.lanes[1].follower_gap_m = 0.1;
+  in.lanes[1].follower_speed_mps = 0.0;
+  EXPECT_EQ(choose_lane(in, none).target, 1);
+  // A lane the ego may not drive is still left at once, room or not.
+  in.lanes[0].allowed = false;
+  EXPECT_EQ(choose_lane(in, o).target, 1);
+}
+
+TEST(LaneChoice, NoChangeButAnUrgentOneInTheEdgesEntryZone) {
+  // Seed 430: the ego departs at an edge's start and changes lanes in its first metres, where
+  // SUMO inserts a car on the lane it enters; rand_2l_s12: the ego keeps right just out of a
+  // junction while a car turns into the right lane behind it.
+  const LaneChoiceOptions o;
+  LaneChoiceInput in = edge({kFar, kFar}, 1, 7.0, 13.9);  // keep right calls
+  in.rear_pos_m = 5.0;
+  EXPECT_EQ(choose_lane(in, o).target, 1);
+  in.rear_pos_m = o.entry_zone_m + 0.1;
+  EXPECT_EQ(choose_lane(in, o).target, 0);
+  EXPECT_EQ(choose_lane(in, o).reason, LaneReason::kKeepRight);
+  // A route change that could wait waits too ...
+  LaneChoiceInput route = edge({80.0, kFar}, 0, 0.0, 13.9);
+  route.rear_pos_m = 0.0;
+  EXPECT_EQ(choose_lane(route, o).target, 0);
+  route.rear_pos_m = 25.0;
+  EXPECT_EQ(choose_lane(route, o).target, 1);
+  // ... an urgent one does not (a short edge).
+  route.lanes[0].route_m = 25.0;
+  route.rear_pos_m = 0.0;
+  EXPECT_EQ(choose_lane(route, o).target, 1);
+  // The control: entry_zone_m 0 changes at once.
+  LaneChoiceOptions off = o;
+  off.entry_zone_m = 0.0;
+  in.rear_pos_m = 5.0;
+  EXPECT_EQ(choose_lane(in, off).target, 0);
+}
+
 TEST(LaneChoice, OptionsAreValidated) {
   LaneChoiceOptions o;
   EXPECT_EQ(o.validate(), "");
@@ -340,6 +417,12 @@ TEST(LaneChoice, OptionsAreValidated) {
   o = LaneChoiceOptions{};
   o.discretionary_margin = 0.5;
   EXPECT_EQ(o.validate(), "lane_choice.discretionary_margin = 0.5: expected >= 1");
+  o = LaneChoiceOptions{};
+  o.urgent_follower_gap_m = -1.0;
+  EXPECT_EQ(o.validate(), "lane_choice.urgent_follower_gap_m = -1: expected >= 0");
+  o = LaneChoiceOptions{};
+  o.entry_zone_m = std::nan("");
+  EXPECT_NE(o.validate().find("lane_choice.entry_zone_m = "), std::string::npos);
   o = LaneChoiceOptions{};
   o.hold_s = std::nan("");
   EXPECT_THROW(LaneChooser{o}, std::invalid_argument);

@@ -20,8 +20,9 @@ struct LaneChoiceOptions {
   // --- Lane changes the route needs (LC2013's strategic changes).
   /// One lane change needs max(change_min_m, speed × change_time_s) of road. Closer than that
   /// (times the changes still needed) to where the lane leaves the route, the change is urgent:
-  /// the target lane is set even without a gap, and the planner merges (it keeps clear of the
-  /// traffic there; the area holds both lanes).
+  /// the target lane is set once the target lane has an urgent gap (urgent_* below), else the
+  /// ego stays in its lane, whose reference and driving area end where the lane leaves the
+  /// route, so it waits there for the gap (as SUMO's drivers do).
   double change_min_m = 30.0;
   double change_time_s = 3.0;
   /// A route change starts once the lane leaves the route within
@@ -44,6 +45,22 @@ struct LaneChoiceOptions {
   double gap_min_m = 3.0;
   double gap_time_s = 2.0;
   double follower_headway_s = 0.5;
+  /// An urgent change needs less: free space to the leader at least urgent_leader_gap_m +
+  /// (ego − leader speed)⁺ × gap_time_s, and to the follower urgent_follower_gap_m + (follower −
+  /// ego speed)⁺ × gap_time_s. SUMO registers a collision as soon as the gap between a follower's
+  /// front and its leader's rear on one lane (SUMO's 1-D view) is below minGap ×
+  /// --collision.mingap-factor; SUMO maps the ego onto the target lane while its rear is still
+  /// angled into the old one, so its 1-D rear reaches up to ~0.7 m farther back than the
+  /// footprint. 3 m to the follower covers that and SUMO's default minGap of 2.5 m (its follower
+  /// needs no emergency braking); 1 m to the leader covers the front's share.
+  double urgent_leader_gap_m = 1.0;
+  double urgent_follower_gap_m = 3.0;
+  /// No lane change but an urgent one starts while the ego's rear bumper is within this
+  /// distance of its edge's start (m; 0: off): SUMO inserts departing vehicles at a lane's
+  /// start checking only the vehicles it has on that lane (an ego crossing lanes there is not
+  /// seen on the lane it enters), and vehicles turning into the edge from other approaches
+  /// come out of the junction there.
+  double entry_zone_m = 20.0;
 
   // --- Keep right and overtaking (LC2013's habits).
   /// Change right when the right lane serves the route, has a gap and is free ahead for this
@@ -85,6 +102,9 @@ struct LaneChoiceInput {
   std::vector<LaneOption> lanes;   ///< the lanes of the ego's current edge, rightmost first
   int current = 0;                 ///< the ego's lane (index into lanes)
   double speed_mps = 0.0;          ///< the ego's speed
+  /// The ego's rear bumper's position on its lane from the edge's start (m; infinity: unknown,
+  /// taken as far from the start).
+  double rear_pos_m = std::numeric_limits<double>::infinity();
   double desired_speed_mps = 0.0;  ///< what it would drive on a free road
 };
 
