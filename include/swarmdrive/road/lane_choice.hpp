@@ -50,9 +50,10 @@ struct LaneChoiceOptions {
   /// ego speed)⁺ × gap_time_s. SUMO registers a collision as soon as the gap between a follower's
   /// front and its leader's rear on one lane (SUMO's 1-D view) is below minGap ×
   /// --collision.mingap-factor; SUMO maps the ego onto the target lane while its rear is still
-  /// angled into the old one, so its 1-D rear reaches up to ~0.7 m farther back than the
-  /// footprint. 3 m to the follower covers that and SUMO's default minGap of 2.5 m (its follower
-  /// needs no emergency braking); 1 m to the leader covers the front's share.
+  /// angled into the old one, a full length back from its front along the lane: length ×
+  /// (1 − cos angle) farther back than the footprint's (0.4 m at 24°). 3 m to the follower covers
+  /// that and SUMO's default minGap of 2.5 m (its follower needs no emergency braking); 1 m to
+  /// the leader covers the front's share.
   double urgent_leader_gap_m = 1.0;
   double urgent_follower_gap_m = 3.0;
   /// No lane change but an urgent one starts while the ego's rear bumper is within this
@@ -99,9 +100,9 @@ struct LaneOption {
 };
 
 struct LaneChoiceInput {
-  std::vector<LaneOption> lanes;   ///< the lanes of the ego's current edge, rightmost first
-  int current = 0;                 ///< the ego's lane (index into lanes)
-  double speed_mps = 0.0;          ///< the ego's speed
+  std::vector<LaneOption> lanes;  ///< the lanes of the ego's current edge, rightmost first
+  int current = 0;                ///< the ego's lane (index into lanes)
+  double speed_mps = 0.0;         ///< the ego's speed
   /// The ego's rear bumper's position on its lane from the edge's start (m; infinity: unknown,
   /// taken as far from the start).
   double rear_pos_m = std::numeric_limits<double>::infinity();
