@@ -134,7 +134,8 @@ void for_each_field(planner::Options& o, F&& f) {
 /// ego.desired_speed, arrival_* from the ego's trip and sim.arrival_tolerance).
 template <class F>
 void for_each_world_field(sumo::WorldOptions& o, F&& f) {
-  f("neighbour_radius_m", o.neighbour_radius_m, "SUMO vehicles within this of the ego are seen (m)");
+  f("neighbour_radius_m", o.neighbour_radius_m,
+    "SUMO vehicles within this of the ego are seen (m)");
   f("area_behind_m", o.area_behind_m, "driving area reaches this far behind the ego's rear (m)");
   f("area_ahead_min_m", o.area_ahead_min_m, "... and at least this far ahead of it (m)");
   f("area_ahead_time_s", o.area_ahead_time_s,
@@ -161,7 +162,8 @@ void for_each_world_field(sumo::WorldOptions& o, F&& f) {
   f("turn_min_radius_m", o.turn_min_radius_m,
     "junction lanes turning tighter are driven along a fillet (m; 0: SUMO's shapes)");
   f("stop_gap_s", o.stop_gap_s, "stop sign / yield: go when no foe is nearer in time (s)");
-  f("stop_line_margin_m", o.stop_line_margin_m, "a stop line lies this far before the lane end (m)");
+  f("stop_line_margin_m", o.stop_line_margin_m,
+    "a stop line lies this far before the lane end (m)");
   f("foe_speed_max_mps", o.foe_speed_max_mps, "foes queried within stop_gap_s * this (m/s)");
   f("comfort_decel_fraction", o.comfort_decel_fraction,
     "lower limits ahead anticipated at this fraction of the max deceleration (-, (0, 1])");
@@ -174,7 +176,8 @@ void for_each_world_field(sumo::WorldOptions& o, F&& f) {
     "blockers looked for within passing_lookahead_m + this (m)");
   f("blocker_projection_margin_m", o.blocker_projection_margin_m,
     "a blocker's corners projected within the reach +- this (m)");
-  f("blocking_overlap_m", o.blocking_overlap_m, "lateral overlap with the ego lane that blocks (m)");
+  f("blocking_overlap_m", o.blocking_overlap_m,
+    "lateral overlap with the ego lane that blocks (m)");
   f("keep_passing_margin_m", o.keep_passing_margin_m,
     "a passing lane stays open while the ego's cover + this touches it (m)");
   f("keep_passing_quanta_ahead", o.keep_passing_quanta_ahead,
@@ -225,7 +228,8 @@ void for_each_world_field(sumo::WorldOptions& o, F&& f) {
     "lanes whose route distance is within this of the longest are equally good (m)");
   f("lane_choice.discretionary_margin", c.discretionary_margin,
     "a lane not needed by the route must continue it this many times farther (-)");
-  f("lane_choice.gap_min_m", c.gap_min_m, "min free space to the target lane's leader/follower (m)");
+  f("lane_choice.gap_min_m", c.gap_min_m,
+    "min free space to the target lane's leader/follower (m)");
   f("lane_choice.gap_time_s", c.gap_time_s, "... plus the closing speed times this (s)");
   f("lane_choice.follower_headway_s", c.follower_headway_s,
     "... plus the follower's speed times this (s)");
@@ -388,27 +392,27 @@ void add_planner_options(po::options_description& desc, planner::Options& target
 std::vector<OptionInfo> world_option_table(const sumo::WorldOptions& defaults) {
   sumo::WorldOptions copy = defaults;
   std::vector<OptionInfo> table;
-  for_each_world_field(copy, [&table](const std::string& name, auto& field, const std::string& text) {
-    table.push_back({"world." + name, format_value(field), text});
-  });
+  for_each_world_field(copy,
+                       [&table](const std::string& name, auto& field, const std::string& text) {
+                         table.push_back({"world." + name, format_value(field), text});
+                       });
   return table;
 }
 
 void add_world_options(po::options_description& desc, sumo::WorldOptions& target) {
   auto add = desc.add_options();
-  for_each_world_field(target,
-                       [&add](const std::string& name, auto& field, const std::string& text) {
-                         using T = std::remove_reference_t<decltype(field)>;
-                         const std::string key = "world." + name;
-                         add(key.c_str(),
-                             po::value<std::string>()
-                                 ->value_name(value_name<T>())
-                                 ->default_value(format_value(field))
-                                 ->notifier([&field, key](const std::string& v) {
-                                   field = parse_option_value<T>(key, v);
-                                 }),
-                             text.c_str());
-                       });
+  for_each_world_field(
+      target, [&add](const std::string& name, auto& field, const std::string& text) {
+        using T = std::remove_reference_t<decltype(field)>;
+        const std::string key = "world." + name;
+        add(key.c_str(),
+            po::value<std::string>()
+                ->value_name(value_name<T>())
+                ->default_value(format_value(field))
+                ->notifier(
+                    [&field, key](const std::string& v) { field = parse_option_value<T>(key, v); }),
+            text.c_str());
+      });
 }
 
 void validate_world_options(const sumo::WorldOptions& options) {

@@ -78,10 +78,10 @@ NetFile NetFile::load(const std::string& path) {
       doc->xml.load_buffer(bytes.data(), bytes.size(), pugi::parse_default);
   if (!r) {
     const auto offset = static_cast<std::size_t>(std::max<std::ptrdiff_t>(r.offset, 0));
-    const auto line = 1 + std::count(bytes.begin(),
-                                     bytes.begin() + static_cast<std::ptrdiff_t>(
-                                                         std::min(offset, bytes.size())),
-                                     '\n');
+    const auto line =
+        1 + std::count(bytes.begin(),
+                       bytes.begin() + static_cast<std::ptrdiff_t>(std::min(offset, bytes.size())),
+                       '\n');
     throw InputError(path + ": not well-formed XML (line " + std::to_string(line) +
                      "): " + r.description() + " (expected a SUMO network)");
   }

@@ -101,9 +101,8 @@ TEST(RunWorldKeys, ABadWorldValueNamesFileKeyAndExpectation) {
 TEST(RunWorldKeys, TheCommandLineTakesWorldKeysToo) {
   Scratch dir;
   const std::string ini = dir.write("s.ini", "[sim]\n");
-  auto r = swarmdrive::test::run_swarmdrive("run " + quote(ini) +
-                                            " --world.area_quantum_m 0 --out " +
-                                            quote(dir.path("out")));
+  auto r = swarmdrive::test::run_swarmdrive(
+      "run " + quote(ini) + " --world.area_quantum_m 0 --out " + quote(dir.path("out")));
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.err, "swarmdrive: error: command line: world.area_quantum_m: expected > 0, got 0\n");
   r = swarmdrive::test::run_swarmdrive("run " + quote(ini) + " --world.area_quantum 5 --out " +

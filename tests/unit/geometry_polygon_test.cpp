@@ -246,7 +246,8 @@ TEST(GeometryConvexHull, ContainsEveryPointAndIsConvexCounterClockwise) {
     EXPECT_GT(signed_area(hull), 0.0) << "counter-clockwise, trial " << trial;
     const std::size_t n = hull.vertices.size();
     for (std::size_t i = 0; i < n; ++i) {  // strictly convex: every turn to the left
-      const Vec2 a = hull.vertices[i], b = hull.vertices[(i + 1) % n], c = hull.vertices[(i + 2) % n];
+      const Vec2 a = hull.vertices[i], b = hull.vertices[(i + 1) % n],
+                 c = hull.vertices[(i + 2) % n];
       EXPECT_GT((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x(), 0.0) << trial;
     }
     for (const Vec2& p : pts) EXPECT_LE(signed_distance(hull, p), 1e-9) << trial;

@@ -90,7 +90,7 @@ struct Drive {
   std::set<std::string> lanes;    ///< every lane SUMO had the ego on
   std::string lane_sequence;      ///< ... in driving order, " a b c"
   std::set<std::string> targets;  ///< every target lane of the world builder
-  std::string events;  ///< the safety events, kind@time (lane, front pose, overlap)
+  std::string events;             ///< the safety events, kind@time (lane, front pose, overlap)
   std::string last_lane;          ///< SUMO's lane of the ego at the end
   double last_pos_m = 0.0;        ///< ... and its position there (m)
 };
@@ -125,7 +125,7 @@ inline Drive drive(sumo::Bridge& b, sumo::WorldOptions wo, double duration_s,
   wo.prediction_dt_s = popt.dt_s;
   sumo::WorldBuilder world(b, wo);
   const double step = b.step_length_s();
-  std::optional<EgoMotion> moved;     // the planner's ego
+  std::optional<EgoMotion> moved;      // the planner's ego
   std::optional<ObservedMotion> seen;  // SUMO's
   if (planned) {
     moved.emplace(b.vehicle("ego"), popt.dt_s, step, b.time_s());
@@ -163,8 +163,8 @@ inline Drive drive(sumo::Bridge& b, sumo::WorldOptions wo, double duration_s,
     for (const SafetyEvent& e : monitor.check(b.time_s(), own, others, snap.area.rings)) {
       out.events += " " + std::string(outcome_name(e.kind)) + "@" + std::to_string(e.time_s) +
                     " (" + v.lane_id + " at x " + std::to_string(v.front.x) + ", y " +
-                    std::to_string(v.front.y) + ", yaw " + std::to_string(v.front.yaw_rad) +
-                    ", " + std::to_string(e.overlap_m2) + " m2)";
+                    std::to_string(v.front.y) + ", yaw " + std::to_string(v.front.yaw_rad) + ", " +
+                    std::to_string(e.overlap_m2) + " m2)";
     }
     if (reached(v)) {
       out.reached = true;
@@ -173,7 +173,8 @@ inline Drive drive(sumo::Bridge& b, sumo::WorldOptions wo, double duration_s,
   }
   out.end_time_s = b.time_s();
   out.collisions = monitor.collisions();
-  for (const SafetyEvent& e : monitor.events()) out.area_exits += e.kind == Outcome::kLeftDrivingArea;
+  for (const SafetyEvent& e : monitor.events())
+    out.area_exits += e.kind == Outcome::kLeftDrivingArea;
   return out;
 }
 

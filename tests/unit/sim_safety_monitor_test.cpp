@@ -13,11 +13,11 @@
 
 namespace {
 
+using swarmdrive::geometry::convex_hull;
 using swarmdrive::geometry::oriented_box;
 using swarmdrive::geometry::Pose2;
 using swarmdrive::geometry::Vec2;
 using swarmdrive::sim::area_outside;
-using swarmdrive::geometry::convex_hull;
 using swarmdrive::sim::inside_rings;
 using swarmdrive::sim::is_convex;
 using swarmdrive::sim::kNoClearance_m;

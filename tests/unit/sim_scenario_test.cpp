@@ -747,10 +747,11 @@ TEST(Scenario, SumocfgThatCannotRunIsAnInputError) {
 
 TEST(Scenario, WorldKeysSetTheWorldOptionsFromFileAndCommandLine) {
   TempDir dir;
-  const std::string ini = dir.write(
-      "a.ini", suburban_ini() + "\n[world]\narea_quantum_m = 5\nallow_passing = false\n"
-                                "static_shape_types = building, fence\n"
-                                "[world.lane_choice]\nhold_s = 1.5\n");
+  const std::string ini =
+      dir.write("a.ini", suburban_ini() +
+                             "\n[world]\narea_quantum_m = 5\nallow_passing = false\n"
+                             "static_shape_types = building, fence\n"
+                             "[world.lane_choice]\nhold_s = 1.5\n");
   const Scenario s = load_scenario(ini, {{"world.stop_gap_s", "2.5"}});
   EXPECT_EQ(s.world.area_quantum_m, 5.0);
   EXPECT_FALSE(s.world.allow_passing);

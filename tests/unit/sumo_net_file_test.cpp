@@ -1,8 +1,6 @@
 // sumo::NetFile: one .net.xml, plain or gzipped, parsed once for the three readers over it
 // (lane neighbours, per-vClass speed restrictions, junction requests), on a net netconvert writes
 // both ways; a corrupt file is one InputError naming it and what was expected.
-#include "swarmdrive/sumo/net_file.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -11,6 +9,7 @@
 #include "../../src/sumo/bridge_junction_requests.hpp"  // detail: the bridge's private reader
 #include "swarmdrive/common/error.hpp"
 #include "swarmdrive/sumo/bridge.hpp"
+#include "swarmdrive/sumo/net_file.hpp"
 #include "swarmdrive/sumo/network_cache.hpp"
 #include "swarmdrive/sumo/speed_restrictions.hpp"
 #include "test_support.hpp"
@@ -37,10 +36,14 @@ class CrossingNet : public ::testing::Test {
       const std::string a = arm;
       const std::string prio = a == "w" || a == "e" ? "2" : "1";
       const std::string type = a == "w" ? " type=\"slowcars\"" : "";
-      edges += "<edge id=\"" + a + "c\" from=\"" + a + "\" to=\"c\" numLanes=\"1\" speed=\"20\" "
-               "priority=\"" + prio + "\"" + type + "/>";
-      edges += "<edge id=\"c" + a + "\" from=\"c\" to=\"" + a + "\" numLanes=\"1\" speed=\"20\" "
-               "priority=\"" + prio + "\"/>";
+      edges += "<edge id=\"" + a + "c\" from=\"" + a +
+               "\" to=\"c\" numLanes=\"1\" speed=\"20\" "
+               "priority=\"" +
+               prio + "\"" + type + "/>";
+      edges += "<edge id=\"c" + a + "\" from=\"c\" to=\"" + a +
+               "\" numLanes=\"1\" speed=\"20\" "
+               "priority=\"" +
+               prio + "\"/>";
     }
     edges += "</edges>\n";
     const std::string edg = dir_->write("n.edg.xml", edges);
@@ -159,10 +162,10 @@ TEST_F(CrossingNet, AnUnreadableOrForeignFileIsOneErrorNamingTheFile) {
 }
 
 TEST_F(CrossingNet, TheBridgeLoadsSumosGzippedNetOnceForTheWorld) {
-  const std::string routes = dir_->write(
-      "r.rou.xml",
-      "<routes><vType id=\"p\" vClass=\"passenger\"/><route id=\"r\" edges=\"wc ce\"/>"
-      "<vehicle id=\"car\" type=\"p\" route=\"r\" depart=\"0\"/></routes>\n");
+  const std::string routes =
+      dir_->write("r.rou.xml",
+                  "<routes><vType id=\"p\" vClass=\"passenger\"/><route id=\"r\" edges=\"wc ce\"/>"
+                  "<vehicle id=\"car\" type=\"p\" route=\"r\" depart=\"0\"/></routes>\n");
   auto bridge = open_bridge(Bridge::Options{
       {"-n", gzipped(), "-r", routes, "--step-length", "0.1", "--no-step-log", "--no-warnings"}});
   EXPECT_EQ(bridge->net_file().path(), gzipped());

@@ -48,7 +48,6 @@ class Sampler {
   double steer0_ = 0.0;
 };
 
-
 /// The chord control of an arc of length `arc_m` (m) and exact curvature `curvature_1pm`.
 trajectory::Control control_from_arc(double arc_m, double curvature_1pm);
 

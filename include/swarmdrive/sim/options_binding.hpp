@@ -13,7 +13,8 @@
 
 namespace swarmdrive::sim {
 
-/// One planner (or world) key: its name ("planner.particles"), default as text and one-line description.
+/// One planner (or world) key: its name ("planner.particles"), default as text and one-line
+/// description.
 struct OptionInfo {
   std::string key;
   std::string default_text;

@@ -1,9 +1,9 @@
 #pragma once
 /// sumo::read_speed_restrictions: SUMO's per-vClass lane speed limits of a .net.xml, read once per
-/// network from its NetFile. netconvert writes them as `<restriction vClass=".." speed=".."/>` children
-/// of a `<type>` element; SUMO applies a type's restrictions to every lane of the edges that name
-/// the type (`<edge type="..">`; junction-internal edges have none). Lane::getMaxSpeed ignores
-/// them, Vehicle::getAllowedSpeed applies them to the vehicle's current lane only.
+/// network from its NetFile. netconvert writes them as `<restriction vClass=".." speed=".."/>`
+/// children of a `<type>` element; SUMO applies a type's restrictions to every lane of the edges
+/// that name the type (`<edge type="..">`; junction-internal edges have none). Lane::getMaxSpeed
+/// ignores them, Vehicle::getAllowedSpeed applies them to the vehicle's current lane only.
 #include <string>
 #include <unordered_map>
 
