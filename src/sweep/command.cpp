@@ -91,6 +91,13 @@ CommandOutput run_command(const std::vector<std::string>& argv, double timeout_s
     ::close(out_pipe[1]);
     return r;
   }
+  // SIGCHLD ignored (inherited, e.g. from a launcher that set SIG_IGN) makes the kernel reap the
+  // child itself, and waitpid fails: a submitted array would read as a failed sbatch. The
+  // default disposition also ignores SIGCHLD but leaves the child for waitpid.
+  struct sigaction chld {};
+  if (::sigaction(SIGCHLD, nullptr, &chld) == 0 && chld.sa_handler == SIG_IGN) {
+    ::signal(SIGCHLD, SIG_DFL);
+  }
   std::vector<std::string> args = argv;
   args[0] = program;
   sigset_t none;

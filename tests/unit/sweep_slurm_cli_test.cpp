@@ -238,6 +238,30 @@ TEST(SweepSlurmCli, InterruptWhileWaitingCancelsTheArrayAndExits130) {
   EXPECT_EQ(cell(t, 1, "status"), "interrupted");
 }
 
+// A sweep started with SIGCHLD ignored (SIG_IGN survives exec): the kernel would reap sbatch
+// itself and waitpid fail, so a submitted array read as a failed submission (exit 3, the array
+// left running). The Slurm commands are waited for as usual.
+TEST(SweepSlurmCli, InheritedIgnoredSigchldStillSubmitsAndWaits) {
+  const Scratch s;
+  tiny_scenario(s);
+  const FakeCluster cluster(s);
+  const std::string file = s.write("sweeps/t.ini", "[sweep]\nscenarios = ../tiny.ini\nseed = 1\n");
+  const std::string out = s.path("out");
+  const std::string err = s.path("sweep.err");
+  const pid_t pid = spawn_swarmdrive(
+      {"sweep", file, "--out", out, "--backend", "slurm", "--slurm.poll", "0.1"}, err, {SIGCHLD});
+  ASSERT_GE(pid, 0);
+  const std::optional<int> status = exit_status(pid);
+  ASSERT_TRUE(status.has_value()) << "still running after " << kChildDeadlineS << " s; stderr:\n"
+                                  << slurp(err);
+  ASSERT_TRUE(WIFEXITED(*status)) << slurp(err);
+  EXPECT_EQ(WEXITSTATUS(*status), 0) << slurp(err);
+  EXPECT_NE(slurp(err).find("submitted Slurm job 42"), std::string::npos) << slurp(err);
+  const Table t = read_jobs(out);
+  EXPECT_EQ(cell(t, 0, "status"), "ok");
+  EXPECT_EQ(cell(t, 0, "slurm_state"), "COMPLETED");
+}
+
 TEST(SweepSlurmCli, WaitTimeoutStopsWaitingLeavesTheArrayAndExitsThree) {
   const Scratch s;
   tiny_scenario(s);

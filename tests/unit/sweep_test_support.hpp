@@ -27,10 +27,12 @@ using swarmdrive::sweep::Table;
 using Scratch = swarmdrive::test::ScratchDir;
 
 /// Starts `swarmdrive ARGS...` as a child process with its stderr written to `stderr_path`
-/// (discarded if empty), for tests that signal a running sweep; the caller waits for it
-/// (exit_status). Returns the child's pid (< 0: fork failed).
+/// (discarded if empty) and the signals `ignored` set to SIG_IGN (as a launcher may leave them),
+/// for tests that signal a running sweep; the caller waits for it (exit_status). Returns the
+/// child's pid (< 0: fork failed).
 inline pid_t spawn_swarmdrive(const std::vector<std::string>& args,
-                              const std::string& stderr_path = "") {
+                              const std::string& stderr_path = "",
+                              const std::vector<int>& ignored = {}) {
   std::vector<char*> argv{const_cast<char*>(SWARMDRIVE_BINARY)};
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
@@ -39,6 +41,7 @@ inline pid_t spawn_swarmdrive(const std::vector<std::string>& args,
   if (pid == 0) {
     const int fd = ::open(err, O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (fd >= 0) ::dup2(fd, 2);
+    for (const int sig : ignored) ::signal(sig, SIG_IGN);
     ::execv(SWARMDRIVE_BINARY, argv.data());
     ::_exit(127);
   }

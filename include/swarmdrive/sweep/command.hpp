@@ -20,7 +20,8 @@ struct CommandOutput {
 std::string find_program(const std::string& name);
 
 /// Runs `argv` (argv[0] found with find_program) and waits for it, at most `timeout_s` seconds
-/// (SIGKILL after that). Never throws for the program's own failures.
+/// (SIGKILL after that). Never throws for the program's own failures. An ignored SIGCHLD
+/// (SIG_IGN, inherited) is set back to its default first, so that waitpid sees the child.
 CommandOutput run_command(const std::vector<std::string>& argv, double timeout_s = 60.0);
 
 /// "sbatch: error: ..." — the command's first stderr line (or why it did not start), for messages.
