@@ -231,11 +231,14 @@ TEST(SweepSlurmCli, InterruptWhileWaitingCancelsTheArrayAndExits130) {
   ASSERT_TRUE(WIFEXITED(*status)) << "killed by signal " << WTERMSIG(*status) << "; stderr:\n"
                                   << slurp(err);
   EXPECT_EQ(WEXITSTATUS(*status), 130) << slurp(err);
-  EXPECT_EQ(slurp(s.path("slurm/scancel.log")), "42\n");
+  // Every check names the sweep's own account and the fake cluster's state, so that a failure
+  // on a machine whose log keeps only the test's output explains itself.
+  const std::string why = "stderr:\n" + slurp(err) + "states:\n" + slurp(s.path("slurm/states"));
+  EXPECT_EQ(slurp(s.path("slurm/scancel.log")), "42\n") << why;
   const Table t = read_jobs(out);
-  EXPECT_EQ(cell(t, 0, "status"), "interrupted");
-  EXPECT_EQ(cell(t, 0, "slurm_state"), "CANCELLED");
-  EXPECT_EQ(cell(t, 1, "status"), "interrupted");
+  EXPECT_EQ(cell(t, 0, "status"), "interrupted") << why;
+  EXPECT_EQ(cell(t, 0, "slurm_state"), "CANCELLED") << why;
+  EXPECT_EQ(cell(t, 1, "status"), "interrupted") << why;
 }
 
 // A sweep started with SIGCHLD ignored (SIG_IGN survives exec): the kernel would reap sbatch
