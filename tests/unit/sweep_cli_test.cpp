@@ -294,16 +294,18 @@ TEST(SweepCli, SigintStopsRunningJobsRecordsThemInterruptedAndResumeRunsThemAgai
   EXPECT_FALSE(fs::exists(out + "/jobs.csv.tmp"));
   EXPECT_FALSE(fs::exists(out + "/report.md.tmp"));
 
-  // Resume: the interrupted and pending jobs run (seed 8 and 3 would block: make them quick).
-  s.write("sweeps/int.ini",
-          "[sweep]\nscenarios = ../tiny.ini\nseed = 8, 3, 1, 6\ntimeout = 1\n"
-          "kill_grace = 1\n");
+  // Resume: the interrupted and pending jobs run again, all four. Seeds 8 and 3 would block, so
+  // the fake run makes them quick (no timeout: one would make every job race a clock).
+  const EnvVar quick("FAKE_RUN_QUICK", "1");
   const auto again = run_swarmdrive(sweep_args(file, out, "--jobs 2"));
-  EXPECT_EQ(again.code, 3) << again.err;  // seeds 8 and 3 time out
+  EXPECT_EQ(again.code, 0) << again.err;
+  EXPECT_EQ(again.err.find("finished in an earlier run"), std::string::npos) << again.err;
   t = read_jobs(out);
-  EXPECT_EQ(cell(t, 0, "status"), "timeout");
-  EXPECT_EQ(cell(t, 2, "status"), "ok");
-  EXPECT_EQ(cell(t, 3, "status"), "ok");
+  ASSERT_EQ(t.rows.size(), 4u);
+  for (std::size_t row = 0; row < 4; ++row) {
+    EXPECT_EQ(cell(t, row, "status"), "ok") << "row " << row << "\n" << again.err;
+    EXPECT_EQ(cell(t, row, "outcome"), row == 3 ? "collision" : "completed") << "row " << row;
+  }
 }
 
 }  // namespace

@@ -148,13 +148,15 @@ class EnvVar {
 
 /// A fake `swarmdrive run`: behaves by its --seed (1 ok, 2 crash, 3 hang, 4 exit 3, 5 hang
 /// ignoring SIGTERM, 6 collision with exit 1, 7 exit 0 without summary, 8 wait for SIGTERM and
-/// end as interrupted). Writes summary.json like the recorder (tmp + rename).
+/// end as interrupted; with FAKE_RUN_QUICK set, the hanging seeds 3, 5 and 8 behave as 1). Writes
+/// summary.json like the recorder (tmp + rename).
 inline std::string fake_child(const Scratch& s) {
   const std::string path = s.write(
       "fake_run.sh",
       "#!/bin/sh\nout=; seed=\nwhile [ $# -gt 0 ]; do\n  case \"$1\" in\n"
       "    --out) out=$2; shift;;\n    --seed) seed=$2; shift;;\n  esac\n  shift\ndone\n"
       "mkdir -p \"$out\"\n"
+      "if [ -n \"$FAKE_RUN_QUICK\" ]; then case \"$seed\" in 3|5|8) seed=1;; esac; fi\n"
       "summary() {\n  printf '{\"outcome\": \"%s\", \"goal_reached\": true, \"collisions\": %s, "
       "\"mean_speed_mps\": 10.5, \"min_clearance_m\": 1.25, \"plan_ms\": {\"p50\": 1.5, "
       "\"p99\": 2.5}, \"sumo_version\": \"SUMO fake\"}\\n' \"$1\" \"$2\" > "
