@@ -50,7 +50,11 @@ inline pid_t spawn_swarmdrive(const std::vector<std::string>& args,
 
 /// Longest a test waits (s) for a child to reach a state or to end: far more than a loaded
 /// machine needs, only so that a child that never gets there fails the test instead of hanging.
-constexpr int kChildDeadlineS = 60;
+/// Measured: the Slurm interrupt test took 28 s in all, the local one 30 s, at nice 15 next to
+/// 4 CPU burners on 2 cores; a 60 s wait left little more than a factor 2 for a machine loaded
+/// worse. Two such waits stay below ctest's 300 s TIMEOUT, so the test's own message (with the
+/// child's stderr) is what reports a hang.
+constexpr int kChildDeadlineS = 120;
 
 /// Polls `reached` (every 20 ms) until it holds; false after kChildDeadlineS.
 template <class P>
