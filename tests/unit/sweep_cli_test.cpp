@@ -222,8 +222,10 @@ TEST(SweepCli, FailedCrashedAndHungJobsAreRecordedAndDoNotStopTheOthers) {
   const Scratch s;
   tiny_scenario(s);
   const EnvVar child("SWARMDRIVE_SWEEP_CHILD", fake_child(s));
+  // timeout: the hanging seeds 3 and 5 must reach their `sleep` (5: with SIGTERM ignored) and
+  // every quick seed must end before it; 1 s was missed at nice 15 beside 4 CPU burners.
   const std::string file = s.write("sweeps/faults.ini",
-                                   "[sweep]\nscenarios = ../tiny.ini\nseed = 1..7\ntimeout = 1\n"
+                                   "[sweep]\nscenarios = ../tiny.ini\nseed = 1..7\ntimeout = 10\n"
                                    "kill_grace = 1\n");
   const std::string out = s.path("out");
   const auto r = run_swarmdrive(sweep_args(file, out, "--jobs 3"));
