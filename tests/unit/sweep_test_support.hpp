@@ -27,10 +27,12 @@ using swarmdrive::sweep::Table;
 using Scratch = swarmdrive::test::ScratchDir;
 
 /// Starts `swarmdrive ARGS...` as a child process with its stderr written to `stderr_path`
-/// (discarded if empty), for tests that signal a running sweep; the caller waits for it
-/// (exit_status). Returns the child's pid (< 0: fork failed).
+/// (discarded if empty) and the signals `ignored` set to SIG_IGN (as a launcher may leave them),
+/// for tests that signal a running sweep; the caller waits for it (exit_status). Returns the
+/// child's pid (< 0: fork failed).
 inline pid_t spawn_swarmdrive(const std::vector<std::string>& args,
-                              const std::string& stderr_path = "") {
+                              const std::string& stderr_path = "",
+                              const std::vector<int>& ignored = {}) {
   std::vector<char*> argv{const_cast<char*>(SWARMDRIVE_BINARY)};
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
@@ -39,6 +41,7 @@ inline pid_t spawn_swarmdrive(const std::vector<std::string>& args,
   if (pid == 0) {
     const int fd = ::open(err, O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (fd >= 0) ::dup2(fd, 2);
+    for (const int sig : ignored) ::signal(sig, SIG_IGN);
     ::execv(SWARMDRIVE_BINARY, argv.data());
     ::_exit(127);
   }
@@ -47,7 +50,11 @@ inline pid_t spawn_swarmdrive(const std::vector<std::string>& args,
 
 /// Longest a test waits (s) for a child to reach a state or to end: far more than a loaded
 /// machine needs, only so that a child that never gets there fails the test instead of hanging.
-constexpr int kChildDeadlineS = 60;
+/// Measured: the Slurm interrupt test took 28 s in all, the local one 30 s, at nice 15 next to
+/// 4 CPU burners on 2 cores; a 60 s wait left little more than a factor 2 for a machine loaded
+/// worse. Two such waits stay below ctest's 300 s TIMEOUT, so the test's own message (with the
+/// child's stderr) is what reports a hang.
+constexpr int kChildDeadlineS = 120;
 
 /// Polls `reached` (every 20 ms) until it holds; false after kChildDeadlineS.
 template <class P>
@@ -145,13 +152,15 @@ class EnvVar {
 
 /// A fake `swarmdrive run`: behaves by its --seed (1 ok, 2 crash, 3 hang, 4 exit 3, 5 hang
 /// ignoring SIGTERM, 6 collision with exit 1, 7 exit 0 without summary, 8 wait for SIGTERM and
-/// end as interrupted). Writes summary.json like the recorder (tmp + rename).
+/// end as interrupted; with FAKE_RUN_QUICK set, the hanging seeds 3, 5 and 8 behave as 1). Writes
+/// summary.json like the recorder (tmp + rename).
 inline std::string fake_child(const Scratch& s) {
   const std::string path = s.write(
       "fake_run.sh",
       "#!/bin/sh\nout=; seed=\nwhile [ $# -gt 0 ]; do\n  case \"$1\" in\n"
       "    --out) out=$2; shift;;\n    --seed) seed=$2; shift;;\n  esac\n  shift\ndone\n"
       "mkdir -p \"$out\"\n"
+      "if [ -n \"$FAKE_RUN_QUICK\" ]; then case \"$seed\" in 3|5|8) seed=1;; esac; fi\n"
       "summary() {\n  printf '{\"outcome\": \"%s\", \"goal_reached\": true, \"collisions\": %s, "
       "\"mean_speed_mps\": 10.5, \"min_clearance_m\": 1.25, \"plan_ms\": {\"p50\": 1.5, "
       "\"p99\": 2.5}, \"sumo_version\": \"SUMO fake\"}\\n' \"$1\" \"$2\" > "
