@@ -1,6 +1,7 @@
 // The text toolkit (text.hpp).
 #include "swarmdrive/common/text.hpp"
 
+#include <algorithm>
 #include <array>
 
 namespace swarmdrive::text {
@@ -112,6 +113,16 @@ std::vector<std::vector<std::string>> parse_csv(std::string_view text) {
     if (!is_blank(text.substr(begin, i - begin))) records.push_back(std::move(fields));
   }
   return records;
+}
+
+std::size_t line_of_offset(std::string_view text, std::size_t offset) {
+  const std::string_view head = text.substr(0, std::min(offset, text.size()));
+  return 1 + static_cast<std::size_t>(std::count(head.begin(), head.end(), '\n'));
+}
+
+bool is_gzip(std::string_view bytes) {
+  return bytes.size() >= 2 && static_cast<unsigned char>(bytes[0]) == 0x1f &&
+         static_cast<unsigned char>(bytes[1]) == 0x8b;
 }
 
 }  // namespace swarmdrive::text

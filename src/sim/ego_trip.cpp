@@ -123,7 +123,7 @@ EgoTrip read_ego_trip(const Scenario& scenario) {
   bool skipped_gzip = false;
   for (const std::string& file : files) {
     const std::string bytes = detail::read_file_bytes(file);
-    if (detail::is_gzip(bytes)) {  // SUMO reads .xml.gz; swarmdrive does not scan it
+    if (text::is_gzip(bytes)) {  // SUMO reads .xml.gz; swarmdrive does not scan it
       skipped_gzip = true;
       continue;
     }

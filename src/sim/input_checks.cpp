@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "swarmdrive/common/error.hpp"
+#include "swarmdrive/common/text.hpp"
 #include "xml_file.hpp"
 
 namespace swarmdrive::sim {
@@ -17,7 +18,7 @@ void check_net_file(const Scenario& scenario) {
   std::string head(64 * 1024, '\0');
   in.read(head.data(), static_cast<std::streamsize>(head.size()));
   head.resize(static_cast<std::size_t>(in.gcount()));
-  if (detail::is_gzip(head)) return;  // SUMO reads .net.xml.gz: not checked here
+  if (text::is_gzip(head)) return;  // SUMO reads .net.xml.gz: not checked here
   // The root element, parsed by pugixml from the file's first 64 KiB: a network is megabytes,
   // so the parse usually stops at the cut, but the tree up to there (the root) stays built.
   pugi::xml_document doc;

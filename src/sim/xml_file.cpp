@@ -29,22 +29,13 @@ std::string read_file_bytes(const std::string& path) {
   return os.str();
 }
 
-bool is_gzip(std::string_view bytes) {
-  return bytes.size() >= 2 && static_cast<unsigned char>(bytes[0]) == 0x1f &&
-         static_cast<unsigned char>(bytes[1]) == 0x8b;
-}
-
 void parse_xml(const std::string& path, const std::string& bytes, pugi::xml_document& doc) {
   // parse_default: no comment nodes, entities and end-of-lines normalised as XML says.
   const pugi::xml_parse_result r = doc.load_buffer(bytes.data(), bytes.size(), pugi::parse_default);
   if (r) return;
   const auto offset = static_cast<std::size_t>(std::max<std::ptrdiff_t>(r.offset, 0));
-  const auto line =
-      1 + std::count(bytes.begin(),
-                     bytes.begin() + static_cast<std::ptrdiff_t>(std::min(offset, bytes.size())),
-                     '\n');
-  throw InputError(path + ": not well-formed XML (line " + std::to_string(line) +
-                   "): " + r.description());
+  throw InputError(path + ": not well-formed XML (line " +
+                   std::to_string(text::line_of_offset(bytes, offset)) + "): " + r.description());
 }
 
 std::optional<double> parse_sumo_time(std::string_view time_text) {

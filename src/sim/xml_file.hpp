@@ -11,9 +11,6 @@ namespace swarmdrive::sim::detail {
 /// The file's bytes; InputError "PATH: cannot open file (...)" / "PATH: is a directory ...".
 std::string read_file_bytes(const std::string& path);
 
-/// The gzip magic bytes (SUMO reads .xml.gz files; swarmdrive does not scan them).
-bool is_gzip(std::string_view bytes);
-
 /// Parses `bytes` (the content of `path`) into `doc`; comments are dropped. A document that is
 /// not well-formed is an InputError "PATH: not well-formed XML (line L): <pugixml's reason>".
 void parse_xml(const std::string& path, const std::string& bytes, pugi::xml_document& doc);

@@ -12,17 +12,13 @@
 
 #include "net_file_document.hpp"
 #include "swarmdrive/common/error.hpp"
+#include "swarmdrive/common/text.hpp"
 #include "swarmdrive/sumo/bridge.hpp"
 
 namespace swarmdrive::sumo {
 namespace {
 
 constexpr std::size_t kInflateChunk = 1 << 20;  ///< output grown by this much per inflate (bytes)
-
-bool is_gzip(std::string_view bytes) {
-  return bytes.size() >= 2 && static_cast<unsigned char>(bytes[0]) == 0x1f &&
-         static_cast<unsigned char>(bytes[1]) == 0x8b;
-}
 
 std::string read_bytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -71,19 +67,16 @@ std::string gunzip(const std::string& path, const std::string& in) {
 
 NetFile NetFile::load(const std::string& path) {
   std::string bytes = read_bytes(path);
-  if (is_gzip(bytes)) bytes = gunzip(path, bytes);
+  if (text::is_gzip(bytes)) bytes = gunzip(path, bytes);
   auto doc = std::make_shared<Document>();
   // parse_default, as SUMO's own XML: no comments, entities and end-of-lines normalised.
   const pugi::xml_parse_result r =
       doc->xml.load_buffer(bytes.data(), bytes.size(), pugi::parse_default);
   if (!r) {
     const auto offset = static_cast<std::size_t>(std::max<std::ptrdiff_t>(r.offset, 0));
-    const auto line =
-        1 + std::count(bytes.begin(),
-                       bytes.begin() + static_cast<std::ptrdiff_t>(std::min(offset, bytes.size())),
-                       '\n');
-    throw InputError(path + ": not well-formed XML (line " + std::to_string(line) +
-                     "): " + r.description() + " (expected a SUMO network)");
+    throw InputError(path + ": not well-formed XML (line " +
+                     std::to_string(text::line_of_offset(bytes, offset)) + "): " + r.description() +
+                     " (expected a SUMO network)");
   }
   const pugi::xml_node root = doc->xml.document_element();
   if (std::string_view(root.name()) != "net") {

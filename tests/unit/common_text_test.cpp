@@ -165,4 +165,21 @@ TEST(CommonTextCsv, LastRecordWithoutLineFeedAndBlankLinesSkipped) {
   EXPECT_TRUE(text::parse_csv("\n\r\n").empty());
 }
 
+TEST(CommonTextLines, LineOfOffsetCountsLineFeedsBeforeIt) {
+  const std::string t = "<a>\n<b>\n\n<c/>";
+  EXPECT_EQ(text::line_of_offset(t, 0), 1U);
+  EXPECT_EQ(text::line_of_offset(t, 3), 1U);  // the line feed itself ends line 1
+  EXPECT_EQ(text::line_of_offset(t, 4), 2U);
+  EXPECT_EQ(text::line_of_offset(t, 9), 4U);
+  EXPECT_EQ(text::line_of_offset(t, 1000), 4U);  // past the end: the last line
+  EXPECT_EQ(text::line_of_offset("", 5), 1U);
+}
+
+TEST(CommonTextGzip, MagicBytesOnly) {
+  EXPECT_TRUE(text::is_gzip(std::string("\x1f\x8b\x08", 3)));
+  EXPECT_FALSE(text::is_gzip(std::string("\x1f", 1)));
+  EXPECT_FALSE(text::is_gzip(std::string("\x8b\x1f", 2)));
+  EXPECT_FALSE(text::is_gzip("<net>"));
+}
+
 }  // namespace

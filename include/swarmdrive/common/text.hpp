@@ -59,4 +59,11 @@ std::vector<std::string> parse_csv_record(std::string_view record);
 /// line feed outside quotes (so a quoted field may hold line breaks); blank lines are skipped.
 std::vector<std::vector<std::string>> parse_csv(std::string_view text);
 
+/// The 1-based line of byte `offset` in `text` (offsets past the end count as the end): where a
+/// parser's error offset points, for a "line L" in its message.
+std::size_t line_of_offset(std::string_view text, std::size_t offset);
+
+/// `bytes` start with the gzip magic bytes 1f 8b (SUMO reads .xml.gz files).
+bool is_gzip(std::string_view bytes);
+
 }  // namespace swarmdrive::text
